@@ -27,6 +27,11 @@ $(BUILD)/tests/test_fz_random: $(BUILD)/san/tests/unit/test_fz_random.o \
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
 
+$(BUILD)/tests/test_fz_grid: $(BUILD)/san/tests/unit/test_fz_grid.o \
+    $(REF_RULES_SAN_LIB) $(FW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
+
 # nav_step runs the compiled default tables (build/gen/default_rules.c from
 # rules/expert.fcl by fclc, see mk/core.mk).
 $(BUILD)/bench/bench_fz: $(BUILD)/host/bench/bench_fz.o $(BUILD)/host/tests/ref/fl_ref.o \
@@ -34,7 +39,7 @@ $(BUILD)/bench/bench_fz: $(BUILD)/host/bench/bench_fz.o $(BUILD)/host/tests/ref/
 	@mkdir -p $(@D)
 	$(CXX) -o $@ $^ $(REF_FL_LIBS) -lm
 
-TESTS += $(BUILD)/tests/test_fz_random $(BUILD)/tests/test_vs_fuzzylite
+TESTS += $(BUILD)/tests/test_fz_random $(BUILD)/tests/test_fz_grid $(BUILD)/tests/test_vs_fuzzylite
 BENCHES += $(BUILD)/bench/bench_fz
 
 .PHONY: ref-test

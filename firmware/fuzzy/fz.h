@@ -35,6 +35,8 @@
 #define FZ_ANY ((uint8_t)0xFF)
 /* In a rule's consequent: this output is not concluded. */
 #define FZ_NONE ((uint8_t)0xFF)
+/* In a rule grid: no rule has this antecedent. */
+#define FZ_NO_RULE ((uint16_t)0xFFFF)
 
 /* Term flags. */
 #define FZ_OPEN_LEFT 0x01u  /* degree 1 for every x < b: an L (falling) shoulder */
@@ -70,14 +72,29 @@ typedef struct {
     const uint8_t *rule_in;        /* [n_rules][n_inputs]: term index or FZ_ANY */
     const uint8_t *rule_out;       /* [n_rules][n_outputs]: term index or FZ_NONE */
     const fx_q15_t *rule_weight;   /* [n_rules], or NULL: every weight is ONE */
+    /* Optional derived data (fz_grid_build fills it; NULL: every rule is
+     * scanned). When each input is tested by every rule or by none
+     * (grid_inputs: bit i set for the tested ones) and no two rules share
+     * an antecedent, rule_grid maps each combination of the tested inputs'
+     * terms (mixed radix, the first tested input most significant) to its
+     * rule or FZ_NO_RULE, and inference visits only the combinations whose
+     * terms are all above zero: a few of a complete rule base's rules. */
+    const uint16_t *rule_grid;
+    uint8_t grid_inputs;
+    /* Optional derived data (fz_chain_outputs fills it; 0: none): bit o
+     * set when output o's terms form a chain (fz_defuzz_chain.c), so that
+     * its centre of gravity takes closed forms instead of the sweep. */
+    uint8_t chain_outputs;
 } fz_engine_t;
 
 
 /* Scratch and results of one evaluation, owned by the caller. After
  * fz_eval, mu holds each input's term degrees and act each output's term
- * activations, for callers that look inside (the classifier system does). */
+ * activations, for callers that look inside (the classifier system does).
+ * A caller that fills mu itself and then calls fz_infer fills nz too. */
 typedef struct {
     fx_q15_t mu[FZ_MAX_INPUTS][FZ_MAX_TERMS];
+    uint16_t nz[FZ_MAX_INPUTS];        /* bit t: mu[i][t] > 0 (fz_fuzzify) */
     fx_q15_t act[FZ_MAX_OUTPUTS][FZ_MAX_TERMS];
     fx_q16_t corner[FZ_MAX_TERMS][4];  /* the defuzzifier's clipped-term corners */
     uint8_t order[FZ_MAX_TERMS * 4];   /* and their order along x */
@@ -91,6 +108,8 @@ typedef enum {
     FZ_ERR_TERM,        /* a term's points are out of order */
     FZ_ERR_RULE,        /* a rule names a term that does not exist */
     FZ_ERR_WEIGHT,      /* a negative rule weight */
+    FZ_ERR_GRID,        /* rule_grid does not match the rules (rebuild it) */
+    FZ_ERR_CHAIN,       /* chain_outputs names an output whose terms are no chain */
 } fz_status_t;
 
 /* Fill a term and its reciprocals. Points must be ordered a <= b <= c <= d;
@@ -101,8 +120,17 @@ fz_status_t fz_term_init(fz_term_t *t, fx_q16_t a, fx_q16_t b, fx_q16_t c, fx_q1
 /* The degree of x in a term, Q0.15. */
 fx_q15_t fz_term_degree(const fz_term_t *t, fx_q16_t x);
 
-/* Check an engine's tables against the capacities and each other. */
+/* Check an engine's tables against the capacities and each other,
+ * rule_grid included. */
 fz_status_t fz_engine_check(const fz_engine_t *e);
+
+/* The rule grid of e's rules into grid[cap] (see fz_engine_t): returns its
+ * size and sets *inputs, or returns 0 when the rules do not form a grid
+ * (then leave rule_grid NULL). e's rules must have passed fz_engine_check. */
+uint32_t fz_grid_build(const fz_engine_t *e, uint16_t *grid, uint32_t cap, uint8_t *inputs);
+
+/* The outputs of e whose terms form a chain: the value for chain_outputs. */
+uint8_t fz_chain_outputs(const fz_engine_t *e);
 
 /* Evaluate: in[n_inputs] -> out[n_outputs]. The engine must have passed
  * fz_engine_check. Returns a bit mask of the outputs that some rule

@@ -12,19 +12,11 @@
  * set there is the upper envelope of those lines, walked crossing by
  * crossing. Each straight piece of the envelope is integrated exactly.
  *
- * Integration runs in u = (x - min) >> s, with s chosen so that the range
- * spans at most 2^16 steps of u: then du * u * y stays below 2^50 per piece
- * and the sums stay well inside int64 for every bounded number of pieces.
- * The result's resolution is (max - min) / 2^16 or better.
+ * fz_defuzzify takes the closed forms of fz_defuzz_chain.c when the
+ * output's terms allow it and this sweep otherwise; both integrate as
+ * fz_cog.h says.
  */
-#include "fz.h"
-
-typedef struct {
-    fx_q16_t min;
-    uint32_t shift;
-    int64_t area2;   /* twice the area, in du * degree */
-    int64_t moment6; /* six times the first moment, in du * u * degree */
-} fz_cog_t;
+#include "fz_cog.h"
 
 /* One edge of a term as a straight line: the degree at distance dx from
  * the edge's foot, with reciprocal slope r, not clipped except below 0. */
@@ -35,14 +27,6 @@ static int32_t fz_edge_line(int64_t dx, uint64_t r)
     }
     uint64_t v = ((uint64_t)dx * r + 0x80000000u) >> 32;
     return v > (uint64_t)FX_Q15_ONE ? FX_Q15_ONE : (int32_t)v;
-}
-
-/* The x at which a straight edge from lo (degree 0) to hi (degree 1)
- * reaches degree h. */
-static fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h)
-{
-    int64_t span = (int64_t)hi - (int64_t)lo;
-    return (fx_q16_t)((int64_t)lo + (span * h + FX_Q15_ONE / 2) / FX_Q15_ONE);
 }
 
 static fx_q16_t fz_clamp_range(fx_q16_t x, const fz_var_t *v)
@@ -96,14 +80,18 @@ static void fz_piece(const fz_term_t *t, fx_q15_t h, uint8_t piece, fx_q16_t xa,
 
 static void fz_integrate(fz_cog_t *g, fx_q16_t xa, fx_q15_t ya, fx_q16_t xb, fx_q15_t yb)
 {
-    int64_t u0 = (int64_t)(((uint64_t)((int64_t)xa - (int64_t)g->min)) >> g->shift);
-    int64_t u1 = (int64_t)(((uint64_t)((int64_t)xb - (int64_t)g->min)) >> g->shift);
-    int64_t du = u1 - u0;
-    if (du <= 0) {
+    /* u < 2^16 and 0 <= y < 2^15: 32 x 32 -> 64-bit products only. */
+    uint32_t u0 = (uint32_t)fz_cog_u(g, xa);
+    uint32_t u1 = (uint32_t)fz_cog_u(g, xb);
+    if (u1 <= u0) {
         return;
     }
-    g->area2 += du * ((int64_t)ya + (int64_t)yb);
-    g->moment6 += du * (u0 * (2 * (int64_t)ya + (int64_t)yb) + u1 * ((int64_t)ya + 2 * (int64_t)yb));
+    uint32_t du = u1 - u0;
+    uint32_t y0 = (uint32_t)ya;
+    uint32_t y1 = (uint32_t)yb;
+    uint64_t m = (uint64_t)u0 * (2u * y0 + y1) + (uint64_t)u1 * (y0 + 2u * y1);
+    g->area2 += (int64_t)((uint64_t)du * (y0 + y1));
+    g->moment6 += (int64_t)(m * du);
 }
 
 /* The sweep's state: per active term (index k into the active list) how
@@ -196,10 +184,8 @@ static void fz_pass(fz_sweep_t *sw, uint8_t k)
     }
 }
 
-int fz_defuzzify(const fz_engine_t *e, fz_work_t *w, uint8_t o, fx_q16_t *out)
+int fz_cog_sweep(const fz_var_t *v, const fx_q15_t *act, fz_work_t *w, fx_q16_t *out)
 {
-    const fz_var_t *v = &e->outputs[o];
-    const fx_q15_t *act = w->act[o];
     fz_sweep_t sw;
     sw.n_active = 0;
     sw.n_live = 0;
@@ -227,15 +213,8 @@ int fz_defuzzify(const fz_engine_t *e, fz_work_t *w, uint8_t o, fx_q16_t *out)
         }
         w->order[j] = c;
     }
-    fz_cog_t g = {v->min, 0, 0, 0};
-    uint64_t span = (uint64_t)((int64_t)v->max - (int64_t)v->min);
-    /* The smallest shift that brings the span under 2^16 (span < 2^32),
-     * by binary lifting: "still too wide" is true up to it, false after. */
-    for (uint32_t step = 16; step > 0u; step >>= 1) {
-        if ((span >> (g.shift + step - 1u)) > 0xFFFFu) {
-            g.shift += step;
-        }
-    }
+    fz_cog_t g;
+    fz_cog_begin(&g, v);
     fx_q16_t x = v->min;
     for (uint32_t i = 0; i < n_ev;) {
         fx_q16_t xe = cx[w->order[i]];
@@ -248,13 +227,14 @@ int fz_defuzzify(const fz_engine_t *e, fz_work_t *w, uint8_t o, fx_q16_t *out)
             i++;
         }
     }
-    if (g.area2 <= 0) {
-        *out = v->default_value;
-        return 0;
+    return fz_cog_end(&g, v, out);
+}
+
+int fz_defuzzify(const fz_engine_t *e, fz_work_t *w, uint8_t o, fx_q16_t *out)
+{
+    const fz_var_t *v = &e->outputs[o];
+    if ((e->chain_outputs & (1u << o)) != 0u) {
+        return fz_cog_chain(v, w->act[o], out);
     }
-    int64_t den = 3 * g.area2;
-    int64_t uc = (g.moment6 + den / 2) / den;
-    int64_t xr = (int64_t)v->min + (uc << g.shift) + (int64_t)((1u << g.shift) >> 1);
-    *out = fx_q16_clamp(fx_q16_sat(xr), v->min, v->max);
-    return 1;
+    return fz_cog_sweep(v, w->act[o], w, out);
 }

@@ -1,5 +1,7 @@
-/* fz_engine.c: checking an engine's tables, fuzzification and inference. */
+/* fz_engine.c: checking an engine's tables, and the whole evaluation. */
 #include "fz.h"
+#include "fz_cog.h"
+#include "fz_grid.h"
 
 static fz_status_t fz_var_check(const fz_var_t *v)
 {
@@ -62,49 +64,15 @@ fz_status_t fz_engine_check(const fz_engine_t *e)
             return FZ_ERR_WEIGHT;
         }
     }
-    return FZ_OK;
-}
-
-void fz_infer(const fz_engine_t *e, fz_work_t *w)
-{
-    const uint32_t n_in = e->n_inputs;
-    const uint32_t n_out = e->n_outputs;
-    const uint32_t n_rules = e->n_rules;
-    for (uint32_t o = 0; o < n_out; o++) {
-        for (uint32_t t = 0; t < e->outputs[o].n_terms; t++) {
-            w->act[o][t] = 0;
+    if ((e->chain_outputs >> e->n_outputs) != 0u) {
+        return FZ_ERR_CHAIN;
+    }
+    for (uint8_t o = 0; o < e->n_outputs; o++) {
+        if ((e->chain_outputs & (1u << o)) != 0u && !fz_var_is_chain(&e->outputs[o])) {
+            return FZ_ERR_CHAIN;
         }
     }
-    const uint8_t *ri = e->rule_in;
-    const uint8_t *ro = e->rule_out;
-    for (uint32_t r = 0; r < n_rules; r++, ri += n_in, ro += n_out) {
-        /* AND = min; an input left out (FZ_ANY) does not take part; a
-         * zero ends the rule early, as it does for most rules. */
-        fx_q15_t fire = FX_Q15_ONE;
-        for (uint32_t i = 0; i < n_in; i++) {
-            uint8_t t = ri[i];
-            if (t != FZ_ANY) {
-                fx_q15_t d = w->mu[i][t];
-                if (d <= 0) {
-                    fire = 0;
-                    break;
-                }
-                fire = d < fire ? d : fire;
-            }
-        }
-        if (fire <= 0) {
-            continue;
-        }
-        if (e->rule_weight != NULL) {
-            fire = fx_q15_mul(fire, e->rule_weight[r]);
-        }
-        for (uint32_t o = 0; o < n_out; o++) {
-            uint8_t t = ro[o];
-            if (t != FZ_NONE && fire > w->act[o][t]) {
-                w->act[o][t] = fire;
-            }
-        }
-    }
+    return fz_grid_check(e);
 }
 
 uint32_t fz_eval(const fz_engine_t *e, fz_work_t *w, const fx_q16_t *in, fx_q16_t *out)
@@ -130,6 +98,8 @@ const char *fz_status_str(fz_status_t s)
     case FZ_ERR_TERM: return "a term's points are out of order (a <= b <= c <= d expected)";
     case FZ_ERR_RULE: return "a rule names a term that does not exist";
     case FZ_ERR_WEIGHT: return "a rule weight outside [0, 1]";
+    case FZ_ERR_GRID: return "the rule grid does not match the rules";
+    case FZ_ERR_CHAIN: return "an output marked as a chain of terms is not one";
     }
     return "unknown error";
 }

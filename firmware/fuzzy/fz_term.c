@@ -69,8 +69,12 @@ void fz_fuzzify(const fz_engine_t *e, fz_work_t *w, const fx_q16_t *in)
 {
     for (uint8_t i = 0; i < e->n_inputs; i++) {
         const fz_var_t *v = &e->inputs[i];
+        uint32_t nz = 0;
         for (uint8_t t = 0; t < v->n_terms; t++) {
-            w->mu[i][t] = fz_term_degree(&v->terms[t], in[i]);
+            fx_q15_t d = fz_term_degree(&v->terms[t], in[i]);
+            w->mu[i][t] = d;
+            nz |= (d > 0 ? 1u : 0u) << t;
         }
+        w->nz[i] = (uint16_t)nz;
     }
 }

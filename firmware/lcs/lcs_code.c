@@ -173,9 +173,12 @@ void lcs_crisp_work(const lcs_t *s, uint32_t cond, fz_work_t *w)
         for (uint8_t t = 0; t < FZ_MAX_TERMS; t++) {
             w->mu[i][t] = 0;
         }
+        w->nz[i] = 0;
     }
     for (uint8_t f = 0; f < s->in.n_fields; f++) {
-        w->mu[f][lcs_field(&s->in, cond, f)] = FX_Q15_ONE;
+        uint32_t t = lcs_field(&s->in, cond, f);
+        w->mu[f][t] = FX_Q15_ONE;
+        w->nz[f] = (uint16_t)(1u << t); /* as fz_fuzzify would leave it */
     }
 }
 

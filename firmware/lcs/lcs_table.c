@@ -72,6 +72,9 @@ lcs_status_t lcs_table_init(const lcs_t *s, lcs_table_t *t, uint8_t *rule_in, ui
     t->engine.rule_in = rule_in;
     t->engine.rule_out = rule_out;
     t->engine.rule_weight = NULL;
+    t->engine.rule_grid = NULL; /* the rules are scanned */
+    t->engine.grid_inputs = 0;
+    t->engine.chain_outputs = s->shape->chain_outputs; /* the shape's outputs */
     return LCS_OK;
 }
 

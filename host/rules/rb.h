@@ -39,6 +39,7 @@ typedef struct {
     uint8_t rule_out[FZ_MAX_RULES * FZ_MAX_OUTPUTS];
     fx_q15_t rule_weight[FZ_MAX_RULES];
     int has_weights;   /* some rule has WITH w, w != 1 */
+    uint16_t rule_grid[FZ_MAX_RULES]; /* the engine's rule grid, when the rules form one */
     fz_engine_t engine; /* points into this block; see rb_block_link */
 } rb_block_t;
 

@@ -22,6 +22,18 @@ void rb_block_link(rb_block_t *b)
     b->engine.rule_in = b->rule_in;
     b->engine.rule_out = b->rule_out;
     b->engine.rule_weight = b->has_weights ? b->rule_weight : NULL;
+    /* The grid and the chain mask are derived from the tables: rebuilt on
+     * every link, after a check, since the grid builder trusts the rules. */
+    b->engine.rule_grid = NULL;
+    b->engine.grid_inputs = 0;
+    b->engine.chain_outputs = 0;
+    if (fz_engine_check(&b->engine) != FZ_OK) {
+        return;
+    }
+    b->engine.chain_outputs = fz_chain_outputs(&b->engine);
+    if (fz_grid_build(&b->engine, b->rule_grid, FZ_MAX_RULES, &b->engine.grid_inputs) > 0u) {
+        b->engine.rule_grid = b->rule_grid;
+    }
 }
 
 rb_block_t *rb_find_block(rb_file_t *f, const char *name)

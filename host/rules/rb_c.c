@@ -166,6 +166,50 @@ static void rb_c_rules(const char *sym, const rb_block_t *b, FILE *out)
     }
 }
 
+/* The derived tables of b: the rule grid (fz_engine_t.rule_grid), written
+ * out, and the chain mask, into *chains; built here from b's own tables
+ * (not from b's engine, which may be stale in a copy). Returns 0 and
+ * writes nothing when the rules do not form a grid. */
+static int rb_c_grid(const char *sym, const rb_block_t *b, FILE *out, uint8_t *inputs,
+                     uint8_t *chains)
+{
+    fz_var_t fin[FZ_MAX_INPUTS], fout[FZ_MAX_OUTPUTS];
+    for (int i = 0; i < b->n_inputs; i++) {
+        fin[i] = b->in[i].var;
+        fin[i].terms = b->in[i].term;
+    }
+    for (int o = 0; o < b->n_outputs; o++) {
+        fout[o] = b->out[o].var;
+        fout[o].terms = b->out[o].term;
+    }
+    fz_engine_t e = {
+        .n_inputs = b->n_inputs, .n_outputs = b->n_outputs, .n_rules = b->n_rules,
+        .inputs = fin, .outputs = fout, .rule_in = b->rule_in, .rule_out = b->rule_out,
+    };
+    uint16_t grid[FZ_MAX_RULES];
+    if (fz_engine_check(&e) != FZ_OK) {
+        return 0;
+    }
+    *chains = fz_chain_outputs(&e);
+    uint32_t size = b->n_rules > 0 ? fz_grid_build(&e, grid, FZ_MAX_RULES, inputs) : 0u;
+    if (size == 0u) {
+        return 0;
+    }
+    fprintf(out, "/* Rule grid: the rule (0-based) of each combination of the terms of the\n"
+                 " * inputs every rule tests, the first of them most significant. */\n"
+                 "static const uint16_t %s_rule_grid[%u] = {", sym, (unsigned)size);
+    for (uint32_t k = 0; k < size; k++) {
+        fprintf(out, "%s", k % 12u == 0u ? "\n   " : "");
+        if (grid[k] == FZ_NO_RULE) {
+            fprintf(out, " FZ_NO_RULE,");
+        } else {
+            fprintf(out, " %uu,", (unsigned)grid[k]);
+        }
+    }
+    fprintf(out, "\n};\n\n");
+    return 1;
+}
+
 static void rb_c_block(const rb_block_t *b, const char *prefix, FILE *out)
 {
     char sym[160], tsym[192], vsym[192];
@@ -193,6 +237,8 @@ static void rb_c_block(const rb_block_t *b, const char *prefix, FILE *out)
     if (b->n_rules > 0) {
         rb_c_rules(sym, b, out);
     }
+    uint8_t grid_inputs = 0, chains = 0;
+    int grid = rb_c_grid(sym, b, out, &grid_inputs, &chains);
     fprintf(out, "extern const fz_engine_t %s;\nconst fz_engine_t %s = {\n", sym, sym);
     fprintf(out, "    .n_inputs = %uu,\n    .n_outputs = %uu,\n    .n_rules = %uu,\n",
             (unsigned)b->n_inputs, (unsigned)b->n_outputs, (unsigned)b->n_rules);
@@ -207,6 +253,13 @@ static void rb_c_block(const rb_block_t *b, const char *prefix, FILE *out)
     } else {
         fprintf(out, "    .rule_weight = NULL,\n");
     }
+    if (grid) {
+        fprintf(out, "    .rule_grid = %s_rule_grid,\n    .grid_inputs = 0x%02xu,\n", sym,
+                (unsigned)grid_inputs);
+    } else {
+        fprintf(out, "    .rule_grid = NULL,\n    .grid_inputs = 0u,\n");
+    }
+    fprintf(out, "    .chain_outputs = 0x%02xu,\n", (unsigned)chains);
     fprintf(out, "};\n");
 }
 

@@ -3,6 +3,7 @@
 #include "test_util.h"
 
 #include "firmware/fuzzy/fz.h"
+#include "firmware/fuzzy/fz_cog.h"
 
 typedef struct {
     fz_term_t terms[FZ_MAX_TERMS];
@@ -28,6 +29,9 @@ static void rig_init(rig_t *r, double lo, double hi, uint8_t n)
     r->e.rule_in = NULL;
     r->e.rule_out = NULL;
     r->e.rule_weight = NULL;
+    r->e.rule_grid = NULL;
+    r->e.grid_inputs = 0;
+    r->e.chain_outputs = 0;
     for (int t = 0; t < FZ_MAX_TERMS; t++) {
         r->w.act[0][t] = 0;
     }
@@ -207,13 +211,120 @@ static void test_random_against_integration(void **state)
     print_message("worst relative COG error %.3g of the range\n", worst);
 }
 
+/* A random chain (fz_defuzz_chain.c): each term overlaps only its
+ * neighbours, left falling and right rising where they do, with gaps,
+ * plateaus, steep and shallow edges, crossings below the clip and open
+ * shoulders at the ends. */
+static void random_chain(rig_t *r, test_rng_t *g, double lo, double hi, uint8_t n)
+{
+    double step = (hi - lo) / n, pb = lo, pd = lo, ppd = lo;
+    for (int k = 0; k < n; k++) {
+        double a = (pb > ppd ? pb : ppd) + test_rng_uniform(g, -0.3, 0.6) * step;
+        double floor_a = pb > ppd ? pb : ppd;
+        a = a < floor_a ? floor_a : a;
+        double b = a + test_rng_uniform(g, 0, 1) * step;
+        double c = b + test_rng_uniform(g, 0, 0.5) * step;
+        c = c < pd ? pd : c;
+        double d = c + test_rng_uniform(g, 0, 1) * step;
+        double *p[4] = {&a, &b, &c, &d};
+        for (int i = 0; i < 4; i++) {
+            *p[i] = *p[i] > hi ? hi : *p[i];
+        }
+        uint8_t flags = 0;
+        if (k == 0 && test_rng_next(g) % 2 == 0) {
+            flags = FZ_OPEN_LEFT;
+        } else if (k == n - 1 && test_rng_next(g) % 2 == 0) {
+            flags = FZ_OPEN_RIGHT;
+        }
+        term(r, k, a, b, c, d, flags);
+        /* what the chain test sees, after rounding to Q15.16 */
+        ppd = pd;
+        pb = flags == FZ_OPEN_LEFT ? lo : dbl(r->terms[k].b);
+        pd = dbl(r->terms[k].d);
+        r->w.act[0][k] = (test_rng_next(g) % 4 == 0) ? 0 : (fx_q15_t)(test_rng_next(g) % 32768);
+    }
+}
+
+/* Chains take the closed forms; they must agree with the fine integration
+ * and, to the LSB of the integration grid, with the general sweep. */
+static void test_random_chains(void **state)
+{
+    (void)state;
+    test_rng_t g = {7};
+    const double scales[] = {0.5, 3, 180, 5000};
+    double worst_ref = 0, worst_sweep = 0;
+    for (int trial = 0; trial < 2000; trial++) {
+        double span = scales[trial % 4];
+        double lo = -span * test_rng_uniform(&g, 0, 1), hi = lo + span;
+        uint8_t n = (uint8_t)(1 + test_rng_next(&g) % FZ_MAX_TERMS);
+        rig_t r;
+        rig_init(&r, lo, hi, n);
+        random_chain(&r, &g, lo, hi, n);
+        fx_q16_t by_chain = 0, by_sweep = 0;
+        assert_true(fz_var_is_chain(&r.out));
+        int fired = fz_cog_chain(&r.out, r.w.act[0], &by_chain);
+        assert_int_equal(fz_cog_sweep(&r.out, r.w.act[0], &r.w, &by_sweep), fired);
+        double ref = ref_cog(&r, 200000);
+        if (!fired) {
+            assert_true(isnan(ref)); /* nothing active, or only zero-width terms */
+            continue;
+        }
+        double e_ref = isnan(ref) ? 0 : fabs(dbl(by_chain) - ref) / span;
+        double e_sweep = fabs(dbl(by_chain) - dbl(by_sweep)) / span;
+        worst_ref = e_ref > worst_ref ? e_ref : worst_ref;
+        worst_sweep = e_sweep > worst_sweep ? e_sweep : worst_sweep;
+        if (e_ref > 1e-4 || e_sweep > 1e-4) {
+            fail_msg("trial %d: chain %.9g, sweep %.9g, integration %.9g, range [%g, %g], %d terms",
+                     trial, dbl(by_chain), dbl(by_sweep), ref, lo, hi, n);
+        }
+    }
+    print_message("chains: worst error %.3g of the range against integration, %.3g against the "
+                  "sweep\n", worst_ref, worst_sweep);
+}
+
+/* What is not a chain: three terms over one point, a neighbour rising
+ * where the left one still rises, a term beyond the range. */
+static void test_not_chains(void **state)
+{
+    (void)state;
+    fx_q16_t out = 0;
+    rig_t r;
+    rig_init(&r, 0, 10, 3);
+    term(&r, 0, 0, 2, 2, 6, 0);
+    term(&r, 1, 1, 3, 3, 7, 0);
+    term(&r, 2, 5, 8, 8, 10, 0); /* overlaps term 0 */
+    assert_false(fz_var_is_chain(&r.out));
+    rig_init(&r, 0, 10, 2);
+    term(&r, 0, 0, 4, 4, 6, 0);
+    term(&r, 1, 3, 5, 5, 8, 0); /* starts before term 0's top */
+    assert_false(fz_var_is_chain(&r.out));
+    rig_init(&r, 0, 10, 2);
+    term(&r, 0, -1, 2, 2, 5, 0); /* begins below the range */
+    term(&r, 1, 2, 5, 5, 8, 0);
+    assert_false(fz_var_is_chain(&r.out));
+    term(&r, 0, 0, 2, 2, 5, 0);
+    assert_true(fz_var_is_chain(&r.out));
+    assert_int_equal(fz_cog_chain(&r.out, r.w.act[0], &out), 0); /* nothing active */
+    assert_int_equal(out, r.out.default_value);
+    /* fz_defuzzify takes the chain only when the engine says so, and
+     * fz_engine_check refuses a false claim. */
+    r.e.chain_outputs = fz_chain_outputs(&r.e);
+    assert_int_equal(r.e.chain_outputs, 1);
+    assert_int_equal(fz_engine_check(&r.e), FZ_OK);
+    term(&r, 1, 1, 5, 5, 8, 0); /* now overlapping term 0's rise */
+    assert_int_equal(fz_engine_check(&r.e), FZ_ERR_CHAIN);
+    r.e.chain_outputs = 2; /* an output that does not exist */
+    assert_int_equal(fz_engine_check(&r.e), FZ_ERR_CHAIN);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_single_symmetric),  cmocka_unit_test(test_falling_shoulder),
         cmocka_unit_test(test_two_disjoint),      cmocka_unit_test(test_overlap_symmetric),
         cmocka_unit_test(test_range_clips_shoulders), cmocka_unit_test(test_empty_gives_default),
-        cmocka_unit_test(test_random_against_integration),
+        cmocka_unit_test(test_random_against_integration), cmocka_unit_test(test_random_chains),
+        cmocka_unit_test(test_not_chains),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -37,7 +37,7 @@ static void rig_init(rig_t *r)
     r->in[0] = (fz_var_t){q16(-1), q16(1), 0, 3, r->te};
     r->in[1] = (fz_var_t){0, q16(2), 0, 2, r->td};
     r->out[0] = (fz_var_t){q16(-1), q16(1), q16(0.25), 3, r->tu};
-    r->e = (fz_engine_t){2, 1, 4, r->in, r->out, rule_in, rule_out, rule_w};
+    r->e = (fz_engine_t){2, 1, 4, r->in, r->out, rule_in, rule_out, rule_w, NULL, 0, 0};
 }
 
 static void test_fuzzify(void **state)

@@ -450,7 +450,7 @@ static void test_random_engines(void **state)
             re->weight[q] = (fx_q15_t)rng_below(&r, FX_Q15_ONE + 1u);
         }
         re->e = (fz_engine_t){ni, no, nr, re->in, re->out, re->rule_in, re->rule_out,
-                              rng_below(&r, 2) ? re->weight : NULL};
+                              rng_below(&r, 2) ? re->weight : NULL, NULL, 0, 0};
         char label[32];
         snprintf(label, sizeof label, "random#%d", k);
         check_engine_n(label, &re->e, N_RANDOM_ENGINE_IN, N_RANDOM_ENGINE_IN);

@@ -34,7 +34,7 @@ static inline void shape_make(shape_t *s, int n_in, const int *tin, int n_out, c
             s->out[i - n_in] = v;
         }
     }
-    s->e = (fz_engine_t){(uint8_t)n_in, (uint8_t)n_out, 0, s->in, s->out, NULL, NULL, NULL};
+    s->e = (fz_engine_t){(uint8_t)n_in, (uint8_t)n_out, 0, s->in, s->out, NULL, NULL, NULL, NULL, 0, 0};
 }
 
 #endif

@@ -965,7 +965,8 @@ static void test_random_engines(void **state)
             o->rule_weight[q] = (fx_q15_t)(rng_next(&r) % (FX_Q15_ONE + 1u));
         }
         o->e = (fz_engine_t){ni, no, nr, o->in, o->out, o->rule_in, o->rule_out,
-                             rng_next(&r) % 2u ? o->rule_weight : NULL};
+                             rng_next(&r) % 2u ? o->rule_weight : NULL, NULL, 0, 0};
+        o->e.chain_outputs = fz_chain_outputs(&o->e);
         assert_int_equal(fz_engine_check(&o->e), FZ_OK);
         char *fll = own_fll(&o->e, REF_RES);
         fl_ref_t *ref = load_ref(o->name, fll);

@@ -1,0 +1,50 @@
+/*
+ * fz_cog.h (internal to firmware/fuzzy): the centre-of-gravity integrator
+ * shared by the two defuzzifiers, fz_defuzz.c (any set of terms: a sweep
+ * over the sorted corners) and fz_defuzz_chain.c (terms in a chain: closed
+ * forms).
+ *
+ * Integration runs in u = (x - min) >> shift, with shift chosen so that the
+ * range spans at most 2^16 steps of u: then du * u * y stays below 2^50 per
+ * piece and the sums stay well inside int64 for every bounded number of
+ * pieces. The result's resolution is (max - min) / 2^16 or better.
+ */
+#ifndef FZ_COG_H
+#define FZ_COG_H
+
+#include "fz.h"
+
+typedef struct {
+    fx_q16_t min;
+    uint32_t shift;
+    int64_t area2;   /* twice the area, in du * degree */
+    int64_t moment6; /* six times the first moment, in du * u * degree */
+} fz_cog_t;
+
+/* Start integrating over v's range. */
+void fz_cog_begin(fz_cog_t *g, const fz_var_t *v);
+
+static inline int64_t fz_cog_u(const fz_cog_t *g, fx_q16_t x)
+{
+    return (int64_t)(((uint64_t)((int64_t)x - (int64_t)g->min)) >> g->shift);
+}
+
+/* The x at which a straight edge from lo (degree 0) to hi (degree 1)
+ * reaches degree h: lo + (hi - lo) * h / ONE, rounded half away from zero.
+ * h / ONE is first made a Q16 fraction f = round(h * 65538 / 2^15), which
+ * is h * 2^16 / 32767 rounded (0 at 0, exactly 2^16 at ONE); then
+ * |hi - lo| * f < 2^49 and no division is left (on the M4 a 64-bit
+ * division is a library call). */
+fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h);
+
+/* The centre of gravity, or the default when the set is empty: the
+ * defuzzifiers' common end. Returns 1 when a set was there. */
+int fz_cog_end(const fz_cog_t *g, const fz_var_t *v, fx_q16_t *out);
+
+/* The two defuzzifiers: fz_cog_chain for a variable whose terms
+ * fz_var_is_chain accepts, fz_cog_sweep for any. */
+int fz_var_is_chain(const fz_var_t *v);
+int fz_cog_chain(const fz_var_t *v, const fx_q15_t *act, fx_q16_t *out);
+int fz_cog_sweep(const fz_var_t *v, const fx_q15_t *act, fz_work_t *w, fx_q16_t *out);
+
+#endif /* FZ_COG_H */
