@@ -93,12 +93,17 @@ static inline fx_q15_t fx_q15_mul(fx_q15_t a, fx_q15_t b)
 /* Integer square root of a 64-bit unsigned value: floor(sqrt(v)). */
 uint32_t fx_isqrt64(uint64_t v);
 
-/* sqrt(x*x + y*y) in Q15.16, saturated. */
+/* sqrt(x*x + y*y) in Q15.16, saturated; within 1 LSB plus a relative
+ * 1e-9 (fx_polar.c). */
 fx_q16_t fx_q16_hypot(fx_q16_t x, fx_q16_t y);
 
 /* atan2(y, x) in degrees, Q15.16, in (-180, 180]; atan2(0, 0) == 0.
- * CORDIC with a fixed 24 iterations; error below 0.001 degree. */
+ * Error below 1e-5 degree (fx_polar.c). */
 fx_q16_t fx_atan2_deg(fx_q16_t y, fx_q16_t x);
+
+/* Both at once, with one division: the vector (x, y)'s length and its
+ * direction in degrees, as fx_q16_hypot and fx_atan2_deg give them. */
+void fx_polar(fx_q16_t x, fx_q16_t y, fx_q16_t *length, fx_q16_t *deg);
 
 /* Wrap an angle in degrees (Q15.16) into (-180, 180]. */
 fx_q16_t fx_wrap_deg(fx_q16_t deg);

@@ -3,8 +3,9 @@
  * factor, so the turning radius the controller asked for is kept. */
 #include "nav.h"
 
-/* pi in Q15.16 */
+/* pi and 180 / pi in Q15.16 */
 #define NAV_PI_Q16 205887
+#define NAV_DEG_PER_RAD_Q16 3754936
 
 /* |x| as an unsigned 64-bit magnitude. */
 static int64_t nav_mag(int64_t x)
@@ -47,7 +48,8 @@ void nav_drive_update(nav_drive_t *dr, const nav_def_t *d, fx_q16_t v, fx_q16_t 
     cmd->left = dr->left;
     cmd->right = dr->right;
     cmd->v = fx_q16_sat(((int64_t)dr->left + (int64_t)dr->right) / 2);
-    /* w_deg = (right - left) / base * 180 / pi */
-    fx_q16_t w_rad = fx_q16_div(fx_q16_sub(dr->right, dr->left), d->wheel_base_m);
-    cmd->w_deg = fx_q16_sat(((int64_t)w_rad * 180 * 65536) / NAV_PI_Q16);
+    /* w_deg = (right - left) / base * 180 / pi, in one division:
+     * |right - left| < 2^32 times 180/pi in Q16 (< 2^22) stays below 2^54. */
+    int64_t dw = (int64_t)dr->right - (int64_t)dr->left;
+    cmd->w_deg = d->wheel_base_m > 0 ? fx_q16_sat((dw * NAV_DEG_PER_RAD_Q16) / d->wheel_base_m) : 0;
 }

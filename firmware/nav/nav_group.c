@@ -6,10 +6,11 @@ static fx_q16_t nav_shortest(const fx_q16_t *r, uint8_t n, uint8_t cap, uint32_t
 {
     fx_q16_t best = NAV_NO_ECHO;
     uint8_t lim = n < cap ? n : cap;
-    for (uint8_t i = 0; i < lim; i++) {
-        if (((mask >> i) & 1u) == 0u) {
-            continue;
-        }
+    uint32_t left = lim >= 32u ? mask : mask & ((1u << lim) - 1u);
+    /* Visit only the group's sensors, one turn per bit. */
+    for (uint32_t turn = 0; turn < 32u && left != 0u; turn++) {
+        uint32_t i = (uint32_t)__builtin_ctz(left);
+        left &= left - 1u;
         fx_q16_t v = r[i] < 0 ? 0 : r[i];
         if (v < best) {
             best = v;

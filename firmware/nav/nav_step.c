@@ -115,6 +115,9 @@ static fx_q16_t nav_distance_input(fx_q16_t r, fx_q16_t lmax, fx_q16_t full)
     if (lmax <= 0) {
         return full;
     }
+    if (lmax == full) {
+        return r; /* l_max not halved: nearly always */
+    }
     int64_t scaled = ((int64_t)r * (int64_t)full) / (int64_t)lmax;
     return fx_q16_clamp(fx_q16_sat(scaled), 0, full);
 }
@@ -124,8 +127,9 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
     const nav_def_t *d = &c->def;
     fx_q16_t dx = fx_q16_sub(c->goal_x, s->x);
     fx_q16_t dy = fx_q16_sub(c->goal_y, s->y);
-    c->goal_dist = fx_q16_hypot(dx, dy);
-    c->goal_bearing_deg = fx_wrap_deg(fx_q16_sub(fx_atan2_deg(dy, dx), fx_wrap_deg(s->theta_deg)));
+    fx_q16_t towards_goal_deg = 0;
+    fx_polar(dx, dy, &c->goal_dist, &towards_goal_deg);
+    c->goal_bearing_deg = fx_wrap_deg(fx_q16_sub(towards_goal_deg, fx_wrap_deg(s->theta_deg)));
     in[0] = c->goal_bearing_deg;
 
     fx_q16_t r[NAV_MAX_GROUPS];
@@ -179,7 +183,9 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     }
 
     nav_base_t b = nav_select_update(&c->sel, &c->def, c->goal_dist, c->goal_bearing_deg);
-    fx_q16_t out[FZ_MAX_OUTPUTS] = {0};
+    fx_q16_t out[FZ_MAX_OUTPUTS];
+    out[0] = 0; /* LinVel and RotVel: fz_eval writes every output */
+    out[1] = 0;
     (void)fz_eval(c->def.base[b], &c->work, c->in, out);
     nav_drive_update(&c->drive, &c->def, out[0], out[1], dt, cmd);
     cmd->base = b;

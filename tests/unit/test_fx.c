@@ -58,6 +58,44 @@ static void test_hypot(void **state)
     assert_int_equal(fx_q16_hypot(q16(3), q16(-4)), q16(5));
     assert_int_equal(fx_q16_hypot(FX_Q16_MIN, FX_Q16_MIN), FX_Q16_MAX);
     assert_int_equal(fx_q16_hypot(0, 0), 0);
+    /* Against double precision over many scales: within 1 LSB plus 2e-9
+     * of the length (fx_polar.c's polynomial and rounding). */
+    test_rng_t r = {4242};
+    for (int i = 0; i < 20000; i++) {
+        double scale = pow(10, test_rng_uniform(&r, -4, 4.3));
+        double x = test_rng_uniform(&r, -scale, scale), y = test_rng_uniform(&r, -scale, scale);
+        fx_q16_t qx = q16(x), qy = q16(y);
+        double ref = hypot(dbl(qx), dbl(qy));
+        double got = dbl(fx_q16_hypot(qx, qy));
+        if (ref < 32767) {
+            assert_true(fabs(got - ref) <= 1.0 / 65536 + 2e-9 * ref);
+        }
+    }
+}
+
+/* fx_polar gives exactly what the two functions give. */
+static void test_polar(void **state)
+{
+    (void)state;
+    test_rng_t r = {77};
+    for (int i = 0; i < 20000; i++) {
+        fx_q16_t x = (fx_q16_t)(int32_t)test_rng_next(&r), y = (fx_q16_t)(int32_t)test_rng_next(&r);
+        if (i % 3 == 0) {
+            x >>= test_rng_next(&r) % 31;
+            y >>= test_rng_next(&r) % 31;
+        }
+        fx_q16_t len = 0, deg = 0;
+        fx_polar(x, y, &len, &deg);
+        assert_int_equal(len, fx_q16_hypot(x, y));
+        assert_int_equal(deg, fx_atan2_deg(y, x));
+        assert_true(deg > q16(-180) && deg <= q16(180));
+    }
+    fx_q16_t len = 1, deg = 1;
+    fx_polar(0, 0, &len, &deg);
+    assert_int_equal(len, 0);
+    assert_int_equal(deg, 0);
+    fx_polar(-FX_Q16_MAX, -1, &len, &deg); /* just below the negative x axis */
+    assert_int_equal(deg, q16(180));
 }
 
 static void test_atan2(void **state)
@@ -83,7 +121,10 @@ static void test_atan2(void **state)
         }
         worst = e > worst ? e : worst;
     }
-    assert_true(worst < 1e-3);
+    assert_true(worst < 1e-5);
+    /* Small vectors keep their precision: one LSB each way. */
+    assert_near(dbl(fx_atan2_deg(1, 2)), atan2(1, 2) * 180 / M_PI, 1e-4);
+    assert_near(dbl(fx_atan2_deg(-3, -1)), atan2(-3, -1) * 180 / M_PI, 1e-4);
 }
 
 static void test_wrap(void **state)
@@ -109,6 +150,7 @@ int main(void)
         cmocka_unit_test(test_isqrt),
         cmocka_unit_test(test_hypot),
         cmocka_unit_test(test_atan2),
+        cmocka_unit_test(test_polar),
         cmocka_unit_test(test_wrap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
