@@ -255,7 +255,7 @@ static void body_nav(void *ctx, long n)
 /* Sonar i heading in degrees for the two layouts (as in hal/hal_robot.c),
  * grouped by the default sectors (left 30..120, front -30..30, right
  * -120..-30, a sonar in two sectors going to the nearer centre). */
-static double bench_nav(int n_sonar, const uint32_t masks[3])
+static double bench_nav(int n_sonar, const uint32_t masks[3], nav_selector_t sel, nav_base_t fixed)
 {
     nav_bench_t *nb = calloc(1, sizeof *nb);
     if (nb == NULL || (nb->s = calloc(N_FRAMES, sizeof *nb->s)) == NULL) {
@@ -266,6 +266,8 @@ static double bench_nav(int n_sonar, const uint32_t masks[3])
     d.base[NAV_BG] = &nav_default_BG;
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;
+    d.selector = sel;
+    d.fixed_base = fixed;
     d.groups.n_groups = 3;
     for (int g = 0; g < 3; g++) {
         d.groups.sonar_mask[g] = masks[g];
@@ -302,7 +304,8 @@ static void usage(FILE *f)
     fprintf(f, "usage: bench_fz [--rules FILE] [--runs N] [--quick] [--help]\n"
                "  ns per fz_eval for each block of FILE (default rules/expert.fcl) and a\n"
                "  2-input 9-rule engine, against fuzzylite 6.0 at resolution 100 and %d;\n"
-               "  ns per nav_step of the compiled default controller, 8 and 24 sonars.\n"
+               "  ns per nav_step of the compiled default controller, 8 and 24 sonars,\n"
+               "  with the selector and with each base alone, against fuzzylite on that base.\n"
                "  --runs N   runs per figure, the median is shown (default 7, at most %d)\n"
                "  --quick    shorter runs (about 20 ms instead of 100 ms)\n"
                "exit codes: 0 done, 1 a file or engine could not be loaded, 2 bad usage\n",
@@ -371,18 +374,47 @@ int main(int argc, char **argv)
         0x7u | (1u << 22) | (1u << 23),          /* -30..30: 0, 1, 2, 22, 23 */
         0x3F0000u,                               /* -120..-45: sonars 16..21 */
     };
-    printf("\nnav_step (default controller, compiled expert rules), ns per step, median of %d runs\n",
+    printf("\nnav_step (default controller, compiled expert rules), ns per step, median of %d runs;\n"
+           "'selector' arbitrates as on the robot (distance memory), 'BG' etc. run one base\n"
+           "(NAV_SEL_FIXED), to set against fuzzylite evaluating that same base\n\n",
            g_runs);
-    double nav8 = bench_nav(8, pioneer);
-    double nav24 = bench_nav(24, labmate);
-    printf("%-40s %10.0f\n", "8 sonars, Pioneer 2DX groups", nav8);
-    printf("%-40s %10.0f\n", "24 sonars, Labmate ring", nav24);
-    /* The whole step against one evaluation of each base in fuzzylite (at
-     * resolution 100): the step runs one base, plus grouping and wheels. */
-    for (int k = 0; k < file.n_blocks; k++) {
-        if (fl_base[k] > 0) {
-            printf("nav_step vs fuzzylite %-4s (%6.0f ns): 8 sonars %5.1fx faster, 24 sonars %5.1fx faster\n",
-                   file.block[k].name, fl_base[k], fl_base[k] / nav8, fl_base[k] / nav24);
+    static const struct {
+        const char *label;
+        nav_selector_t sel;
+        nav_base_t base;
+        const char *block;
+    } modes[4] = {
+        {"selector", NAV_SEL_DISTANCE, NAV_BG, NULL},
+        {"BG", NAV_SEL_FIXED, NAV_BG, "BG"},
+        {"BL", NAV_SEL_FIXED, NAV_BL, "BL"},
+        {"BR", NAV_SEL_FIXED, NAV_BR, "BR"},
+    };
+    double ns[2][4];
+    for (int m = 0; m < 4; m++) {
+        ns[0][m] = bench_nav(8, pioneer, modes[m].sel, modes[m].base);
+        ns[1][m] = bench_nav(24, labmate, modes[m].sel, modes[m].base);
+    }
+    printf("%-32s %10s %10s %10s %10s\n", "", modes[0].label, modes[1].label, modes[2].label,
+           modes[3].label);
+    const char *rows[2] = {"8 sonars, Pioneer 2DX groups", "24 sonars, Labmate ring"};
+    for (int k = 0; k < 2; k++) {
+        printf("%-32s %10.0f %10.0f %10.0f %10.0f\n", rows[k], ns[k][0], ns[k][1], ns[k][2],
+               ns[k][3]);
+    }
+    /* The whole step running one base against one evaluation of that base
+     * in fuzzylite (resolution 100): the step adds grouping, the goal's
+     * distance and bearing, the selector and the wheels. */
+    for (int m = 1; m < 4; m++) {
+        double fl = 0;
+        for (int k = 0; k < file.n_blocks; k++) {
+            if (strcmp(file.block[k].name, modes[m].block) == 0) {
+                fl = fl_base[k];
+            }
+        }
+        if (fl > 0) {
+            printf("nav_step running %s vs fuzzylite %s (%6.0f ns): 8 sonars %5.1fx faster, 24 sonars "
+                   "%5.1fx faster\n",
+                   modes[m].block, modes[m].block, fl, fl / ns[0][m], fl / ns[1][m]);
         }
     }
     return 0;

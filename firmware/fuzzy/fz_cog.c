@@ -25,11 +25,9 @@ int fz_cog_end(const fz_cog_t *g, const fz_var_t *v, fx_q16_t *out)
     return 1;
 }
 
+#if defined(__OPTIMIZE_SIZE__)
 fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h)
 {
-    uint64_t f = ((uint64_t)(uint32_t)h * 65538u + 16384u) >> 15;
-    int64_t span = (int64_t)hi - (int64_t)lo;
-    uint64_t mag = (uint64_t)(span < 0 ? -span : span);
-    int64_t step = (int64_t)((mag * f + 32768u) >> 16);
-    return (fx_q16_t)((int64_t)lo + (span < 0 ? -step : step));
+    return fz_edge_at_inline(lo, hi, h);
 }
+#endif

@@ -35,7 +35,24 @@ static inline int64_t fz_cog_u(const fz_cog_t *g, fx_q16_t x)
  * is h * 2^16 / 32767 rounded (0 at 0, exactly 2^16 at ONE); then
  * |hi - lo| * f < 2^49 and no division is left (on the M4 a 64-bit
  * division is a library call). */
+static inline fx_q16_t fz_edge_at_inline(fx_q16_t lo, fx_q16_t hi, fx_q15_t h)
+{
+    uint64_t f = ((uint64_t)(uint32_t)h * 65538u + 16384u) >> 15;
+    int64_t span = (int64_t)hi - (int64_t)lo;
+    uint64_t mag = (uint64_t)(span < 0 ? -span : span);
+    int64_t step = (int64_t)((mag * f + 32768u) >> 16);
+    return (fx_q16_t)((int64_t)lo + (span < 0 ? -step : step));
+}
+#if defined(__OPTIMIZE_SIZE__)
+/* Built for size (the M4): one copy, in fz_cog.c. */
 fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h);
+#else
+static inline fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h)
+{
+    return fz_edge_at_inline(lo, hi, h);
+}
+#endif
+
 
 /* The centre of gravity, or the default when the set is empty: the
  * defuzzifiers' common end. Returns 1 when a set was there. */

@@ -109,14 +109,14 @@ void nav_reset(nav_ctrl_t *c)
  * Distance term), clamped to the nominal range. */
 static fx_q16_t nav_distance_input(fx_q16_t r, fx_q16_t lmax, fx_q16_t full)
 {
-    if (r >= full || r == NAV_NO_ECHO) {
-        return full;
-    }
-    if (lmax <= 0) {
-        return full;
-    }
+    /* A select, not a branch: readings beyond the range (NAV_NO_ECHO
+     * among them) come at random, a halved l_max rarely. */
+    r = r > full ? full : r;
     if (lmax == full) {
-        return r; /* l_max not halved: nearly always */
+        return r;
+    }
+    if (lmax <= 0 || r == full) {
+        return full;
     }
     int64_t scaled = ((int64_t)r * (int64_t)full) / (int64_t)lmax;
     return fx_q16_clamp(fx_q16_sat(scaled), 0, full);
