@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "host/trainer/pitt.h"
 #include "host/trainer/trainer.h"
 
 static void usage(FILE *f)
@@ -9,6 +10,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: trainer [learn options]          learn a rule base (default: BG)\n"
             "       trainer eval [options]           score a controller in the simulator\n"
+            "       trainer pitt [options]           learn a whole rule base with a GA (Pittsburgh)\n"
             "       trainer export FILE.fcl -o FILE.c  compile rules into C tables\n"
             "\n"
             "See trainer learn --help, trainer eval --help, trainer export --help.\n"
@@ -27,6 +29,9 @@ int main(int argc, char **argv)
     }
     if (argc >= 2 && strcmp(argv[1], "eval") == 0) {
         return trainer_eval(argc - 1, argv + 1);
+    }
+    if (argc >= 2 && strcmp(argv[1], "pitt") == 0) {
+        return trainer_pitt(argc - 1, argv + 1);
     }
     if (argc >= 2 && strcmp(argv[1], "learn") == 0) {
         return trainer_learn(argc - 1, argv + 1);
