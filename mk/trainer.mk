@@ -43,6 +43,13 @@ TESTS += $(LEARN_TESTS)
 # End to end: ./trainer learning from the command line (short runs).
 TESTS += tests/e2e/trainer_learn.sh
 
+# ---- the Pittsburgh-style GA (host/trainer/pitt*.c, docs/pittsburgh.md) ----
+PITT_TESTS := $(BUILD)/tests/test_pitt
+$(PITT_TESTS): $(BUILD)/tests/%: $(BUILD)/san/tests/unit/%.o $(TRAINER_LINK_SAN)
+	@mkdir -p $(@D)
+	$(CXX) $(SAN) -o $@ $^ -lcmocka $(TRAINER_LDLIBS)
+TESTS += $(PITT_TESTS) tests/e2e/trainer_pitt.sh
+
 # Benchmark: simulated steps per second while learning.
 LEARN_BENCH := $(BUILD)/bench/bench_learn
 $(LEARN_BENCH): $(BUILD)/host/bench/bench_learn.o $(TRAINER_LINK_HOST)

@@ -698,6 +698,8 @@ const pitt_stats_t *pitt_stats(const pitt_run_t *r) { return &r->st; }
 const uint8_t *pitt_best_genes(const pitt_run_t *r) { return r->best; }
 const pitt_shape_t *pitt_shape(const pitt_run_t *r) { return &r->shape; }
 const char *pitt_error(const pitt_run_t *r) { return r->err; }
+uint8_t *pitt_population(pitt_run_t *r) { return r->pop; }
+const pitt_score_t *pitt_scores(const pitt_run_t *r) { return r->score; }
 uint32_t pitt_episodes_done(pitt_run_t *r) { return atomic_load(&r->done); }
 
 int pitt_rules(const pitt_run_t *r, rb_file_t *out, char *err, size_t errlen)

@@ -144,6 +144,11 @@ const pitt_stats_t *pitt_stats(const pitt_run_t *r);
  * one before any). */
 const uint8_t *pitt_best_genes(const pitt_run_t *r);
 const pitt_shape_t *pitt_shape(const pitt_run_t *r);
+/* The current population (population * n_genes bytes; the caller may write
+ * it between generations) and the scores of the last generation evaluated
+ * (of the individuals it had, in their order). */
+uint8_t *pitt_population(pitt_run_t *r);
+const pitt_score_t *pitt_scores(const pitt_run_t *r);
 const char *pitt_error(const pitt_run_t *r);
 /* Live figures for a progress line: episodes finished in the current
  * generation. */
