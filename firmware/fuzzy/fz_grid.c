@@ -4,8 +4,8 @@
  *
  * A complete rule base has one rule per combination of its inputs' terms,
  * and for any input only one or two neighbouring terms are above zero, so
- * only a few rules can fire: 8 of the 81 of a 4-input base at most, and
- * typically 1 to 4. With a grid, inference walks the combinations of the
+ * only a few rules can fire: of the 81 of a 4-input base at most 16, and
+ * typically 2 or 3. With a grid, inference walks the combinations of the
  * terms above zero (an odometer over one bit mask per input) instead of
  * testing every rule. The activations are the same maxima, so the result
  * is bit for bit that of the full scan.

@@ -6,7 +6,7 @@
  * With a rule grid (fz_grid.c), only the combinations of terms above zero
  * are visited: a complete rule base has one rule per combination and any
  * input has one or two neighbouring terms above zero, so of a 4-input
- * base's 81 rules at most 8, typically 1 to 4, are looked at. Without one,
+ * base's 81 rules at most 16, typically 2 or 3, are looked at. Without one,
  * every rule is tested. The activations are the same maxima either way,
  * so the results are bit for bit the same.
  */
