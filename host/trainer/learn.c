@@ -46,6 +46,8 @@ struct learn_run {
     double goal_x, goal_y;
     learn_stats_t st;
     learn_progress_t prog;
+    FILE *log;          /* the learning log (learn_set_log), or NULL */
+    uint64_t ep_steps0; /* st.steps as the current episode began */
     char err[512];
 };
 
@@ -562,6 +564,12 @@ static void episode_begin_snapshot(learn_run_t *r)
     r->start_rng = r->lcs.rng;
     r->start_run = r->lcs.run;
     r->start_reward = r->st.reward;
+    r->ep_steps0 = r->st.steps;
+}
+
+void learn_set_log(learn_run_t *r, FILE *f)
+{
+    r->log = f;
 }
 
 /* The learning episode ended: the figures, and the check when it is due. */
@@ -573,6 +581,12 @@ static int episode_end(learn_run_t *r, int success, int collision)
     r->st.episode_step = 0;
     r->st.successes += success ? 1u : 0u;
     r->st.collisions += collision ? 1u : 0u;
+    if (r->log != NULL) {
+        fprintf(r->log, "%u\t%llu\t%.6f\t%d\t%d\t%.6f\n", (unsigned)r->st.episode,
+                (unsigned long long)(r->st.steps - r->ep_steps0),
+                (double)(r->st.reward - r->start_reward) / 65536.0, success ? 1 : 0,
+                collision ? 1 : 0, (double)learn_mean_strength(r) / 65536.0);
+    }
     int rc = 0;
     if (r->def.check_every > 0 && r->def.check_episodes > 0 &&
         (r->st.episode % r->def.check_every == 0 || r->st.episode == r->def.episodes)) {

@@ -150,6 +150,13 @@ const lcs_t *learn_lcs(const learn_run_t *r);
 const char *learn_error(const learn_run_t *r);
 /* The mean strength of the population, Q15.16. */
 fx_q16_t learn_mean_strength(const learn_run_t *r);
+/* The learning log: from now on, one row per completed episode is written
+ * to f (the caller writes LEARN_LOG_HEADER first and closes f):
+ * episode (1-based), its control steps, the rewards credited in it (reward
+ * units, Q15.16 as a decimal), success and collision (0/1), the mean
+ * classifier strength at its end. Tab-separated. NULL: no log. */
+#define LEARN_LOG_HEADER "episode\tsteps\treward\tsuccess\tcollision\tmean_strength\n"
+void learn_set_log(learn_run_t *r, FILE *f);
 /* Set the run's length (a resumed run may be extended). */
 void learn_set_episodes(learn_run_t *r, uint32_t episodes);
 

@@ -1,10 +1,12 @@
 /* learn_par.c: runs in parallel (pthreads), the progress line, and the
  * evaluation of learned controllers. */
+#include <errno.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "host/trainer/learn_par.h"
 
@@ -67,6 +69,59 @@ static int take(pool_t *p)
     return i;
 }
 
+/* The learning log of job i: opened as NAME.tmp, renamed to NAME at the end. */
+typedef struct {
+    FILE *f;
+    char name[4200], tmp[4210];
+} job_log_t;
+
+static int log_open(learn_batch_t *b, int i, job_log_t *lg, char *err, size_t errlen)
+{
+    lg->f = NULL;
+    if (b->log_path == NULL) {
+        return 0;
+    }
+    if (b->n_jobs > 1) {
+        snprintf(lg->name, sizeof lg->name, "%s.%u", b->log_path, (unsigned)b->jobs[i].seed);
+    } else {
+        snprintf(lg->name, sizeof lg->name, "%s", b->log_path);
+    }
+    snprintf(lg->tmp, sizeof lg->tmp, "%s.tmp", lg->name);
+    lg->f = fopen(lg->tmp, "w");
+    if (lg->f == NULL || fputs(LEARN_LOG_HEADER, lg->f) == EOF) {
+        snprintf(err, errlen, "%.400s: cannot write: %s", lg->tmp, strerror(errno));
+        if (lg->f != NULL) {
+            fclose(lg->f);
+            remove(lg->tmp);
+            lg->f = NULL;
+        }
+        return -1;
+    }
+    return 0;
+}
+
+/* Flush, fsync, close and rename; on failure the temporary file is removed
+ * (an older log of that name is left in place). */
+static int log_close(job_log_t *lg, char *err, size_t errlen)
+{
+    if (lg->f == NULL) {
+        return 0;
+    }
+    int bad = fflush(lg->f) != 0 || ferror(lg->f) || fsync(fileno(lg->f)) != 0;
+    int e = errno;
+    bad |= fclose(lg->f) != 0;
+    lg->f = NULL;
+    if (!bad && rename(lg->tmp, lg->name) == 0) {
+        return 0;
+    }
+    if (!bad) {
+        e = errno;
+    }
+    snprintf(err, errlen, "%.400s: cannot write the learning log: %s", lg->name, strerror(e));
+    remove(lg->tmp);
+    return -1;
+}
+
 static void one_job(learn_batch_t *b, int i)
 {
     learn_job_t *j = &b->jobs[i];
@@ -80,8 +135,14 @@ static void one_job(learn_batch_t *b, int i)
         j->failed = 1;
         return;
     }
+    job_log_t lg;
+    if (log_open(b, i, &lg, j->err, sizeof j->err) != 0) {
+        j->failed = 1;
+        return;
+    }
     atomic_store(&j->started, 1);
     learn_run_t *r = j->run;
+    learn_set_log(r, lg.f);
     const learn_stats_t *st = learn_stats(r);
     j->end = LEARN_FINISHED;
     for (;;) {
@@ -107,6 +168,10 @@ static void one_job(learn_batch_t *b, int i)
         }
     }
     learn_publish(r); /* the progress line reads the published figures */
+    learn_set_log(r, NULL);
+    if (log_close(&lg, j->failed ? NULL : j->err, j->failed ? 0 : sizeof j->err) != 0) {
+        j->failed = 1;
+    }
     j->wall_s = learn_now() - t0;
     if (j->end != LEARN_FINISHED) {
         return;

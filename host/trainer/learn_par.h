@@ -54,6 +54,10 @@ typedef struct {
     int eval_seeds;               /* 0: no evaluation */
     uint64_t stop_after_steps;    /* per run; 0: none */
     uint32_t save_every;          /* episodes; 0: none */
+    /* The learning log (learn_set_log): written to LOG.tmp as the run goes,
+     * renamed to LOG when it ends (finished, stopped or failed); with more
+     * than one job, job i's is LOG.SEED. NULL: none. */
+    const char *log_path;
     /* Where a checkpoint of run i goes (save_every), or NULL. */
     int (*checkpoint)(void *user, int i, learn_run_t *run);
     void *user;

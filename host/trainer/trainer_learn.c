@@ -103,6 +103,10 @@ static void learn_usage(FILE *f)
         "  --pop FILE             the population (OUT with .pop for .fcl)\n"
         "  --eval-seeds N         simulations per test world in the evaluation (3; 0: none)\n"
         "  --save-every N         also save both files every N episodes (0: at the end)\n"
+        "  --log FILE             a learning log, one tab-separated row per episode:\n"
+        "                         episode steps reward success collision mean_strength\n"
+        "                         (FILE.tmp while learning, FILE at the end or on a\n"
+        "                         signal; with --runs, FILE.SEED for each run)\n"
         "  --stop-after N         stop after N steps in all, as on a signal\n"
         "  --quiet                no progress line\n"
         "  -h, --help\n"
@@ -409,7 +413,7 @@ enum {
     O_SEED_COPIES, O_S0, O_FBID, O_SIGMA, O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING,
     O_PX, O_PM, O_PMR, O_REPLACE, O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN, O_RUNS, O_JOBS,
     O_KEEP, O_OUT, O_POP_OUT, O_EVAL_SEEDS, O_SAVE_EVERY, O_STOP_AFTER, O_QUIET, O_HELP,
-    O_CHECK_EVERY, O_CHECK_EPISODES, O_KEEP_LAST, O_SHAPING, O_LAST
+    O_CHECK_EVERY, O_CHECK_EPISODES, O_KEEP_LAST, O_SHAPING, O_LOG, O_LAST
 };
 
 int trainer_learn(int argc, char **argv)
@@ -461,6 +465,7 @@ int trainer_learn(int argc, char **argv)
         {"check-episodes", required_argument, NULL, O_CHECK_EPISODES},
         {"keep-last", no_argument, NULL, O_KEEP_LAST},
         {"shaping", required_argument, NULL, O_SHAPING},
+        {"log", required_argument, NULL, O_LOG},
         {"help", no_argument, NULL, O_HELP},
         {NULL, 0, NULL, 0},
     };
@@ -496,7 +501,7 @@ int trainer_learn(int argc, char **argv)
     }
     learn_def_t d = learn_default_def((nav_base_t)base);
     const char *world_spec = NULL, *robot = NULL, *init = NULL, *pop_in = NULL;
-    const char *out = NULL, *pop_out = NULL;
+    const char *out = NULL, *pop_out = NULL, *log_path = NULL;
     unsigned long u = 0, runs = 1, jobs = 0, eval_seeds = 3, save_every = 0, seed = 1;
     unsigned long long stop_after = 0;
     double x = 0, y = 0, sigma = -1;
@@ -647,6 +652,12 @@ int trainer_learn(int argc, char **argv)
             break;
         }
         case O_QUIET: quiet = 1; break;
+        case O_LOG:
+            if (optarg[0] == '\0') {
+                bad = bad_opt("--log", optarg, "a file name");
+            }
+            log_path = optarg;
+            break;
         case O_HELP: learn_usage(stdout); return TRAINER_EXIT_OK;
         case ':':
             fprintf(stderr, "trainer: %s needs a value\n", on);
@@ -686,7 +697,8 @@ int trainer_learn(int argc, char **argv)
                 }
                 fprintf(stderr, "trainer: --%s with --population: the population file holds the "
                                 "run's settings; expected only --episodes, --init, --out, --pop, "
-                                "--eval-seeds, --save-every, --stop-after, --jobs, --quiet\n",
+                                "--eval-seeds, --save-every, --stop-after, --jobs, --log, "
+                                "--quiet\n",
                         name);
                 return TRAINER_EXIT_USAGE;
             }
@@ -843,6 +855,7 @@ int trainer_learn(int argc, char **argv)
     batch.eval_seeds = (int)eval_seeds;
     batch.stop_after_steps = stop_after;
     batch.save_every = (uint32_t)save_every;
+    batch.log_path = log_path;
     ckpt_t ck = {&names, &batch};
     batch.checkpoint = checkpoint;
     batch.user = &ck;

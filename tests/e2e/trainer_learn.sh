@@ -68,6 +68,42 @@ for sig in INT TERM; do
   rm -f "$tmp/sig.fcl" "$tmp/sig.pop" "$tmp/sig.err"
 done
 
+# ---- --log: the learning log (TSV, one row per episode) ----
+$T --episodes 7 --time-limit 20 --seed 3 $Q -o "$tmp/lg.fcl" --log "$tmp/lg.tsv" >/dev/null 2>&1
+check "--log: exit 0" $?
+check "--log: the header" "$(is "$(head -n 1 "$tmp/lg.tsv")" "$(printf 'episode\tsteps\treward\tsuccess\tcollision\tmean_strength')")"
+check "--log: one row per episode" "$(is "$(tail -n +2 "$tmp/lg.tsv" | wc -l)" 7)"
+awk -F'\t' 'NR>1 { n++; if (NF != 6 || $1 != n || $2 !~ /^[0-9]+$/ || $2 < 1 ||
+    $3 !~ /^-?[0-9]+\.[0-9]+$/ || $4 !~ /^[01]$/ || $5 !~ /^[01]$/ || $4 + $5 > 1 ||
+    $6 !~ /^-?[0-9]+\.[0-9]+$/) bad = 1; s += $2 }
+    END { exit bad || n != 7 }' "$tmp/lg.tsv"
+check "--log: every row parses (episode 1.., steps, reward, 0/1, 0/1, strength)" $?
+steps=$(awk '$1=="total_steps"{print $2}' "$tmp/lg.pop")
+check "--log: the steps add up to the run's" \
+  "$(is "$(awk -F'\t' 'NR>1{s+=$2} END{print s}' "$tmp/lg.tsv")" "$steps")"
+check "--log: the collisions add up to the run's" \
+  "$(is "$(awk -F'\t' 'NR>1{s+=$5} END{print s}' "$tmp/lg.tsv")" "$(awk '$1=="collisions"{print $2}' "$tmp/lg.pop")")"
+[ ! -e "$tmp/lg.tsv.tmp" ]; check "--log: no temporary file left" $?
+$T --episodes 7 --time-limit 20 --seed 3 $Q -o "$tmp/lg2.fcl" --log "$tmp/lg2.tsv" >/dev/null 2>&1
+cmp -s "$tmp/lg.tsv" "$tmp/lg2.tsv"; check "--log: the same seed gives the same log" $?
+$T --runs 2 --jobs 2 --episodes 3 --time-limit 20 --seed 4 $Q -o "$tmp/lr.fcl" --log "$tmp/lr.tsv" >/dev/null 2>&1
+check "--log --runs 2: FILE.S for each seed" \
+  "$([ -s "$tmp/lr.tsv.4" ] && [ -s "$tmp/lr.tsv.5" ] && [ ! -e "$tmp/lr.tsv" ]; echo $?)"
+check "--log --runs 2: each has its episodes" "$(is "$(cat "$tmp/lr.tsv.4" "$tmp/lr.tsv.5" | grep -vc '^episode')" 6)"
+$T --episodes 10000000 --eval-seeds 0 -o "$tmp/ls.fcl" --log "$tmp/ls.tsv" 2>"$tmp/ls.err" >/dev/null &
+pid=$!
+for i in $(seq 1 200); do [ -s "$tmp/ls.err" ] && break; sleep 0.1; done
+sleep 0.5
+kill -INT $pid; wait $pid; rc=$?
+check "--log, SIGINT: exit 5" "$(is $rc 5)"
+check "--log, SIGINT: the log is renamed into place, no temporary file" \
+  "$([ -s "$tmp/ls.tsv" ] && [ ! -e "$tmp/ls.tsv.tmp" ]; echo $?)"
+check "--log, SIGINT: one row per completed episode" \
+  "$(is "$(grep -vc '^episode' "$tmp/ls.tsv")" "$(awk '$1=="episode"{print $2}' "$tmp/ls.pop")")"
+$T --episodes 2 --seed 9 $Q -o "$tmp/lx.fcl" --log "$tmp/nodir/l.tsv" >/dev/null 2>"$tmp/err"; rc=$?
+check "--log into a missing directory: exit 3" "$(is $rc 3)"
+grep -q "$tmp/nodir/l.tsv" "$tmp/err"; check "--log: the failure names the file" $?
+
 # ---- parallel runs ----
 $T --runs 2 --jobs 2 --episodes 3 --time-limit 20 --seed 4 --eval-seeds 1 --keep-runs --quiet \
    -o "$tmp/p.fcl" >"$tmp/p.out" 2>"$tmp/err"; rc=$?
