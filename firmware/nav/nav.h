@@ -62,6 +62,9 @@ typedef struct {
     fx_q16_t bearing_enter_deg;      /* bearing selector: to avoidance above (145) */
     fx_q16_t bearing_exit_deg;       /* bearing selector: back to BG below (45) */
     fx_q16_t memory_margin_m;        /* distance selector: growth that counts (0.05) */
+    uint32_t wall_timeout_steps;     /* BL/BR back to BG after this many control steps of
+                                        wall following, the distance memory restarted
+                                        there (NAV_WALL_TIMEOUT_STEPS); 0: never (the paper) */
     fx_q16_t range_max_m;            /* l_max, the Distance variable's range (sensor range) */
     uint8_t adapt_range;             /* halve l_max in narrow places (1) */
     uint8_t left_group, right_group; /* the groups that detect "narrow" */
@@ -97,11 +100,15 @@ typedef struct {
     fx_q16_t goal_bearing_deg;
 } nav_command_t;
 
+/* The wall-following timeout of nav_default_def, in control steps. */
+#define NAV_WALL_TIMEOUT_STEPS 300u
+
 /* The behaviour selector's memory. */
 typedef struct {
     nav_base_t active;
     uint8_t primed;      /* mem_dist holds a value */
     fx_q16_t mem_dist;   /* distance-memory selector: the memorised distance */
+    uint32_t wall_steps; /* steps of BL/BR since BG last ran (set to 0 when priming) */
 } nav_select_t;
 
 /* The adaptive Distance range. */

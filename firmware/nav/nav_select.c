@@ -6,6 +6,16 @@
  * over. It hands back to BG once the distance drops below the memorised
  * value.
  *
+ * Wall-following timeout (distance selector, wall_timeout_steps > 0): a
+ * wall follower that has run that many control steps without the distance
+ * falling below the memory hands back to BG, and the memory restarts at
+ * the distance there. Without it the distance memory can loop for ever: in
+ * a room whose way out is a door the wall follower passes (the built-in
+ * world "narrow"), the robot follows the walls round the room, BG drives it
+ * back to the same wall, and the memorised distance is never beaten. BG
+ * from another point of the loop heads for the goal along another line. 0
+ * is the paper's selector.
+ *
  * Bearing selector: from BG to obstacle avoidance when |bearing| exceeds
  * bearing_enter_deg (145), back when it falls below bearing_exit_deg (45).
  *
@@ -44,14 +54,19 @@ nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
             s->primed = 1;
             s->mem_dist = dist;
             s->active = NAV_BG;
+            s->wall_steps = 0;
         } else if (s->active == NAV_BG) {
             if (dist < s->mem_dist) {
                 s->mem_dist = dist;
             } else if (dist > fx_q16_add(s->mem_dist, d->memory_margin_m)) {
                 s->active = nav_avoid_side(bearing_deg);
+                s->wall_steps = 0;
             }
         } else if (dist < s->mem_dist) {
             s->active = NAV_BG;
+            s->mem_dist = dist;
+        } else if (d->wall_timeout_steps > 0u && ++s->wall_steps >= d->wall_timeout_steps) {
+            s->active = NAV_BG; /* the timeout: BG from here, a fresh memory */
             s->mem_dist = dist;
         }
         break;

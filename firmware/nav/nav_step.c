@@ -21,6 +21,7 @@ nav_def_t nav_default_def(void)
     d.bearing_enter_deg = FX_Q16_INT(145);
     d.bearing_exit_deg = FX_Q16_INT(45);
     d.memory_margin_m = FX_Q16_RATIO(5, 100);
+    d.wall_timeout_steps = NAV_WALL_TIMEOUT_STEPS;
     d.range_max_m = FX_Q16_INT(3);
     d.adapt_range = 1;
     d.left_group = 0;

@@ -24,7 +24,7 @@ static void run(nav_selector_t kind, const step_t *steps, int n)
 
 static void test_distance_memory(void **state)
 {
-    (void)state;
+    (void)state; /* the default timeout (300 steps) does not come into these few steps */
     const step_t seq[] = {
         {5.00, 0, NAV_BG},   {4.80, 0, NAV_BG},  {4.60, 10, NAV_BG},
         {4.64, 30, NAV_BG},  /* grows, but within the 5 cm margin */
@@ -35,6 +35,52 @@ static void test_distance_memory(void **state)
         {4.39, 0, NAV_BG},
     };
     run(NAV_SEL_DISTANCE, seq, (int)(sizeof seq / sizeof seq[0]));
+}
+
+static void test_distance_memory_paper(void **state)
+{
+    (void)state;
+    /* wall_timeout_steps 0: the paper's selector follows the wall for ever. */
+    nav_def_t d = nav_default_def();
+    d.selector = NAV_SEL_DISTANCE;
+    d.wall_timeout_steps = 0;
+    nav_select_t s = {0};
+    assert_int_equal(nav_select_update(&s, &d, q16(4.0), q16(0)), NAV_BG);
+    assert_int_equal(nav_select_update(&s, &d, q16(4.2), q16(-30)), NAV_BR);
+    for (int i = 0; i < 100000; i++) {
+        assert_int_equal(nav_select_update(&s, &d, q16(4.5), q16(60)), NAV_BR);
+    }
+}
+
+static void test_wall_timeout(void **state)
+{
+    (void)state;
+    nav_def_t d = nav_default_def();
+    assert_int_equal(d.wall_timeout_steps, NAV_WALL_TIMEOUT_STEPS);
+    d.selector = NAV_SEL_DISTANCE;
+    d.wall_timeout_steps = 5;
+    nav_select_t s = {0};
+    s.wall_steps = 12345; /* whatever was there: priming clears it */
+    assert_int_equal(nav_select_update(&s, &d, q16(4.0), q16(0)), NAV_BG);
+    assert_int_equal(nav_select_update(&s, &d, q16(4.1), q16(30)), NAV_BL); /* step 0 of BL */
+    for (int i = 1; i < 5; i++) {
+        assert_int_equal(nav_select_update(&s, &d, q16(4.3), q16(30)), NAV_BL);
+    }
+    /* the 5th step of wall following without beating 4.0: back to BG, memory 4.5 */
+    assert_int_equal(nav_select_update(&s, &d, q16(4.5), q16(30)), NAV_BG);
+    assert_true(s.mem_dist == q16(4.5));
+    /* BG from there: 4.52 is within the margin of the new memory, 4.56 past it */
+    assert_int_equal(nav_select_update(&s, &d, q16(4.52), q16(-10)), NAV_BG);
+    assert_int_equal(nav_select_update(&s, &d, q16(4.56), q16(-10)), NAV_BR);
+    /* the count starts again with each switch to wall following */
+    for (int i = 1; i < 5; i++) {
+        assert_int_equal(nav_select_update(&s, &d, q16(4.7), q16(-10)), NAV_BR);
+    }
+    assert_int_equal(nav_select_update(&s, &d, q16(4.7), q16(-10)), NAV_BG);
+    /* beating the memory before the timeout hands back as before */
+    assert_int_equal(nav_select_update(&s, &d, q16(4.76), q16(20)), NAV_BL);
+    assert_int_equal(nav_select_update(&s, &d, q16(4.69), q16(20)), NAV_BG);
+    assert_true(s.mem_dist == q16(4.69));
 }
 
 static void test_bearing(void **state)
@@ -64,6 +110,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_distance_memory),
+        cmocka_unit_test(test_distance_memory_paper),
+        cmocka_unit_test(test_wall_timeout),
         cmocka_unit_test(test_bearing),
         cmocka_unit_test(test_fixed),
     };
