@@ -139,7 +139,26 @@ typedef struct {
 typedef enum {
     LCS_PAY_MATCH_SET = 0, /* the paper: the winner pays its bid to the rest of its match set */
     LCS_PAY_NONE = 1,      /* the bid is paid to nobody (a cost of acting) */
+    LCS_PAY_BUCKET = 2,    /* bucket brigade (Goldberg's SCS, ZCS's discount): the winners
+                              pay their bids to the previous step's winners, discounted */
 } lcs_payment_t;
+
+/* The most winners of one step the bucket brigade remembers (the
+ * antecedents that fire at once; more than this are not paid). */
+#define LCS_MAX_CHAIN 32u
+
+/* The bucket brigade's memory: the previous step's winners, each with its
+ * firing degree (its share of what the next winners pay). A winner is
+ * identified by its index and its strings; when the GA has put another
+ * classifier in its place, its share is not paid. Empty at the start, after
+ * lcs_end_episode and after a step that ended in a collision or halted. */
+typedef struct {
+    uint16_t n;
+    uint16_t idx[LCS_MAX_CHAIN];
+    uint32_t cond[LCS_MAX_CHAIN];
+    uint16_t msg[LCS_MAX_CHAIN];
+    fx_q15_t mu[LCS_MAX_CHAIN];
+} lcs_chain_t;
 
 typedef enum {
     LCS_REPLACE_NICHE = 0,  /* an offspring replaces the weakest classifier of its own antecedent */
@@ -156,6 +175,8 @@ typedef struct {
     fx_q16_t bid_noise;         /* sigma / f_bid: the bid noise in strength units, [0, LCS_SIGMA_MAX] */
     lcs_rate_t life_tax;        /* tau: every classifier pays tau * S per step, [0, 1) */
     lcs_payment_t payment;      /* where the winner's bid goes */
+    fx_q16_t discount;          /* LCS_PAY_BUCKET: gamma, the part of a bid the previous
+                                   winners get, [0, 1] (0.9); the rest is lost */
     uint32_t n_gen;             /* the GA runs every n_gen steps; 0: not periodically */
     uint16_t ga_offspring;      /* offspring per GA run, 1..LCS_MAX_OFFSPRING */
     fx_q16_t p_crossover;       /* per pair of parents */
@@ -215,6 +236,7 @@ typedef struct {
     lcs_rng_t rng;
     lcs_counters_t run;
     lcs_report_t last;
+    lcs_chain_t chain;        /* LCS_PAY_BUCKET: the previous step's winners */
 } lcs_t;
 
 /* A caller-owned rule table in the layout of fz_engine_t (rule_in
@@ -319,6 +341,21 @@ lcs_status_t lcs_auction(lcs_t *s, lcs_table_t *t);
  * lcs_rate_mul(S, tau), the counters advance and the GA runs when due. The
  * figures are in s->last. */
 lcs_status_t lcs_reinforce(lcs_t *s, const fz_work_t *w, const lcs_feedback_t *fb);
+/* With LCS_PAY_BUCKET, lcs_reinforce then differs in where the bids go:
+ * the winners' payments (their sum P, computed as above) go to the winners
+ * of the step before (s->chain), trunc(gamma * P) of it in proportion to
+ * their firing degrees then (the rounding remainder to the first still in
+ * place), the rest is lost (reported in `lost`); with no previous winners
+ * (the first step of an episode) all of P is lost. The step's winners then
+ * become s->chain, unless the step ended in a collision or no rule ran (the
+ * end of a chain: nobody pays them). So a strength tends to
+ * (r + gamma * f_bid * S_next) / f_bid: the reward of the step plus the
+ * discounted worth of what followed, and a rule that leads to a collision
+ * loses its worth a few steps back as well. */
+
+/* The episode ended (the time limit, or the host's own reason): the next
+ * step starts a new chain. */
+void lcs_end_episode(lcs_t *s);
 
 /* ---- the GA --------------------------------------------------------------*/
 /* One GA run (raised != 0: with p_mutation_raised): ga_offspring offspring

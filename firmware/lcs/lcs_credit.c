@@ -49,6 +49,49 @@ static void lcs_pay(lcs_t *s, uint16_t i, uint16_t end, uint16_t w, int64_t p, l
     }
 }
 
+/* The bucket brigade: P paid by this step's winners goes, discounted, to the
+ * previous step's (s->chain) in proportion to their firing degrees. */
+static void lcs_pay_chain(lcs_t *s, int64_t p, lcs_report_t *rep)
+{
+    int64_t q = (p * (int64_t)s->def.discount) >> 16; /* 0 <= q <= p */
+    int64_t wsum = 0;
+    uint16_t first = LCS_MAX_CHAIN;
+    for (uint16_t k = 0; k < s->chain.n; k++) {
+        uint16_t j = s->chain.idx[k];
+        if (j < s->size && s->pop[j].cond == s->chain.cond[k] && s->pop[j].msg == s->chain.msg[k]) {
+            wsum += s->chain.mu[k];
+            first = first == LCS_MAX_CHAIN ? k : first;
+        } else {
+            s->chain.mu[k] = 0; /* replaced by the GA: not paid */
+        }
+    }
+    int64_t given = 0;
+    if (wsum > 0 && q > 0) {
+        for (uint16_t k = 0; k < s->chain.n; k++) {
+            if (s->chain.mu[k] > 0) {
+                int64_t d = q * s->chain.mu[k] / wsum;
+                given += d;
+                int64_t clip = 0;
+                uint16_t j = s->chain.idx[k];
+                s->pop[j].strength = lcs_strength_add(s->pop[j].strength, d, &clip);
+                rep->received += d - clip;
+                rep->lost += clip;
+            }
+        }
+        int64_t rem = q - given; /* 0 <= rem < chain.n */
+        if (rem > 0) {
+            int64_t clip = 0;
+            uint16_t j = s->chain.idx[first];
+            s->pop[j].strength = lcs_strength_add(s->pop[j].strength, rem, &clip);
+            rep->received += rem - clip;
+            rep->lost += clip;
+        }
+        rep->lost += p - q;
+    } else {
+        rep->lost += p;
+    }
+}
+
 static void lcs_credit_reward(lcs_t *s, uint16_t w, int64_t r, lcs_report_t *rep)
 {
     int64_t clip = 0;
@@ -81,13 +124,31 @@ static void lcs_credit_fired(lcs_t *s, const fz_work_t *w, fx_q16_t reward, lcs_
     int64_t given = 0;
     uint16_t top_winner = 0;
     uint8_t have_top = 0;
+    int bucket = s->def.payment == LCS_PAY_BUCKET;
+    int64_t bucket_paid = 0;
+    lcs_chain_t next;
+    next.n = 0;
     for (uint16_t i = 0; i < s->size;) {
         uint16_t end = lcs_group_end(s, i);
         fx_q15_t mu = lcs_cond_degree(s, w, s->pop[i].cond);
         if (mu > 0) {
             uint16_t win = lcs_group_winner(s, i, end);
             int64_t bid = lcs_bid(s, s->pop[win].strength);
-            lcs_pay(s, i, end, win, bid * mu / sum, rep);
+            if (bucket) {
+                int64_t p = bid * mu / sum, clip = 0;
+                s->pop[win].strength = lcs_strength_add(s->pop[win].strength, -p, &clip);
+                rep->paid += p; /* p <= bid <= S: no clipping */
+                bucket_paid += p;
+                if (next.n < LCS_MAX_CHAIN) {
+                    next.idx[next.n] = win;
+                    next.cond[next.n] = s->pop[win].cond;
+                    next.msg[next.n] = s->pop[win].msg;
+                    next.mu[next.n] = mu;
+                    next.n++;
+                }
+            } else {
+                lcs_pay(s, i, end, win, bid * mu / sum, rep);
+            }
             int64_t r = (int64_t)reward * mu / sum;
             given += r;
             lcs_credit_reward(s, win, r, rep);
@@ -100,6 +161,17 @@ static void lcs_credit_fired(lcs_t *s, const fz_work_t *w, fx_q16_t reward, lcs_
     }
     if (given != (int64_t)reward) {
         lcs_credit_reward(s, top_winner, (int64_t)reward - given, rep);
+    }
+    if (bucket) {
+        lcs_pay_chain(s, bucket_paid, rep);
+        s->chain = next;
+    }
+}
+
+void lcs_end_episode(lcs_t *s)
+{
+    if (s != NULL) {
+        s->chain.n = 0;
     }
 }
 
@@ -153,6 +225,9 @@ lcs_status_t lcs_reinforce(lcs_t *s, const fz_work_t *w, const lcs_feedback_t *f
         lcs_credit_fired(s, w, reward, rep);
     } else {
         rep->reward_dropped = reward;
+    }
+    if (w == NULL || fb->collision != 0u) {
+        s->chain.n = 0; /* the end of a chain */
     }
     lcs_tax(s, rep);
     for (uint16_t i = 0; i < s->size; i++) {

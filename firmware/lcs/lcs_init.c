@@ -12,6 +12,7 @@ lcs_def_t lcs_default_def(void)
     d.bid_noise = FX_Q16_RATIO(1, 2);
     d.life_tax = LCS_RATE_RATIO(3, 10000);
     d.payment = LCS_PAY_MATCH_SET;
+    d.discount = FX_Q16_RATIO(9, 10);
     d.n_gen = 10;
     d.ga_offspring = 2;
     d.p_crossover = FX_Q16_RATIO(1, 2);
@@ -42,7 +43,9 @@ static lcs_status_t lcs_def_check(const lcs_def_t *d)
         d->bid_noise > LCS_SIGMA_MAX || d->life_tax >= LCS_RATE_ONE) {
         return LCS_ERR_PARAM;
     }
-    if ((d->payment != LCS_PAY_MATCH_SET && d->payment != LCS_PAY_NONE) ||
+    if ((d->payment != LCS_PAY_MATCH_SET && d->payment != LCS_PAY_NONE &&
+         d->payment != LCS_PAY_BUCKET) ||
+        !lcs_is_prob(d->discount) ||
         (d->replace != LCS_REPLACE_NICHE && d->replace != LCS_REPLACE_GLOBAL)) {
         return LCS_ERR_PARAM;
     }
@@ -153,6 +156,7 @@ lcs_status_t lcs_init(lcs_t *s, const lcs_def_t *def, const fz_engine_t *shape,
     s->run.auction_valid = 0;
     s->run.ga_runs = 0;
     s->last = (lcs_report_t){0};
+    s->chain.n = 0;
 
     uint16_t k = def->per_antecedent;
     for (uint16_t a = 0; a < s->n_ante; a++) {
@@ -195,7 +199,7 @@ lcs_status_t lcs_check(const lcs_t *s)
         s->size != (uint32_t)s->n_ante * s->def.per_antecedent) {
         return LCS_ERR_STATE;
     }
-    if (s->run.auction_valid != 0u || s->run.have_best > 1u) {
+    if (s->run.auction_valid != 0u || s->run.have_best > 1u || s->chain.n > LCS_MAX_CHAIN) {
         return LCS_ERR_STATE;
     }
     uint16_t group = 0;

@@ -576,6 +576,7 @@ void learn_set_log(learn_run_t *r, FILE *f)
 static int episode_end(learn_run_t *r, int success, int collision)
 {
     ep_end(&r->ep);
+    lcs_end_episode(&r->lcs); /* the bucket brigade's chain ends with the episode */
     r->in_episode = 0;
     r->st.episode++;
     r->st.episode_step = 0;

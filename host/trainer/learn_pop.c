@@ -120,7 +120,11 @@ int learn_pop_write(FILE *f, const learn_pop_t *p, const rb_block_t *names)
     fprintf(f, "f_bid %" PRIu32 "  # %.9g\n", d->f_bid, (double)d->f_bid / LCS_RATE_ONE);
     fprintf(f, "bid_noise %.6f\n", q16d(d->bid_noise));
     fprintf(f, "life_tax %" PRIu32 "  # %.9g\n", d->life_tax, (double)d->life_tax / LCS_RATE_ONE);
-    fprintf(f, "payment %s\n", d->payment == LCS_PAY_NONE ? "none" : "match_set");
+    if (d->payment == LCS_PAY_BUCKET) {
+        fprintf(f, "payment bucket %.6f  # the discount\n", q16d(d->discount));
+    } else {
+        fprintf(f, "payment %s\n", d->payment == LCS_PAY_NONE ? "none" : "match_set");
+    }
     fprintf(f, "n_gen %" PRIu32 "\n", d->n_gen);
     fprintf(f, "ga_offspring %u\n", (unsigned)d->ga_offspring);
     fprintf(f, "p_crossover %.6f\n", q16d(d->p_crossover));
@@ -433,6 +437,36 @@ static int rd_word(rd_t *r, const char *kw, const char *a, const char *b, int *o
     return 0;
 }
 
+/* payment match_set | none | bucket GAMMA */
+static int rd_payment(rd_t *r, lcs_def_t *d)
+{
+    const char *what = "match_set, none or bucket GAMMA";
+    int at_end = rd_next(r) != 0;
+    if (r->n_tok == -1) {
+        return -1;
+    }
+    if (at_end) {
+        return rd_fail(r, "the file ends, expected 'payment %s'", what);
+    }
+    if (r->n_tok < 0 || strcmp(r->tok[0], "payment") != 0) {
+        return rd_fail(r, "'%s', expected 'payment %s'", r->n_tok > 0 ? r->tok[0] : "?", what);
+    }
+    if (r->n_tok == 2 && strcmp(r->tok[1], "match_set") == 0) {
+        d->payment = LCS_PAY_MATCH_SET;
+    } else if (r->n_tok == 2 && strcmp(r->tok[1], "none") == 0) {
+        d->payment = LCS_PAY_NONE;
+    } else if (r->n_tok == 3 && strcmp(r->tok[1], "bucket") == 0) {
+        d->payment = LCS_PAY_BUCKET;
+        if (parse_q16(r->tok[2], &d->discount) != 0 || d->discount < 0 ||
+            d->discount > FX_Q16_ONE) {
+            return rd_fail(r, "payment bucket '%s': expected a discount from 0 to 1", r->tok[2]);
+        }
+    } else {
+        return rd_fail(r, "payment '%s': expected %s", r->n_tok > 1 ? r->tok[1] : "", what);
+    }
+    return 0;
+}
+
 static int rd_rest(rd_t *r, const char *kw, char *out, size_t n)
 {
     if (rd_next(r) != 0 || r->n_tok < 2 || strcmp(r->tok[0], kw) != 0) {
@@ -628,7 +662,7 @@ static int rd_best(rd_t *r, learn_pop_t *p)
 static int rd_all(rd_t *r, learn_pop_t *p)
 {
     uint32_t v;
-    int w;
+    int w = 0;
     if (rd_u32(r, "fgctl-lcs", 1, 1, &v) != 0) {
         return -1;
     }
@@ -693,10 +727,9 @@ static int rd_all(rd_t *r, learn_pop_t *p)
         rd_u32(r, "f_bid", 1, LCS_RATE_ONE, &d->f_bid) != 0 ||
         rd_q16(r, "bid_noise", 0, q16d(LCS_SIGMA_MAX), &d->bid_noise) != 0 ||
         rd_u32(r, "life_tax", 0, LCS_RATE_ONE - 1, &d->life_tax) != 0 ||
-        rd_word(r, "payment", "match_set", "none", &w) != 0) {
+        rd_payment(r, d) != 0) {
         return -1;
     }
-    d->payment = w ? LCS_PAY_NONE : LCS_PAY_MATCH_SET;
     if (rd_u32(r, "n_gen", 0, UINT32_MAX, &d->n_gen) != 0 ||
         rd_u32(r, "ga_offspring", 1, LCS_MAX_OFFSPRING, &v) != 0) {
         return -1;

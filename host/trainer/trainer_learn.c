@@ -83,7 +83,10 @@ static void learn_usage(FILE *f)
         "                         (0.00005 = f_bid x 0.5)\n"
         "  --bid-noise N          the same in strength units, sigma / f_bid (0.5)\n"
         "  --life-tax T           per step (0.0003)\n"
-        "  --payment match_set|none   where the winner's bid goes (match_set)\n"
+        "  --payment match_set|none|bucket  where the winner's bid goes (match_set):\n"
+        "                         its match set, nobody, or the previous step's winners\n"
+        "                         (the bucket brigade)\n"
+        "  --discount G           bucket: the part of a bid the previous winners get (0.9)\n"
         "  --n-gen N              GA every N steps; 0: only on collisions/no progress (10)\n"
         "  --offspring N          per GA run (2)\n"
         "  --p-crossover P        (0.5)\n"
@@ -413,7 +416,7 @@ enum {
     O_SEED_COPIES, O_S0, O_FBID, O_SIGMA, O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING,
     O_PX, O_PM, O_PMR, O_REPLACE, O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN, O_RUNS, O_JOBS,
     O_KEEP, O_OUT, O_POP_OUT, O_EVAL_SEEDS, O_SAVE_EVERY, O_STOP_AFTER, O_QUIET, O_HELP,
-    O_CHECK_EVERY, O_CHECK_EPISODES, O_KEEP_LAST, O_SHAPING, O_LOG, O_LAST
+    O_CHECK_EVERY, O_CHECK_EPISODES, O_KEEP_LAST, O_SHAPING, O_LOG, O_DISCOUNT, O_LAST
 };
 
 int trainer_learn(int argc, char **argv)
@@ -466,6 +469,7 @@ int trainer_learn(int argc, char **argv)
         {"keep-last", no_argument, NULL, O_KEEP_LAST},
         {"shaping", required_argument, NULL, O_SHAPING},
         {"log", required_argument, NULL, O_LOG},
+        {"discount", required_argument, NULL, O_DISCOUNT},
         {"help", no_argument, NULL, O_HELP},
         {NULL, 0, NULL, 0},
     };
@@ -476,7 +480,7 @@ int trainer_learn(int argc, char **argv)
                                       O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM,
                                       O_PMR, O_REPLACE, O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN,
                                       O_RUNS, O_KEEP, O_CHECK_EVERY, O_CHECK_EPISODES,
-                                      O_KEEP_LAST, O_SHAPING};
+                                      O_KEEP_LAST, O_SHAPING, O_DISCOUNT};
     int given[O_LAST] = {0};
     /* First pass: the base, because the defaults depend on it. */
     int base = NAV_BG;
@@ -605,10 +609,13 @@ int trainer_learn(int argc, char **argv)
                 d.lcs.payment = LCS_PAY_MATCH_SET;
             } else if (strcmp(optarg, "none") == 0) {
                 d.lcs.payment = LCS_PAY_NONE;
+            } else if (strcmp(optarg, "bucket") == 0) {
+                d.lcs.payment = LCS_PAY_BUCKET;
             } else {
-                bad = bad_opt("--payment", optarg, "match_set or none");
+                bad = bad_opt("--payment", optarg, "match_set, none or bucket");
             }
             break;
+        case O_DISCOUNT: bad = q16_opt("--discount", optarg, 0, 1, &d.lcs.discount); break;
         case O_NGEN:
             bad = count("--n-gen", optarg, 0, UINT32_MAX, &u);
             d.lcs.n_gen = (uint32_t)u;

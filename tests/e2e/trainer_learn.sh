@@ -68,6 +68,17 @@ for sig in INT TERM; do
   rm -f "$tmp/sig.fcl" "$tmp/sig.pop" "$tmp/sig.err"
 done
 
+# ---- the bucket brigade: saved, resumed byte for byte ----
+B="--payment bucket --f-bid 0.01 --discount 0.8 --episodes 6 --time-limit 30 --seed 7"
+$T $B $Q -o "$tmp/bb1.fcl" >/dev/null 2>&1
+check "--payment bucket: exit 0" $?
+grep -q '^payment bucket 0.8' "$tmp/bb1.pop"; check "--payment bucket: the population file records it and the discount" $?
+$T $B $Q -o "$tmp/bb2.fcl" --stop-after 333 >/dev/null 2>&1
+$T --population "$tmp/bb2.pop" $Q >/dev/null 2>&1
+cmp -s "$tmp/bb1.fcl" "$tmp/bb2.fcl" && cmp -s "$tmp/bb1.pop" "$tmp/bb2.pop"
+check "--payment bucket: resumed mid-episode = uninterrupted" $?
+! cmp -s "$tmp/bb1.fcl" "$tmp/d1.fcl"; check "--payment bucket learns other rules than match_set" $?
+
 # ---- --log: the learning log (TSV, one row per episode) ----
 $T --episodes 7 --time-limit 20 --seed 3 $Q -o "$tmp/lg.fcl" --log "$tmp/lg.tsv" >/dev/null 2>&1
 check "--log: exit 0" $?
@@ -126,7 +137,8 @@ check "--init --scratch exits 0" $?
 
 # ---- bad command lines: exit 2 ----
 for args in "--episodes x" "--base XX" "--frobnicate" "--p-mutation 2" "--jitter 1" \
-            "--scratch" "--population $tmp/d1.pop --seed 3" "--sigma 1 --bid-noise 1" "extra"; do
+            "--scratch" "--population $tmp/d1.pop --seed 3" "--sigma 1 --bid-noise 1" "extra" \
+            "--payment brigade" "--discount 1.5"; do
   $T $args $Q -o "$tmp/never.fcl" >/dev/null 2>&1; rc=$?
   check "bad command line '$args' exits 2" "$(is $rc 2)"
 done

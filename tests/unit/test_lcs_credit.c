@@ -5,6 +5,7 @@
  * strength changes by exactly rewards - taxes. A reference model, written
  * from docs/lcs.md, predicts every strength of every step exactly. Then the
  * GA's triggers: every n_gen steps, after a collision, after no progress. */
+#include <math.h>
 #include <string.h>
 
 #include "test_util.h"
@@ -446,6 +447,199 @@ static void test_no_progress(void **state)
     }
 }
 
+/* ---- the bucket brigade (LCS_PAY_BUCKET) ---- */
+
+static lcs_def_t def_bucket(void)
+{
+    lcs_def_t d = def_no_ga();
+    d.payment = LCS_PAY_BUCKET;
+    d.f_bid = LCS_RATE_RATIO(1, 10);
+    d.discount = FX_Q16_RATIO(9, 10);
+    d.life_tax = 0;
+    d.bid_noise = 0;
+    return d;
+}
+
+static uint16_t winner_of(const lcs_t *s, uint16_t a)
+{
+    uint16_t k = s->def.per_antecedent;
+    for (uint16_t j = (uint16_t)(a * k); j < (uint16_t)((a + 1) * k); j++) {
+        if (s->pop[j].flags & LCS_F_WINNER) {
+            return j;
+        }
+    }
+    fail_msg("no winner in antecedent %u", (unsigned)a);
+    return 0;
+}
+
+/* Step 1 (antecedent 5): its winner pays its bid to nobody (no previous
+ * step): all lost. Step 2 (antecedent 40): its winner pays its bid, and the
+ * winner of step 1 receives trunc(gamma * bid), the rest is lost. The
+ * rest of the match sets get nothing. */
+static void test_bucket_pays_the_previous_winner(void **state)
+{
+    (void)state;
+    lcs_t s;
+    lcs_table_t t;
+    lcs_def_t d = def_bucket();
+    setup(&s, &t, &d);
+    static fz_work_t w;
+    fx_q16_t R = FX_Q16_RATIO(3, 4);
+    lcs_crisp_work(&s, lcs_cond_of_index(&s, 5), &w);
+    assert_int_equal(lcs_auction(&s, &t), LCS_OK);
+    uint16_t w1 = winner_of(&s, 5);
+    memcpy(before, s.pop, sizeof pop);
+    lcs_feedback_t fb = {R, 0, 0, 0};
+    assert_int_equal(lcs_reinforce(&s, &w, &fb), LCS_OK);
+    int64_t b1 = rate(before[w1].strength, d.f_bid);
+    assert_int_equal(s.pop[w1].strength, before[w1].strength - b1 + R);
+    assert_int_equal(s.last.paid, b1);
+    assert_int_equal(s.last.received, 0);
+    assert_int_equal(s.last.lost, b1);
+    assert_int_equal(s.chain.n, 1);
+    assert_int_equal(s.chain.idx[0], w1);
+    for (int i = 0; i < s.size; i++) {
+        if (i != w1) {
+            assert_int_equal(s.pop[i].strength, before[i].strength);
+        }
+    }
+    lcs_crisp_work(&s, lcs_cond_of_index(&s, 40), &w);
+    assert_int_equal(lcs_auction(&s, &t), LCS_OK);
+    uint16_t w2 = winner_of(&s, 40);
+    memcpy(before, s.pop, sizeof pop);
+    fb.reward = 0;
+    assert_int_equal(lcs_reinforce(&s, &w, &fb), LCS_OK);
+    int64_t b2 = rate(before[w2].strength, d.f_bid);
+    int64_t q = (b2 * d.discount) >> 16;
+    assert_int_equal(s.pop[w2].strength, before[w2].strength - b2);
+    assert_int_equal(s.pop[w1].strength, before[w1].strength + q);
+    assert_int_equal(s.last.paid, b2);
+    assert_int_equal(s.last.received, q);
+    assert_int_equal(s.last.lost, b2 - q);
+    for (int i = 0; i < s.size; i++) {
+        if (i != w1 && i != w2) {
+            assert_int_equal(s.pop[i].strength, before[i].strength);
+        }
+    }
+    /* A collision ends the chain; so does lcs_end_episode. */
+    fb.collision = 1;
+    assert_int_equal(lcs_auction(&s, &t), LCS_OK);
+    assert_int_equal(lcs_reinforce(&s, &w, &fb), LCS_OK);
+    assert_int_equal(s.chain.n, 0);
+    fb.collision = 0;
+    assert_int_equal(lcs_auction(&s, &t), LCS_OK);
+    assert_int_equal(lcs_reinforce(&s, &w, &fb), LCS_OK);
+    assert_int_equal(s.chain.n, 1);
+    lcs_end_episode(&s);
+    assert_int_equal(s.chain.n, 0);
+    assert_int_equal(lcs_auction(&s, &t), LCS_OK);
+    assert_int_equal(lcs_reinforce(&s, &w, &fb), LCS_OK);
+    assert_int_equal(s.last.received, 0); /* the first step of a chain pays nobody */
+    assert_int_equal(s.last.lost, s.last.paid);
+    /* A previous winner the GA replaced is not paid. */
+    uint16_t j = s.chain.idx[0], msg = s.pop[j].msg;
+    s.pop[j].msg = (uint16_t)(msg == 0u ? 1u : 0u); /* LinVel 0, RotVel 0 or 1: valid */
+    assert_int_equal(lcs_auction(&s, &t), LCS_OK);
+    assert_int_equal(lcs_reinforce(&s, &w, &fb), LCS_OK);
+    assert_int_equal(s.last.received, 0);
+    assert_int_equal(s.last.lost, s.last.paid);
+    assert_int_equal(lcs_check(&s), LCS_OK);
+}
+
+/* Fuzzy perceptions, random rewards (some negative), steps where no rule
+ * ran, collisions, the GA on: every step the total changes by exactly
+ * received - paid + rewards - taxes + ga_delta, received = paid - lost,
+ * every strength stays in range and the state stays consistent. */
+static void test_bucket_identity(void **state)
+{
+    (void)state;
+    lcs_t s;
+    lcs_table_t t;
+    lcs_def_t d = def_bucket();
+    d.life_tax = LCS_RATE_RATIO(1, 500);
+    d.bid_noise = FX_Q16_INT(2);
+    d.n_gen = 7;
+    d.ga_after_collision = 1;
+    setup(&s, &t, &d);
+    test_rng_t r = {11u};
+    static fz_work_t w;
+    int64_t total = lcs_total_strength(&s);
+    int64_t sum_received = 0, sum_lost = 0;
+    for (int step = 0; step < 5000; step++) {
+        int kind = (int)(test_rng_next(&r) % 8u);
+        const fz_work_t *wp = &w;
+        if (kind == 0) {
+            lcs_crisp_work(&s, lcs_cond_of_index(&s, (uint16_t)(test_rng_next(&r) % 81u)), &w);
+        } else if (kind < 7) {
+            fx_q16_t in[4] = {q16(test_rng_uniform(&r, -90, 90)), q16(test_rng_uniform(&r, 0.2, 1.7)),
+                              q16(test_rng_uniform(&r, 0.2, 1.7)), q16(test_rng_uniform(&r, 0.2, 1.7))};
+            fz_fuzzify(&nav_default_BG, &w, in);
+        } else {
+            wp = NULL;
+        }
+        fx_q16_t R = (fx_q16_t)(test_rng_next(&r) % (uint64_t)FX_Q16_INT(3)) - FX_Q16_RATIO(1, 2);
+        uint8_t coll = (uint8_t)(test_rng_next(&r) % 50u == 0u);
+        assert_int_equal(lcs_auction(&s, &t), LCS_OK);
+        lcs_feedback_t fb = {R, coll, 0, 0};
+        assert_int_equal(lcs_reinforce(&s, wp, &fb), LCS_OK);
+        const lcs_report_t *p = &s.last;
+        int64_t now = lcs_total_strength(&s);
+        assert_int_equal(now - total, p->received - p->paid + p->rewards - p->taxes + p->ga_delta);
+        assert_int_equal(p->received, p->paid - p->lost);
+        assert_true(p->lost >= 0 && p->received >= 0);
+        if (coll || wp == NULL) {
+            assert_int_equal(s.chain.n, 0);
+        }
+        for (int i = 0; i < s.size; i++) {
+            assert_true(s.pop[i].strength >= 0 && s.pop[i].strength <= LCS_STRENGTH_MAX);
+        }
+        assert_int_equal(lcs_check(&s), LCS_OK);
+        sum_received += p->received;
+        sum_lost += p->lost;
+        total = now;
+    }
+    assert_true(sum_received > 0);
+    assert_true(sum_lost > 0);
+}
+
+/* Delayed credit: antecedents 10 and 20 alternate and only the steps of 20
+ * are rewarded (1.0). With the bucket brigade (f_bid 0.1, gamma 0.9) the
+ * rule of 10, which leads to the reward, becomes worth nearly as much as
+ * the rule of 20 (S10 -> gamma S20 in the limit); with the paper's
+ * payment it never gains (a group of one has no one to pay or be paid by)
+ * and the reward piles up in the rule of 20. */
+static void test_bucket_delayed_credit(void **state)
+{
+    (void)state;
+    for (int bucket = 0; bucket < 2; bucket++) {
+        lcs_t s;
+        lcs_table_t t;
+        lcs_def_t d = def_bucket();
+        d.per_antecedent = 1; /* one classifier each: they always win */
+        d.seed_copies = 1;
+        if (!bucket) {
+            d.payment = LCS_PAY_MATCH_SET;
+        }
+        setup(&s, &t, &d);
+        fx_q16_t s0 = s.pop[10].strength;
+        for (int i = 0; i < 400; i++) {
+            crisp_step(&s, &t, 10, 0);
+            crisp_step(&s, &t, 20, FX_Q16_ONE);
+        }
+        double s10 = dbl(s.pop[10].strength), s20 = dbl(s.pop[20].strength);
+        if (bucket) {
+            /* The fixed point of the cycle (seen after a step of 20): S10 = 46.77,
+             * S20 = 47.83 (the real-number model of the two steps; rounding
+             * moves them by a few LSB). */
+            assert_true(fabs(s10 - 46.77) < 0.05);
+            assert_true(fabs(s20 - 47.83) < 0.05);
+        } else {
+            assert_true(s.pop[10].strength <= s0); /* a group of one pays nobody: unchanged */
+            assert_true(s20 > 400.0);              /* the reward accumulates */
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -454,6 +648,8 @@ int main(void)
         cmocka_unit_test(test_identity_pay_none),  cmocka_unit_test(test_sole_classifier),
         cmocka_unit_test(test_saturation),         cmocka_unit_test(test_collision_and_null),
         cmocka_unit_test(test_periodic_ga),        cmocka_unit_test(test_no_progress),
+        cmocka_unit_test(test_bucket_pays_the_previous_winner),
+        cmocka_unit_test(test_bucket_identity),    cmocka_unit_test(test_bucket_delayed_credit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

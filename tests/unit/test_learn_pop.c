@@ -143,7 +143,7 @@ static void test_bad_lines(void **state)
         {"per_antecedent", "per_antecedent zero", 0, "expected an integer"},
         {"f_bid", "f_bid 0", 0, "f_bid 0: expected 1 to"},
         {"life_tax", NULL, 0, "expected 'life_tax N'"},
-        {"payment", "payment some", 0, "expected match_set or none"},
+        {"payment", "payment some", 0, "expected match_set, none or bucket GAMMA"},
         {"p_mutation ", "p_mutation 1.5", 0, "expected a number from 0 to 1"},
         {"rng", "rng 12345", 0, "expected 16 hexadecimal digits"},
         {"classifiers", "classifiers 244", 244, "classifier 244: expected"},
