@@ -4,7 +4,8 @@
  * out). Passages are at least 0.8 m wide, for a Pioneer 2DX (0.38 m wide).
  *
  * Training worlds (the paper's Fig. 2): train-bg, open ground with
- * scattered obstacles, for goal seeking; train-bl / train-br, a block with
+ * scattered obstacles, for goal seeking (train-bg2: posts and a barrier
+ * across the straight way, so that avoidance must be learned); train-bl / train-br, a block with
  * corners and a recess that the robot must keep on its left / right.
  * Test worlds: open, cluttered, narrow, corridor, u-trap, crossing (Fig. 4:
  * four robots through a crossroads), head-on.
@@ -31,6 +32,25 @@ static const builtin_t builtins[] = {
      "circle 4.5 8 0.35\n"
      "box 7.4 6.6 1.2 0.5 -20\n"
      "circle 8.6 4.6 0.25\n"
+     "robot r1 pioneer2dx 1 1 45 goal 9 9\n"},
+    {"train-bg2", "training BG: 10 x 10 m, posts and a 2.2 m barrier across the way",
+     "world train-bg2\n"
+     "bounds 10 10\n"
+     "# posts on and near the straight line from the start to the goal\n"
+     "circle 2.5 2.2 0.15\n"
+     "circle 3.3 3.5 0.15\n"
+     "circle 2 3.6 0.2\n"
+     "circle 4 2.4 0.2\n"
+     "# a barrier across the line, 2.2 m wide\n"
+     "box 5 5 2.2 0.3 -45\n"
+     "# boxes and posts off the line\n"
+     "box 2.4 6.6 0.8 0.8\n"
+     "box 6.8 3 1 0.6 20\n"
+     "circle 7.2 7.2 0.15\n"
+     "circle 6.3 8.2 0.2\n"
+     "circle 8.2 6.3 0.2\n"
+     "box 4.4 8.2 0.6 0.6 30\n"
+     "circle 8.6 4.4 0.25\n"
      "robot r1 pioneer2dx 1 1 45 goal 9 9\n"},
     {"train-bl", "training BL: a block with corners and a recess on the robot's left",
      "world train-bl\n"
@@ -123,7 +143,7 @@ static const builtin_t builtins[] = {
 #define N_BUILTIN (sizeof builtins / sizeof builtins[0])
 
 const char *const world_builtin_names[] = {
-    "train-bg", "train-bl", "train-br", "open",     "cluttered", "narrow",
+    "train-bg", "train-bg2", "train-bl", "train-br", "open", "cluttered", "narrow",
     "corridor", "u-trap",   "crossing", "head-on",  NULL,
 };
 
