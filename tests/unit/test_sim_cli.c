@@ -80,7 +80,7 @@ static void test_list_write_check(void **state)
     for (char *p = out; (p = strchr(p, '\n')); p++) {
         lines++;
     }
-    assert_int_equal(lines, 10);
+    assert_int_equal(lines, 11);
     assert_non_null(strstr(out, "u-trap"));
     assert_int_equal(sim("--write-world crossing -o %s/c.world", dir), 0);
     assert_int_equal(sim("--check-world %s/c.world", dir), 0);

@@ -218,7 +218,7 @@ static void test_builtin_worlds(void **state)
         sim_destroy(s);
         world_free(&w);
     }
-    assert_int_equal(n, 10);
+    assert_int_equal(n, 11); /* 4 training worlds, 7 test worlds */
     world_t w;
     char err[WORLD_ERR_MAX];
     assert_int_equal(world_builtin(&w, "nowhere", err, sizeof err), -1);
