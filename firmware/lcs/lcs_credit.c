@@ -65,8 +65,8 @@ static void lcs_pay_chain(lcs_t *s, int64_t p, lcs_report_t *rep)
             s->chain.mu[k] = 0; /* replaced by the GA: not paid */
         }
     }
-    int64_t given = 0;
     if (wsum > 0 && q > 0) {
+        int64_t given = 0;
         for (uint16_t k = 0; k < s->chain.n; k++) {
             if (s->chain.mu[k] > 0) {
                 int64_t d = q * s->chain.mu[k] / wsum;
