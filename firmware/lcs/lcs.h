@@ -144,8 +144,11 @@ typedef enum {
 } lcs_payment_t;
 
 /* The most winners of one step the bucket brigade remembers (the
- * antecedents that fire at once; more than this are not paid). */
-#define LCS_MAX_CHAIN 32u
+ * antecedents that fire at once; more than this are not paid). 16 is every
+ * one for the controller's four inputs with two terms above zero each, and
+ * keeps lcs_reinforce's stack (a chain is built on it) within the core's
+ * 512-byte budget. */
+#define LCS_MAX_CHAIN 16u
 
 /* The bucket brigade's memory: the previous step's winners, each with its
  * firing degree (its share of what the next winners pay). A winner is
