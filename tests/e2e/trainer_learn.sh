@@ -46,9 +46,12 @@ $T --population "$tmp/s.pop" $Q >/dev/null 2>"$tmp/err"; rc=$?
 check "--population resumes (exit 0)" "$(is $rc 0)"
 cmp -s "$tmp/s.fcl" "$tmp/d1.fcl" && cmp -s "$tmp/s.pop" "$tmp/d1.pop"
 check "resumed mid-episode = uninterrupted" $?
-$T --episodes 3 --time-limit 30 --seed 7 $Q -o "$tmp/h.fcl" >/dev/null 2>&1
+# A run checks its rules at its last episode too, so the shorter run's end
+# (3) must be a check of the longer one as well: --check-every 3 in both.
+$T --episodes 6 --time-limit 30 --seed 7 --check-every 3 $Q -o "$tmp/u.fcl" >/dev/null 2>&1
+$T --episodes 3 --time-limit 30 --seed 7 --check-every 3 $Q -o "$tmp/h.fcl" >/dev/null 2>&1
 $T --population "$tmp/h.pop" --episodes 6 $Q -o "$tmp/h2.fcl" >/dev/null 2>&1
-cmp -s "$tmp/h2.fcl" "$tmp/d1.fcl" && cmp -s "$tmp/h2.pop" "$tmp/d1.pop"
+cmp -s "$tmp/h2.fcl" "$tmp/u.fcl" && cmp -s "$tmp/h2.pop" "$tmp/u.pop"
 check "resumed between episodes with more --episodes = uninterrupted" $?
 
 # ---- signals: stop after the step, save both, exit 5 ----
