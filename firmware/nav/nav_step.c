@@ -116,9 +116,11 @@ static fx_q16_t nav_distance_input(fx_q16_t r, fx_q16_t lmax, fx_q16_t full)
     if (lmax == full) {
         return r;
     }
-    if (lmax <= 0 || r == full) {
+    if (lmax <= 0) {
         return full;
     }
+    /* lmax < full (nav_range_update halves it): r = full scales past full
+     * and is clamped back to it. */
     int64_t scaled = ((int64_t)r * (int64_t)full) / (int64_t)lmax;
     return fx_q16_clamp(fx_q16_sat(scaled), 0, full);
 }
