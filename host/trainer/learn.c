@@ -5,18 +5,8 @@
 #include <string.h>
 
 #include "host/rules/rb_util.h" /* rb_write_atomic: temporary file, fsync, rename */
-#include "host/simulator/sim.h"
 #include "host/trainer/learn.h"
 #include "host/trainer/learn_pop.h"
-
-typedef struct {
-    sim_t *sim;
-    nav_ctrl_t ctrl;
-    uint32_t coll_before;
-    uint32_t step;
-} ep_t;
-
-static void ep_end(ep_t *e);
 
 struct learn_run {
     const learn_env_t *env;
@@ -34,7 +24,7 @@ struct learn_run {
     lcs_counters_t start_run;
     int64_t start_reward;
     nav_def_t nav;
-    ep_t ep;         /* the learning episode */
+    learn_episode_t ep; /* the learning episode */
     world_t scratch; /* a copy of the world to try start poses in */
     int in_episode;
     /* The check: the extracted rules on fixed starts; the best kept. */
@@ -43,7 +33,6 @@ struct learn_run {
     uint8_t check_out[FZ_MAX_RULES * FZ_MAX_OUTPUTS];
     learn_best_t best;
     uint32_t max_steps; /* per episode */
-    double goal_x, goal_y;
     learn_stats_t st;
     learn_progress_t prog;
     FILE *log;          /* the learning log (learn_set_log), or NULL */
@@ -79,31 +68,6 @@ uint64_t learn_hash(const void *data, size_t n)
     return h;
 }
 
-/* splitmix64: the trainer's own draws (start poses, simulation seeds), each
- * a pure function of the run's seed and the episode number. */
-static uint64_t mix64(uint64_t *x)
-{
-    uint64_t z = (*x += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
-
-static double unit01(uint64_t *x)
-{
-    return (double)(mix64(x) >> 11) / 9007199254740992.0;
-}
-
-enum { SALT_POSE = 0x51, SALT_SIM = 0x5e };
-
-static uint64_t episode_key(uint32_t seed, uint32_t e, uint32_t salt)
-{
-    uint64_t k = ((uint64_t)seed << 32) ^ (uint64_t)e;
-    uint64_t s = k ^ ((uint64_t)salt << 56);
-    (void)mix64(&s);
-    return s;
-}
-
 learn_def_t learn_default_def(nav_base_t base)
 {
     learn_def_t d;
@@ -123,43 +87,6 @@ learn_def_t learn_default_def(nav_base_t base)
     d.keep_best = 1;
     d.scratch = 1;
     return d;
-}
-
-void learn_start_pose(const learn_env_t *env, const learn_def_t *def, uint32_t seed, uint32_t e,
-                      world_t *scratch, double *x, double *y, double *theta)
-{
-    const world_robot *wr = &env->world->robot[env->robot];
-    *x = wr->x;
-    *y = wr->y;
-    double deg = wr->deg;
-    if (def->jitter_m > 0 || def->jitter_deg > 0) {
-        uint64_t k = episode_key(seed, e, SALT_POSE);
-        world_robot *sr = &scratch->robot[env->robot];
-        for (int tries = 0; tries < 32; tries++) {
-            double r = def->jitter_m * sqrt(unit01(&k));
-            double a = 2.0 * M_PI * unit01(&k);
-            double dd = def->jitter_deg * (2.0 * unit01(&k) - 1.0);
-            sr->x = wr->x + r * cos(a);
-            sr->y = wr->y + r * sin(a);
-            sr->deg = wr->deg + dd;
-            if (world_validate(scratch, NULL, NULL, 0) == 0) {
-                *x = sr->x;
-                *y = sr->y;
-                deg = sr->deg;
-                break;
-            }
-        }
-        sr->x = wr->x;
-        sr->y = wr->y;
-        sr->deg = wr->deg;
-    }
-    double th = fmod(deg, 360.0);
-    if (th > 180.0) {
-        th -= 360.0;
-    } else if (th <= -180.0) {
-        th += 360.0;
-    }
-    *theta = th * M_PI / 180.0;
 }
 
 /* How far a reading is from the band [near, far]; -1 for no echo. */
@@ -230,12 +157,6 @@ fx_q16_t learn_reward(const learn_def_t *def, const learn_outcome_t *x)
 
 /* ---- the run ------------------------------------------------------------ */
 
-static int fail(learn_run_t *r, const char *what)
-{
-    snprintf(r->err, sizeof r->err, "%s", what);
-    return -1;
-}
-
 /* The run without its population: the controller, the table, the scratch
  * world. The caller fills the population (lcs_init or a saved state). */
 static learn_run_t *learn_alloc(const learn_env_t *env, const learn_def_t *def, char *err,
@@ -285,8 +206,7 @@ static learn_run_t *learn_alloc(const learn_env_t *env, const learn_def_t *def, 
         learn_free(r);
         return NULL;
     }
-    double steps = ceil(def->time_limit / def->control_dt - 1e-9);
-    r->max_steps = steps < 1 ? 1u : steps > 4e9 ? 4000000000u : (uint32_t)steps;
+    r->max_steps = learn_max_steps(def);
     return r;
 }
 
@@ -300,24 +220,14 @@ static learn_run_t *learn_finish_setup(learn_run_t *r, char *err, size_t errlen)
         learn_free(r);
         return NULL;
     }
-    ctl_rules_t rules;
-    if (ctl_rules_from_file(env->rules, env->rules_spec, &rules, err, errlen) != 0) {
+    if (learn_nav_def(env, r->def.base, &r->table.engine, &r->nav, err, errlen) != 0) {
         learn_free(r);
         return NULL;
     }
-    rules.base[r->def.base] = &r->table.engine;
-    const world_robot *wr = &env->world->robot[env->robot];
-    if (ctl_nav_def(&wr->desc, &rules, &r->nav, err, errlen) != 0) {
-        learn_free(r);
-        return NULL;
-    }
-    r->nav.selector = NAV_SEL_FIXED;
-    r->nav.fixed_base = r->def.base;
-    if (r->def.base != NAV_BG) {
-        r->nav.goal_tolerance_m = 0; /* wall following has no goal to stop at */
-    }
-    r->goal_x = wr->goal_x;
-    r->goal_y = wr->goal_y;
+    r->ep.env = env;
+    r->ep.def = &r->def;
+    r->ep.nav = &r->nav;
+    r->ep.scratch = &r->scratch;
     return r;
 }
 
@@ -351,7 +261,7 @@ void learn_free(learn_run_t *r)
     if (r == NULL) {
         return;
     }
-    ep_end(&r->ep);
+    learn_episode_end(&r->ep);
     world_free(&r->scratch);
     free(r->pop);
     free(r->start_pop);
@@ -369,130 +279,6 @@ void learn_publish(learn_run_t *r)
                           memory_order_relaxed);
 }
 
-/* The sensors of robot `robot` in sim now. */
-static int read_sensors(learn_run_t *r, sim_t *sim, nav_sensors_t *s)
-{
-    hal_frame f;
-    const hal_robot_desc *d = sim_robot_desc(sim, r->env->robot);
-    if (sim_frame(sim, r->env->robot, &f) != HAL_OK || hal_frame_to_nav(&f, d, s) != HAL_OK) {
-        return fail(r, "the robot's frame does not fit the controller");
-    }
-    return 0;
-}
-
-/* The nearest reading for the danger zone: the side groups' readings count
- * twice (something beside the robot is half as pressing as something ahead
- * of it, and a followed wall is beside it). */
-static fx_q16_t nearest(const nav_def_t *d, const nav_sensors_t *s)
-{
-    fx_q16_t m = NAV_NO_ECHO;
-    for (uint8_t g = 0; g < d->groups.n_groups; g++) {
-        fx_q16_t v = nav_group_range(&d->groups, g, s);
-        if (v != NAV_NO_ECHO && (g == d->left_group || g == d->right_group) &&
-            d->groups.n_groups > 2) {
-            v = fx_q16_add(v, v);
-        }
-        m = v < m ? v : m;
-    }
-    return m;
-}
-
-/* The goal's distance (m) and bearing from the heading (degrees), truth. */
-static double goal_dist(const learn_run_t *r, sim_t *sim, fx_q16_t *bearing_deg)
-{
-    sim_pose p = sim_truth_pose(sim, r->env->robot);
-    double b = (atan2(r->goal_y - p.y, r->goal_x - p.x) - p.theta) * 180.0 / M_PI;
-    b = fmod(b, 360.0);
-    if (b > 180.0) {
-        b -= 360.0;
-    } else if (b <= -180.0) {
-        b += 360.0;
-    }
-    *bearing_deg = hal_to_q16(b);
-    return hypot(r->goal_x - p.x, r->goal_y - p.y);
-}
-
-/* An episode's simulation and controller: the learning episode, or one of
- * the check episodes. index numbers it for its seeds (simulation, start). */
-static int ep_begin(learn_run_t *r, ep_t *e, const nav_def_t *nav, uint32_t index)
-{
-    sim_def sd = sim_default_def();
-    sd.control_dt = r->def.control_dt;
-    e->step = 0;
-    e->sim = sim_create(r->env->world, episode_key(r->seed, index, SALT_SIM), &sd);
-    if (e->sim == NULL) {
-        return fail(r, "the simulation could not be made");
-    }
-    sim_pose p;
-    learn_start_pose(r->env, &r->def, r->seed, index, &r->scratch, &p.x, &p.y, &p.theta);
-    if (sim_reset_robot(e->sim, r->env->robot, &p) != HAL_OK) {
-        return fail(r, "the robot could not be put at its start");
-    }
-    if (nav_init(&e->ctrl, nav) != NAV_OK) {
-        return fail(r, "the controller could not be set up");
-    }
-    nav_set_goal(&e->ctrl, hal_to_q16(r->goal_x), hal_to_q16(r->goal_y));
-    e->coll_before = sim_collisions(e->sim, r->env->robot);
-    return 0;
-}
-
-static void ep_end(ep_t *e)
-{
-    if (e->sim != NULL) {
-        sim_destroy(e->sim);
-    }
-    e->sim = NULL;
-}
-
-/* One control step of e with the rules its controller points at: 0 when it
- * ran (*x holds the outcome), 1 when the controller halted instead (at the
- * goal or touching something: *halted), -1 on an error. */
-static int ep_advance(learn_run_t *r, ep_t *e, learn_outcome_t *x, nav_status_t *halted)
-{
-    const int robot = r->env->robot;
-    const nav_def_t *nd = &e->ctrl.def;
-    nav_sensors_t s0, s1;
-    if (read_sensors(r, e->sim, &s0) != 0) {
-        return -1;
-    }
-    memset(x, 0, sizeof *x);
-    x->near_before_m = nearest(nd, &s0);
-    x->wall_before_m = nav_group_range(&nd->groups, r->def.base == NAV_BR ? nd->right_group
-                                                                           : nd->left_group, &s0);
-    double d0 = goal_dist(r, e->sim, &x->bearing_before_deg);
-    x->o.goal_dist_before_m = hal_to_q16(d0);
-    sim_pose p0 = sim_truth_pose(e->sim, robot);
-    nav_command_t cmd;
-    nav_step(&e->ctrl, &s0, &cmd);
-    e->step++;
-    if (cmd.status != NAV_RUNNING) {
-        *halted = cmd.status;
-        return 1;
-    }
-    hal_cmd hc = {(double)cmd.v / 65536.0, (double)cmd.w_deg / 65536.0 * M_PI / 180.0};
-    (void)sim_set_cmd(e->sim, robot, &hc);
-    sim_step(e->sim, r->def.control_dt);
-    if (read_sensors(r, e->sim, &s1) != 0) {
-        return -1;
-    }
-    uint32_t coll = sim_collisions(e->sim, robot);
-    x->o.collision = (uint8_t)(coll != e->coll_before || s1.bumpers != 0u);
-    e->coll_before = coll;
-    double d1 = goal_dist(r, e->sim, &x->bearing_after_deg);
-    sim_pose p1 = sim_truth_pose(e->sim, robot);
-    x->travel_m = hal_to_q16(hypot(p1.x - p0.x, p1.y - p0.y));
-    double v = 0, w = 0;
-    sim_truth_speed(e->sim, robot, &v, &w);
-    x->o.goal_dist_after_m = hal_to_q16(d1);
-    x->o.v = hal_to_q16(v);
-    x->o.left_m = nav_group_range(&nd->groups, nd->left_group, &s1);
-    x->o.right_m = nav_group_range(&nd->groups, nd->right_group, &s1);
-    x->near_after_m = nearest(nd, &s1);
-    x->front_m = nd->groups.n_groups > 2 ? nav_group_range(&nd->groups, HAL_GROUP_FRONT, &s1)
-                                         : NAV_NO_ECHO;
-    return 0;
-}
-
 /* The check: the rules as they would be written now (lcs_extract), with no
  * learning, on check_episodes fixed starts of the training world; the best
  * by (successes, reward) is kept. */
@@ -505,36 +291,18 @@ static int run_check(learn_run_t *r)
     }
     nav_def_t nd = r->nav;
     nd.base[r->def.base] = &r->check.engine;
+    learn_episode_t e = {.env = r->env, .def = &r->def, .nav = &nd, .scratch = &r->scratch};
     uint32_t succ = 0;
     int64_t reward = 0;
     for (uint32_t j = 0; j < r->def.check_episodes; j++) {
-        ep_t e;
-        if (ep_begin(r, &e, &nd, LEARN_CHECK_INDEX + j) != 0) {
-            ep_end(&e);
+        uint32_t index = LEARN_CHECK_INDEX + j;
+        learn_episode_result_t res;
+        if (learn_episode_run(&e, r->seed, index, learn_sim_seed(r->seed, index), NULL, &res,
+                              r->err, sizeof r->err) != 0) {
             return -1;
         }
-        for (;;) {
-            learn_outcome_t x;
-            nav_status_t halted = NAV_RUNNING;
-            int k = ep_advance(r, &e, &x, &halted);
-            if (k < 0) {
-                ep_end(&e);
-                return -1;
-            }
-            if (k == 1) {
-                succ += halted == NAV_AT_GOAL && r->def.base == NAV_BG ? 1u : 0u;
-                break;
-            }
-            if (x.o.collision) {
-                break;
-            }
-            reward += learn_reward(&r->def, &x);
-            if (e.step >= r->max_steps) {
-                succ += r->def.base != NAV_BG ? 1u : 0u;
-                break;
-            }
-        }
-        ep_end(&e);
+        succ += res.success ? 1u : 0u;
+        reward += res.reward;
     }
     /* BG: the goals first; BL/BR: the reward first (standing still or
      * turning on the spot runs its time without a collision too). */
@@ -575,7 +343,7 @@ void learn_set_log(learn_run_t *r, FILE *f)
 /* The learning episode ended: the figures, and the check when it is due. */
 static int episode_end(learn_run_t *r, int success, int collision)
 {
-    ep_end(&r->ep);
+    learn_episode_end(&r->ep);
     lcs_end_episode(&r->lcs); /* the bucket brigade's chain ends with the episode */
     r->in_episode = 0;
     r->st.episode++;
@@ -610,8 +378,9 @@ learn_step_t learn_step(learn_run_t *r)
             return LEARN_DONE;
         }
         episode_begin_snapshot(r);
-        if (ep_begin(r, &r->ep, &r->nav, r->st.episode) != 0) {
-            ep_end(&r->ep);
+        if (learn_episode_begin(&r->ep, r->seed, r->st.episode,
+                                learn_sim_seed(r->seed, r->st.episode), r->err,
+                                sizeof r->err) != 0) {
             return LEARN_ERROR;
         }
         r->in_episode = 1;
@@ -624,7 +393,7 @@ learn_step_t learn_step(learn_run_t *r)
     }
     learn_outcome_t x;
     nav_status_t halted = NAV_RUNNING;
-    int k = ep_advance(r, &r->ep, &x, &halted);
+    int k = learn_episode_step(&r->ep, &x, &halted, r->err, sizeof r->err);
     if (k < 0) {
         return LEARN_ERROR;
     }

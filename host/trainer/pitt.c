@@ -1,11 +1,9 @@
 /* pitt.c: a Pittsburgh-style GA over whole rule bases (pitt.h,
  * docs/pittsburgh.md): the GA, an episode runner, the generations. */
-#include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "host/simulator/sim.h"
 #include "host/trainer/pitt.h"
 
 /* ---- the GA ----------------------------------------------------------------- */
@@ -205,38 +203,24 @@ int pitt_rules_of(const learn_env_t *env, nav_base_t base, const pitt_shape_t *s
     return 0;
 }
 
-/* ---- episodes (learn.c's ep_begin / ep_advance / run_check, on the public
- * headers) ---------------------------------------------------------------------- */
+/* ---- episodes (learn.h's episode runner, the classifier learner's) ------------- */
 
 struct pitt_ctx {
-    const learn_env_t *env;
     learn_def_t ep;
     pitt_shape_t shape;
     rb_block_t block;   /* the individual's rules (rule_out rewritten per episode) */
     nav_def_t nav;      /* the selector fixed to the base, which runs block.engine */
     world_t scratch;    /* a copy of the world for learn_start_pose */
-    uint32_t max_steps; /* per episode */
-    double goal_x, goal_y;
-    sim_t *sim;
-    nav_ctrl_t ctrl;
-    uint32_t coll_before;
+    learn_episode_t run;
 };
 
-static uint64_t mix64(uint64_t *x)
-{
-    uint64_t z = (*x += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
-
 /* The simulation seed of episode index of a run seeded seed (not the
- * classifier learner's: another salt). */
+ * classifier learner's learn_sim_seed: another salt). */
 static uint64_t sim_seed(uint32_t seed, uint32_t index)
 {
     uint64_t s = (((uint64_t)seed << 32) ^ (uint64_t)index) ^ (0x9177ull << 48);
-    (void)mix64(&s);
-    return mix64(&s);
+    (void)learn_mix64(&s);
+    return learn_mix64(&s);
 }
 
 pitt_ctx_t *pitt_ctx_new(const learn_env_t *env, const learn_def_t *ep, char *err, size_t errlen)
@@ -254,7 +238,6 @@ pitt_ctx_t *pitt_ctx_new(const learn_env_t *env, const learn_def_t *ep, char *er
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
-    c->env = env;
     c->ep = *ep;
     world_init(&c->scratch);
     if (pitt_shape_of(env, ep->base, &c->shape, err, errlen) != 0) {
@@ -271,26 +254,14 @@ pitt_ctx_t *pitt_ctx_new(const learn_env_t *env, const learn_def_t *ep, char *er
     }
     fill_block(&c->block, &c->shape, zero);
     free(zero);
-    ctl_rules_t rules;
-    if (ctl_rules_from_file(env->rules, env->rules_spec, &rules, err, errlen) != 0) {
+    if (learn_nav_def(env, ep->base, &c->block.engine, &c->nav, err, errlen) != 0) {
         pitt_ctx_free(c);
         return NULL;
     }
-    rules.base[ep->base] = &c->block.engine;
-    const world_robot *wr = &env->world->robot[env->robot];
-    if (ctl_nav_def(&wr->desc, &rules, &c->nav, err, errlen) != 0) {
-        pitt_ctx_free(c);
-        return NULL;
-    }
-    c->nav.selector = NAV_SEL_FIXED;
-    c->nav.fixed_base = ep->base;
-    if (ep->base != NAV_BG) {
-        c->nav.goal_tolerance_m = 0; /* wall following has no goal to stop at */
-    }
-    c->goal_x = wr->goal_x;
-    c->goal_y = wr->goal_y;
-    double steps = ceil(ep->time_limit / ep->control_dt - 1e-9);
-    c->max_steps = steps < 1 ? 1u : steps > 4e9 ? 4000000000u : (uint32_t)steps;
+    c->run.env = env;
+    c->run.def = &c->ep;
+    c->run.nav = &c->nav;
+    c->run.scratch = &c->scratch;
     return c;
 }
 
@@ -299,94 +270,9 @@ void pitt_ctx_free(pitt_ctx_t *c)
     if (c == NULL) {
         return;
     }
-    if (c->sim != NULL) {
-        sim_destroy(c->sim);
-    }
+    learn_episode_end(&c->run);
     world_free(&c->scratch);
     free(c);
-}
-
-static int read_sensors(pitt_ctx_t *c, nav_sensors_t *s)
-{
-    hal_frame f;
-    const hal_robot_desc *d = sim_robot_desc(c->sim, c->env->robot);
-    return sim_frame(c->sim, c->env->robot, &f) == HAL_OK && hal_frame_to_nav(&f, d, s) == HAL_OK
-               ? 0
-               : -1;
-}
-
-/* learn.c's nearest(): the side groups' readings count twice. */
-static fx_q16_t nearest(const nav_def_t *d, const nav_sensors_t *s)
-{
-    fx_q16_t m = NAV_NO_ECHO;
-    for (uint8_t g = 0; g < d->groups.n_groups; g++) {
-        fx_q16_t v = nav_group_range(&d->groups, g, s);
-        if (v != NAV_NO_ECHO && (g == d->left_group || g == d->right_group) &&
-            d->groups.n_groups > 2) {
-            v = fx_q16_add(v, v);
-        }
-        m = v < m ? v : m;
-    }
-    return m;
-}
-
-static double goal_dist(const pitt_ctx_t *c, fx_q16_t *bearing_deg)
-{
-    sim_pose p = sim_truth_pose(c->sim, c->env->robot);
-    double b = (atan2(c->goal_y - p.y, c->goal_x - p.x) - p.theta) * 180.0 / M_PI;
-    b = fmod(b, 360.0);
-    if (b > 180.0) {
-        b -= 360.0;
-    } else if (b <= -180.0) {
-        b += 360.0;
-    }
-    *bearing_deg = hal_to_q16(b);
-    return hypot(c->goal_x - p.x, c->goal_y - p.y);
-}
-
-/* One control step: 0 ran (*x), 1 the controller halted (*halted), -1 error. */
-static int advance(pitt_ctx_t *c, learn_outcome_t *x, nav_status_t *halted)
-{
-    const int robot = c->env->robot;
-    const nav_def_t *nd = &c->ctrl.def;
-    nav_sensors_t s0, s1;
-    if (read_sensors(c, &s0) != 0) {
-        return -1;
-    }
-    memset(x, 0, sizeof *x);
-    x->near_before_m = nearest(nd, &s0);
-    x->wall_before_m =
-        nav_group_range(&nd->groups, c->ep.base == NAV_BR ? nd->right_group : nd->left_group, &s0);
-    x->o.goal_dist_before_m = hal_to_q16(goal_dist(c, &x->bearing_before_deg));
-    sim_pose p0 = sim_truth_pose(c->sim, robot);
-    nav_command_t cmd;
-    nav_step(&c->ctrl, &s0, &cmd);
-    if (cmd.status != NAV_RUNNING) {
-        *halted = cmd.status;
-        return 1;
-    }
-    hal_cmd hc = {(double)cmd.v / 65536.0, (double)cmd.w_deg / 65536.0 * M_PI / 180.0};
-    (void)sim_set_cmd(c->sim, robot, &hc);
-    sim_step(c->sim, c->ep.control_dt);
-    if (read_sensors(c, &s1) != 0) {
-        return -1;
-    }
-    uint32_t coll = sim_collisions(c->sim, robot);
-    x->o.collision = (uint8_t)(coll != c->coll_before || s1.bumpers != 0u);
-    c->coll_before = coll;
-    double d1 = goal_dist(c, &x->bearing_after_deg);
-    sim_pose p1 = sim_truth_pose(c->sim, robot);
-    x->travel_m = hal_to_q16(hypot(p1.x - p0.x, p1.y - p0.y));
-    double v = 0, w = 0;
-    sim_truth_speed(c->sim, robot, &v, &w);
-    x->o.goal_dist_after_m = hal_to_q16(d1);
-    x->o.v = hal_to_q16(v);
-    x->o.left_m = nav_group_range(&nd->groups, nd->left_group, &s1);
-    x->o.right_m = nav_group_range(&nd->groups, nd->right_group, &s1);
-    x->near_after_m = nearest(nd, &s1);
-    x->front_m = nd->groups.n_groups > 2 ? nav_group_range(&nd->groups, HAL_GROUP_FRONT, &s1)
-                                         : NAV_NO_ECHO;
-    return 0;
 }
 
 int pitt_episode(pitt_ctx_t *c, const uint8_t *genes, uint32_t seed, uint32_t index,
@@ -394,59 +280,13 @@ int pitt_episode(pitt_ctx_t *c, const uint8_t *genes, uint32_t seed, uint32_t in
 {
     memset(out, 0, sizeof *out);
     memcpy(c->block.rule_out, genes, pitt_n_genes(&c->shape));
-    sim_def sd = sim_default_def();
-    sd.control_dt = c->ep.control_dt;
-    c->sim = sim_create(c->env->world, sim_seed(seed, index), &sd);
-    if (c->sim == NULL) {
-        snprintf(err, errlen, "the simulation could not be made");
-        return -1;
-    }
-    int rc = 0;
-    sim_pose p;
-    learn_start_pose(c->env, &c->ep, seed, index, &c->scratch, &p.x, &p.y, &p.theta);
-    if (sim_reset_robot(c->sim, c->env->robot, &p) != HAL_OK) {
-        snprintf(err, errlen, "the robot could not be put at its start");
-        rc = -1;
-    } else if (nav_init(&c->ctrl, &c->nav) != NAV_OK) {
-        snprintf(err, errlen, "the controller could not be set up");
-        rc = -1;
-    }
-    if (rc == 0) {
-        nav_set_goal(&c->ctrl, hal_to_q16(c->goal_x), hal_to_q16(c->goal_y));
-        c->coll_before = sim_collisions(c->sim, c->env->robot);
-    }
-    for (uint32_t step = 0; rc == 0; step++) {
-        if (stop != NULL && (step & 63u) == 0u &&
-            atomic_load_explicit(stop, memory_order_relaxed) != 0) {
-            rc = 1;
-            break;
-        }
-        learn_outcome_t x;
-        nav_status_t halted = NAV_RUNNING;
-        int k = advance(c, &x, &halted);
-        if (k < 0) {
-            snprintf(err, errlen, "the robot's frame does not fit the controller");
-            rc = -1;
-            break;
-        }
-        out->steps++; /* the halting step counts, as in learn_step */
-        if (k == 1) {
-            out->successes += halted == NAV_AT_GOAL && c->ep.base == NAV_BG ? 1u : 0u;
-            out->collisions += halted == NAV_BUMPED ? 1u : 0u;
-            break;
-        }
-        if (x.o.collision) {
-            out->collisions++;
-            break;
-        }
-        out->reward += learn_reward(&c->ep, &x);
-        if (step + 1u >= c->max_steps) {
-            out->successes += c->ep.base != NAV_BG ? 1u : 0u;
-            break;
-        }
-    }
-    sim_destroy(c->sim);
-    c->sim = NULL;
+    learn_episode_result_t res;
+    int rc = learn_episode_run(&c->run, seed, index, sim_seed(seed, index), stop, &res, err,
+                               errlen);
+    out->reward = res.reward;
+    out->successes = res.success ? 1u : 0u;
+    out->collisions = res.collision ? 1u : 0u;
+    out->steps = res.steps;
     return rc;
 }
 

@@ -164,8 +164,9 @@ int pitt_rules_of(const learn_env_t *env, nav_base_t base, const pitt_shape_t *s
 int pitt_rules(const pitt_run_t *r, rb_file_t *out, char *err, size_t errlen);
 
 /* One episode of env with genes driving base: index numbers its start and
- * its simulation's seed (with seed). The episode runner of learn.c
- * (ep_begin / ep_advance / run_check), duplicated on the public headers. */
+ * its simulation's seed (with seed). learn.h's episode runner
+ * (learn_episode_run), the one the classifier learner's checks use, with
+ * pitt's own simulation seeds. 0, 1 stopped, or -1 with err. */
 typedef struct pitt_ctx pitt_ctx_t;
 pitt_ctx_t *pitt_ctx_new(const learn_env_t *env, const learn_def_t *ep, char *err, size_t errlen);
 void pitt_ctx_free(pitt_ctx_t *c);
