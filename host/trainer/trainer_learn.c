@@ -15,10 +15,7 @@
 #include "host/trainer/learn_par.h"
 #include "host/trainer/learn_pop.h"
 #include "host/trainer/trainer.h"
-
-/* The default rule file as text (build/gen/default_fcl.c, tools/embed-text). */
-extern const char fgctl_default_fcl[];
-extern const unsigned long fgctl_default_fcl_len;
+#include "host/trainer/trainer_opts.h"
 
 enum { TRAINER_EXIT_SIGNAL = 5 };
 
@@ -123,39 +120,22 @@ static void learn_usage(FILE *f)
 
 /* ---- option values ------------------------------------------------------ */
 
+#define PROG "trainer"
+
 static int bad_opt(const char *opt, const char *arg, const char *expected)
 {
-    fprintf(stderr, "trainer: %s '%s': expected %s\n", opt, arg, expected);
-    return -1;
+    return trainer_opt_bad(PROG, opt, arg, expected);
 }
 
 static int num(const char *opt, const char *arg, double lo, double hi, double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(arg, &end);
-    if (arg[0] == '\0' || *end != '\0' || errno != 0 || !isfinite(v) || v < lo || v > hi) {
-        char what[96];
-        snprintf(what, sizeof what, "a number from %g to %g", lo, hi);
-        return bad_opt(opt, arg, what);
-    }
-    *out = v;
-    return 0;
+    return trainer_opt_num(PROG, opt, arg, lo, hi, out);
 }
 
-static int count(const char *opt, const char *arg, unsigned long lo, unsigned long hi,
-                 unsigned long *out)
+static int count(const char *opt, const char *arg, unsigned long long lo, unsigned long long hi,
+                 unsigned long long *out)
 {
-    char *end;
-    errno = 0;
-    unsigned long v = strtoul(arg, &end, 10);
-    if (arg[0] < '0' || arg[0] > '9' || *end != '\0' || errno != 0 || v < lo || v > hi) {
-        char what[96];
-        snprintf(what, sizeof what, "a whole number from %lu to %lu", lo, hi);
-        return bad_opt(opt, arg, what);
-    }
-    *out = v;
-    return 0;
+    return trainer_opt_count(PROG, opt, arg, lo, hi, out);
 }
 
 static int q16_opt(const char *opt, const char *arg, double lo, double hi, fx_q16_t *out)
@@ -201,116 +181,6 @@ static int recordable(const char *opt, const char *path)
         fprintf(stderr, "trainer: %s: path too long\n", opt);
         return -1;
     }
-    return 0;
-}
-
-/* ---- the inputs ---------------------------------------------------------- */
-
-typedef struct {
-    world_t world;
-    rb_file_t *rules;   /* heap */
-    learn_env_t env;
-} inputs_t;
-
-/* The controller file the run starts from: BG, BL and BR from init (when
- * it has them) or the expert rules, then init's other blocks. */
-static int build_rules(const char *init, int base, int need_block, inputs_t *in, char *err,
-                       size_t errlen)
-{
-    rb_file_t *expert = calloc(1, sizeof *expert);
-    rb_file_t *from = NULL;
-    in->rules = calloc(1, sizeof *in->rules);
-    char *text = NULL;
-    size_t len = 0;
-    int rc = -1;
-    if (expert == NULL || in->rules == NULL) {
-        snprintf(err, errlen, "out of memory");
-        goto out;
-    }
-    if (rb_read_fcl_text("builtin:expert", fgctl_default_fcl, (size_t)fgctl_default_fcl_len,
-                         expert, err, errlen) != 0) {
-        goto out;
-    }
-    if (init == NULL) {
-        *in->rules = *expert;
-        snprintf(in->env.rules_spec, sizeof in->env.rules_spec, "builtin:expert");
-        in->env.rules_hash = learn_hash(fgctl_default_fcl, (size_t)fgctl_default_fcl_len);
-    } else {
-        from = calloc(1, sizeof *from);
-        if (from == NULL) {
-            snprintf(err, errlen, "out of memory");
-            goto out;
-        }
-        if (rb_slurp(init, &text, &len, err, errlen) != 0 ||
-            rb_read_fcl_text(init, text, len, from, err, errlen) != 0) {
-            goto out;
-        }
-        if (need_block && rb_find_block_const(from, learn_base_name((nav_base_t)base)) == NULL) {
-            snprintf(err, errlen,
-                     "%s: no function block %s to start from, expected one (or --scratch to "
-                     "start from random messages with this file's other blocks)",
-                     init, learn_base_name((nav_base_t)base));
-            goto out;
-        }
-        snprintf(in->env.rules_spec, sizeof in->env.rules_spec, "%s", init);
-        in->env.rules_hash = learn_hash(text, len);
-        rb_file_t *o = in->rules;
-        memset(o, 0, sizeof *o);
-        for (int k = 0; k < NAV_N_BASES; k++) {
-            const char *name = learn_base_name((nav_base_t)k);
-            const rb_block_t *b = rb_find_block_const(from, name);
-            o->block[o->n_blocks++] = b != NULL ? *b : *rb_find_block_const(expert, name);
-        }
-        for (int i = 0; i < from->n_blocks && o->n_blocks < RB_MAX_BLOCKS; i++) {
-            if (learn_base_of(from->block[i].name) < 0) {
-                o->block[o->n_blocks++] = from->block[i];
-            }
-        }
-    }
-    for (int i = 0; i < in->rules->n_blocks; i++) {
-        rb_block_link(&in->rules->block[i]);
-    }
-    ctl_rules_t check;
-    if (ctl_rules_from_file(in->rules, in->env.rules_spec, &check, err, errlen) != 0) {
-        goto out;
-    }
-    in->env.rules = in->rules;
-    rc = 0;
-out:
-    free(text);
-    free(expert);
-    free(from);
-    return rc;
-}
-
-static int load_world(const char *spec, const char *robot, inputs_t *in, char *err,
-                      size_t errlen)
-{
-    world_init(&in->world);
-    if (world_load_arg(&in->world, spec, err, errlen) != 0) {
-        return -1;
-    }
-    if (in->world.n_robots == 0) {
-        snprintf(err, errlen, "%s: no robot to learn with, expected one", spec);
-        return -1;
-    }
-    in->env.robot = 0;
-    if (robot != NULL) {
-        in->env.robot = world_find_robot(&in->world, robot);
-        if (in->env.robot < 0) {
-            snprintf(err, errlen, "%s: no robot '%s'", spec, robot);
-            return -1;
-        }
-    }
-    char *text = world_to_string(&in->world);
-    if (text == NULL) {
-        snprintf(err, errlen, "out of memory");
-        return -1;
-    }
-    in->env.world_hash = learn_hash(text, strlen(text));
-    free(text);
-    snprintf(in->env.world_spec, sizeof in->env.world_spec, "%s", spec);
-    in->env.world = &in->world;
     return 0;
 }
 
@@ -411,25 +281,25 @@ static int run_better(const learn_job_t *a, const learn_job_t *b, nav_base_t bas
 /* ---- the command ---------------------------------------------------------- */
 
 enum {
-    O_BASE = 256, O_WORLD, O_ROBOT, O_INIT, O_SCRATCH, O_POP_IN, O_EPISODES, O_SEED, O_TIME,
-    O_JITTER, O_SPEED, O_NO_SHAPING, O_DANGER, O_BAND, O_MIN_PROGRESS, O_FORWARD, O_K,
-    O_SEED_COPIES, O_S0, O_FBID, O_SIGMA, O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING,
-    O_PX, O_PM, O_PMR, O_REPLACE, O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN, O_RUNS, O_JOBS,
-    O_KEEP, O_OUT, O_POP_OUT, O_EVAL_SEEDS, O_SAVE_EVERY, O_STOP_AFTER, O_QUIET, O_HELP,
-    O_CHECK_EVERY, O_CHECK_EPISODES, O_KEEP_LAST, O_SHAPING, O_LOG, O_DISCOUNT, O_LAST
+    O_BASE = TRAINER_OPT_BASE, O_WORLD = TRAINER_OPT_WORLD, O_SEED = TRAINER_OPT_SEED,
+    O_INIT = TRAINER_OPT_INIT, O_OUT = TRAINER_OPT_OUT, O_LOG = TRAINER_OPT_LOG,
+    O_JOBS = TRAINER_OPT_JOBS, O_QUIET = TRAINER_OPT_QUIET, O_HELP = TRAINER_OPT_HELP,
+    O_ROBOT = TRAINER_OPT_OWN, O_SCRATCH, O_POP_IN, O_EPISODES, O_TIME, O_JITTER, O_SPEED,
+    O_NO_SHAPING, O_DANGER, O_BAND, O_MIN_PROGRESS, O_FORWARD, O_K, O_SEED_COPIES, O_S0, O_FBID,
+    O_SIGMA, O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM, O_PMR, O_REPLACE,
+    O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN, O_RUNS, O_KEEP, O_POP_OUT, O_EVAL_SEEDS,
+    O_SAVE_EVERY, O_STOP_AFTER, O_CHECK_EVERY, O_CHECK_EPISODES, O_KEEP_LAST, O_SHAPING,
+    O_DISCOUNT, O_LAST
 };
 
 int trainer_learn(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"base", required_argument, NULL, O_BASE},
-        {"world", required_argument, NULL, O_WORLD},
+        TRAINER_OPTS_COMMON,
         {"robot", required_argument, NULL, O_ROBOT},
-        {"init", required_argument, NULL, O_INIT},
         {"scratch", no_argument, NULL, O_SCRATCH},
         {"population", required_argument, NULL, O_POP_IN},
         {"episodes", required_argument, NULL, O_EPISODES},
-        {"seed", required_argument, NULL, O_SEED},
         {"time-limit", required_argument, NULL, O_TIME},
         {"jitter", required_argument, NULL, O_JITTER},
         {"speed-weight", required_argument, NULL, O_SPEED},
@@ -456,21 +326,16 @@ int trainer_learn(int argc, char **argv)
         {"no-progress", required_argument, NULL, O_NO_PROGRESS},
         {"progress-margin", required_argument, NULL, O_MARGIN},
         {"runs", required_argument, NULL, O_RUNS},
-        {"jobs", required_argument, NULL, O_JOBS},
         {"keep-runs", no_argument, NULL, O_KEEP},
-        {"out", required_argument, NULL, O_OUT},
         {"pop", required_argument, NULL, O_POP_OUT},
         {"eval-seeds", required_argument, NULL, O_EVAL_SEEDS},
         {"save-every", required_argument, NULL, O_SAVE_EVERY},
         {"stop-after", required_argument, NULL, O_STOP_AFTER},
-        {"quiet", no_argument, NULL, O_QUIET},
         {"check-every", required_argument, NULL, O_CHECK_EVERY},
         {"check-episodes", required_argument, NULL, O_CHECK_EPISODES},
         {"keep-last", no_argument, NULL, O_KEEP_LAST},
         {"shaping", required_argument, NULL, O_SHAPING},
-        {"log", required_argument, NULL, O_LOG},
         {"discount", required_argument, NULL, O_DISCOUNT},
-        {"help", no_argument, NULL, O_HELP},
         {NULL, 0, NULL, 0},
     };
     /* Options that only a new run takes (a resumed one has them in its file). */
@@ -504,12 +369,13 @@ int trainer_learn(int argc, char **argv)
         }
     }
     learn_def_t d = learn_default_def((nav_base_t)base);
-    const char *world_spec = NULL, *robot = NULL, *init = NULL, *pop_in = NULL;
-    const char *out = NULL, *pop_out = NULL, *log_path = NULL;
-    unsigned long u = 0, runs = 1, jobs = 0, eval_seeds = 3, save_every = 0, seed = 1;
+    /* --jobs: 0, the cores, when not given. --base is the first pass's. */
+    trainer_common_t co = {.base = base, .seed = 1, .jobs = 0, .jobs_max = 1024};
+    const char *robot = NULL, *pop_in = NULL, *pop_out = NULL;
+    unsigned long long u = 0, runs = 1, eval_seeds = 3, save_every = 0;
     unsigned long long stop_after = 0;
     double x = 0, y = 0, sigma = -1;
-    int keep = 0, quiet = 0, scratch = 0;
+    int keep = 0, scratch = 0;
     optind = 1;
     opterr = 0;
     int c;
@@ -526,18 +392,21 @@ int trainer_learn(int argc, char **argv)
         if (c > 0 && c < O_LAST) {
             given[c] = 1;
         }
+        bad = trainer_opt_common(PROG, c, optarg, &co);
+        if (bad != 0) {
+            if (bad < 0) {
+                return TRAINER_EXIT_USAGE;
+            }
+            continue;
+        }
         switch (c) {
-        case O_BASE: break; /* first pass */
-        case O_WORLD: world_spec = optarg; break;
         case O_ROBOT: robot = optarg; break;
-        case O_INIT: init = optarg; break;
         case O_SCRATCH: scratch = 1; break;
         case O_POP_IN: pop_in = optarg; break;
         case O_EPISODES:
             bad = count("--episodes", optarg, 0, LEARN_MAX_EPISODES, &u);
             d.episodes = (uint32_t)u;
             break;
-        case O_SEED: bad = count("--seed", optarg, 0, UINT32_MAX, &seed); break;
         case O_TIME: bad = num("--time-limit", optarg, 0.1, 1e6, &d.time_limit); break;
         case O_JITTER:
             bad = pair("--jitter", optarg, 0, 1e4, &x, &y);
@@ -643,9 +512,7 @@ int trainer_learn(int argc, char **argv)
             break;
         case O_MARGIN: bad = q16_opt("--progress-margin", optarg, 0, 100, &d.lcs.progress_margin_m); break;
         case O_RUNS: bad = count("--runs", optarg, 1, 10000, &runs); break;
-        case O_JOBS: bad = count("--jobs", optarg, 1, 1024, &jobs); break;
         case O_KEEP: keep = 1; break;
-        case O_OUT: out = optarg; break;
         case O_POP_OUT: pop_out = optarg; break;
         case O_EVAL_SEEDS: bad = count("--eval-seeds", optarg, 0, 1000, &eval_seeds); break;
         case O_SAVE_EVERY: bad = count("--save-every", optarg, 0, LEARN_MAX_EPISODES, &save_every); break;
@@ -658,19 +525,9 @@ int trainer_learn(int argc, char **argv)
             }
             break;
         }
-        case O_QUIET: quiet = 1; break;
-        case O_LOG:
-            if (optarg[0] == '\0') {
-                bad = bad_opt("--log", optarg, "a file name");
-            }
-            log_path = optarg;
-            break;
         case O_HELP: learn_usage(stdout); return TRAINER_EXIT_OK;
-        case ':':
-            fprintf(stderr, "trainer: %s needs a value\n", on);
-            return TRAINER_EXIT_USAGE;
         default:
-            fprintf(stderr, "trainer: unknown option '%s' (trainer --help lists them)\n", on);
+            trainer_opt_unknown(PROG, c, on);
             return TRAINER_EXIT_USAGE;
         }
         if (bad) {
@@ -678,9 +535,12 @@ int trainer_learn(int argc, char **argv)
         }
     }
     if (optind != argc) {
-        fprintf(stderr, "trainer: unexpected argument '%s'\n", argv[optind]);
+        trainer_opt_extra(PROG, argv[optind]);
         return TRAINER_EXIT_USAGE;
     }
+    const char *world_spec = co.world, *init = co.init, *out = co.out, *log_path = co.log;
+    unsigned long long seed = co.seed, jobs = co.jobs;
+    const int quiet = co.quiet;
     if (sigma >= 0) {
         if (given[O_NOISE]) {
             fprintf(stderr, "trainer: --sigma and --bid-noise say the same thing; give one\n");
@@ -728,7 +588,7 @@ int trainer_learn(int argc, char **argv)
         return TRAINER_EXIT_USAGE;
     }
     if (seed + runs - 1 > UINT32_MAX) {
-        fprintf(stderr, "trainer: --seed %lu with --runs %lu: the seeds pass %u\n", seed, runs,
+        fprintf(stderr, "trainer: --seed %llu with --runs %llu: the seeds pass %u\n", seed, runs,
                 UINT32_MAX);
         return TRAINER_EXIT_USAGE;
     }
@@ -739,9 +599,8 @@ int trainer_learn(int argc, char **argv)
 
     /* ---- the inputs ---- */
     char err[RB_ERR_MAX];
-    inputs_t in;
-    memset(&in, 0, sizeof in);
-    world_init(&in.world);
+    trainer_inputs_t in;
+    trainer_inputs_init(&in);
     learn_pop_t saved;
     memset(&saved, 0, sizeof saved);
     int rc = TRAINER_EXIT_OK;
@@ -762,8 +621,8 @@ int trainer_learn(int argc, char **argv)
         if (rules_path == NULL && strcmp(saved.rules, "builtin:expert") != 0) {
             rules_path = saved.rules;
         }
-        if (load_world(saved.world, NULL, &in, err, sizeof err) != 0 ||
-            build_rules(rules_path, base, 0, &in, err, sizeof err) != 0) {
+        if (trainer_load_world(saved.world, NULL, &in, err, sizeof err) != 0 ||
+            trainer_build_rules(rules_path, (nav_base_t)base, 0, &in, err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             rc = TRAINER_EXIT_INPUT;
             goto done;
@@ -795,12 +654,11 @@ int trainer_learn(int argc, char **argv)
         runs = 1;
     } else {
         if (world_spec == NULL) {
-            static const char *const train[NAV_N_BASES] = {"train-bg", "train-bl", "train-br"};
-            world_spec = train[base];
+            world_spec = trainer_train_world((nav_base_t)base);
         }
         d.scratch = init == NULL || scratch;
-        if (load_world(world_spec, robot, &in, err, sizeof err) != 0 ||
-            build_rules(init, base, !d.scratch, &in, err, sizeof err) != 0) {
+        if (trainer_load_world(world_spec, robot, &in, err, sizeof err) != 0 ||
+            trainer_build_rules(init, (nav_base_t)base, !d.scratch, &in, err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             rc = TRAINER_EXIT_INPUT;
             goto done;
@@ -877,15 +735,9 @@ int trainer_learn(int argc, char **argv)
         }
         d = saved.def;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    trainer_catch_signals(on_signal);
     learn_batch_run(&batch);
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
+    trainer_release_signals();
 
     /* ---- what became of the runs ---- */
     int stopped = 0, failed = 0;
@@ -995,7 +847,7 @@ int trainer_learn(int argc, char **argv)
         if (learn_eval_rules(&er, (int)eval_seeds, &ex, err, sizeof err) != 0) {
             fprintf(stderr, "trainer: %s\n", err);
         } else {
-            printf("\nthe controller with the selector on, %lu seed%s per built-in test world: "
+            printf("\nthe controller with the selector on, %llu seed%s per built-in test world: "
                    "successes (runs with a collision)\n",
                    eval_seeds, eval_seeds == 1 ? "" : "s");
             print_eval(&ex, &bj->eval, NULL);
@@ -1012,7 +864,6 @@ done:
     }
     free(jobs_v);
     learn_pop_free(&saved);
-    world_free(&in.world);
-    free(in.rules);
+    trainer_inputs_free(&in);
     return rc;
 }

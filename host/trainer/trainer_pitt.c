@@ -14,9 +14,7 @@
 #include "host/rules/rb_util.h"
 #include "host/trainer/pitt.h"
 #include "host/trainer/trainer.h"
-
-extern const char fgctl_default_fcl[];
-extern const unsigned long fgctl_default_fcl_len;
+#include "host/trainer/trainer_opts.h"
 
 enum { PITT_EXIT_SIGNAL = 5 };
 
@@ -85,25 +83,17 @@ static void pitt_usage(FILE *f)
         d.p_mutation / 65536.0);
 }
 
+#define PROG "trainer pitt"
+
 static int bad_opt(const char *opt, const char *arg, const char *expected)
 {
-    fprintf(stderr, "trainer pitt: %s '%s': expected %s\n", opt, arg, expected);
-    return -1;
+    return trainer_opt_bad(PROG, opt, arg, expected);
 }
 
 static int count(const char *opt, const char *arg, unsigned long long lo, unsigned long long hi,
                  unsigned long long *out)
 {
-    char *end;
-    errno = 0;
-    unsigned long long v = strtoull(arg, &end, 10);
-    if (arg[0] < '0' || arg[0] > '9' || *end != '\0' || errno != 0 || v < lo || v > hi) {
-        char what[96];
-        snprintf(what, sizeof what, "a whole number from %llu to %llu", lo, hi);
-        return bad_opt(opt, arg, what);
-    }
-    *out = v;
-    return 0;
+    return trainer_opt_count(PROG, opt, arg, lo, hi, out);
 }
 
 static int prob(const char *opt, const char *arg, fx_q16_t *out)
@@ -115,100 +105,6 @@ static int prob(const char *opt, const char *arg, fx_q16_t *out)
         return bad_opt(opt, arg, "a probability from 0 to 1");
     }
     *out = (fx_q16_t)llround(v * 65536.0);
-    return 0;
-}
-
-/* ---- the inputs (trainer_learn.c's build_rules / load_world, duplicated:
- * that file is not a library) --------------------------------------------- */
-
-typedef struct {
-    world_t world;
-    rb_file_t *rules; /* heap */
-    learn_env_t env;
-} inputs_t;
-
-/* BG, BL and BR from init (when it has them) or the expert rules, then
- * init's other blocks. */
-static int build_rules(const char *init, inputs_t *in, char *err, size_t errlen)
-{
-    rb_file_t *expert = calloc(1, sizeof *expert);
-    rb_file_t *from = NULL;
-    in->rules = calloc(1, sizeof *in->rules);
-    char *text = NULL;
-    size_t len = 0;
-    int rc = -1;
-    if (expert == NULL || in->rules == NULL) {
-        snprintf(err, errlen, "out of memory");
-        goto out;
-    }
-    if (rb_read_fcl_text("builtin:expert", fgctl_default_fcl, (size_t)fgctl_default_fcl_len,
-                         expert, err, errlen) != 0) {
-        goto out;
-    }
-    if (init == NULL) {
-        *in->rules = *expert;
-        snprintf(in->env.rules_spec, sizeof in->env.rules_spec, "builtin:expert");
-        in->env.rules_hash = learn_hash(fgctl_default_fcl, (size_t)fgctl_default_fcl_len);
-    } else {
-        from = calloc(1, sizeof *from);
-        if (from == NULL) {
-            snprintf(err, errlen, "out of memory");
-            goto out;
-        }
-        if (rb_slurp(init, &text, &len, err, errlen) != 0 ||
-            rb_read_fcl_text(init, text, len, from, err, errlen) != 0) {
-            goto out;
-        }
-        snprintf(in->env.rules_spec, sizeof in->env.rules_spec, "%s", init);
-        in->env.rules_hash = learn_hash(text, len);
-        rb_file_t *o = in->rules;
-        memset(o, 0, sizeof *o);
-        for (int k = 0; k < NAV_N_BASES; k++) {
-            const char *name = learn_base_name((nav_base_t)k);
-            const rb_block_t *b = rb_find_block_const(from, name);
-            o->block[o->n_blocks++] = b != NULL ? *b : *rb_find_block_const(expert, name);
-        }
-        for (int i = 0; i < from->n_blocks && o->n_blocks < RB_MAX_BLOCKS; i++) {
-            if (learn_base_of(from->block[i].name) < 0) {
-                o->block[o->n_blocks++] = from->block[i];
-            }
-        }
-    }
-    for (int i = 0; i < in->rules->n_blocks; i++) {
-        rb_block_link(&in->rules->block[i]);
-    }
-    ctl_rules_t check;
-    if (ctl_rules_from_file(in->rules, in->env.rules_spec, &check, err, errlen) != 0) {
-        goto out;
-    }
-    in->env.rules = in->rules;
-    rc = 0;
-out:
-    free(text);
-    free(expert);
-    free(from);
-    return rc;
-}
-
-static int load_world(const char *spec, inputs_t *in, char *err, size_t errlen)
-{
-    if (world_load_arg(&in->world, spec, err, errlen) != 0) {
-        return -1;
-    }
-    if (in->world.n_robots == 0) {
-        snprintf(err, errlen, "%s: no robot to learn with, expected one", spec);
-        return -1;
-    }
-    in->env.robot = 0;
-    char *text = world_to_string(&in->world);
-    if (text == NULL) {
-        snprintf(err, errlen, "out of memory");
-        return -1;
-    }
-    in->env.world_hash = learn_hash(text, strlen(text));
-    free(text);
-    snprintf(in->env.world_spec, sizeof in->env.world_spec, "%s", spec);
-    in->env.world = &in->world;
     return 0;
 }
 
@@ -321,51 +217,42 @@ static void *progress_thread(void *arg)
 /* ---- the command ------------------------------------------------------------ */
 
 enum {
-    O_BASE = 256, O_WORLD, O_SEED, O_STEPS, O_GENS, O_POP, O_EPISODES, O_INIT, O_OUT, O_LOG,
-    O_JOBS, O_QUIET, O_HELP, O_FIXED, O_ELITE, O_TOURN, O_PX, O_PM
+    O_STEPS = TRAINER_OPT_OWN, O_GENS, O_POP, O_EPISODES, O_FIXED, O_ELITE, O_TOURN, O_PX, O_PM
 };
 
 int trainer_pitt(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"base", required_argument, NULL, O_BASE},
-        {"world", required_argument, NULL, O_WORLD},
-        {"seed", required_argument, NULL, O_SEED},
+        TRAINER_OPTS_COMMON,
         {"steps", required_argument, NULL, O_STEPS},
         {"generations", required_argument, NULL, O_GENS},
         {"population", required_argument, NULL, O_POP},
         {"episodes-per-eval", required_argument, NULL, O_EPISODES},
-        {"init", required_argument, NULL, O_INIT},
-        {"out", required_argument, NULL, O_OUT},
-        {"log", required_argument, NULL, O_LOG},
-        {"jobs", required_argument, NULL, O_JOBS},
-        {"quiet", no_argument, NULL, O_QUIET},
         {"fixed-starts", no_argument, NULL, O_FIXED},
         {"elite", required_argument, NULL, O_ELITE},
         {"tournament", required_argument, NULL, O_TOURN},
         {"p-crossover", required_argument, NULL, O_PX},
         {"p-mutation", required_argument, NULL, O_PM},
-        {"help", no_argument, NULL, O_HELP},
         {NULL, 0, NULL, 0},
     };
     pitt_def_t d = pitt_default_def();
-    int base = NAV_BG;
-    const char *world_spec = NULL, *init = NULL, *out = NULL, *log = NULL;
-    unsigned long long seed = 1, steps = 0, gens = 0, jobs = 1, u = 0;
-    int quiet = 0, given_steps = 0, given_gens = 0;
+    trainer_common_t co = {.base = NAV_BG, .seed = 1, .jobs = 1, .jobs_max = 256};
+    unsigned long long steps = 0, gens = 0, u = 0;
+    int given_steps = 0, given_gens = 0;
     optind = 1;
     opterr = 0;
     int c;
     while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
         const char *on = argv[optind - 1];
-        int bad = 0;
+        c = c == 'o' ? TRAINER_OPT_OUT : c == 'h' ? TRAINER_OPT_HELP : c;
+        int bad = trainer_opt_common(PROG, c, optarg, &co);
+        if (bad != 0) {
+            if (bad < 0) {
+                return TRAINER_EXIT_USAGE;
+            }
+            continue;
+        }
         switch (c) {
-        case O_BASE:
-            base = learn_base_of(optarg);
-            bad = base < 0 ? bad_opt("--base", optarg, "BG, BL or BR") : 0;
-            break;
-        case O_WORLD: world_spec = optarg; break;
-        case O_SEED: bad = count("--seed", optarg, 0, UINT32_MAX, &seed); break;
         case O_STEPS:
             bad = count("--steps", optarg, 1, UINT64_MAX / 2, &steps);
             given_steps = 1;
@@ -393,28 +280,20 @@ int trainer_pitt(int argc, char **argv)
         case O_PX: bad = prob("--p-crossover", optarg, &d.p_crossover); break;
         case O_PM: bad = prob("--p-mutation", optarg, &d.p_mutation); break;
         case O_FIXED: d.fixed_starts = 1; break;
-        case O_INIT: init = optarg; break;
-        case 'o':
-        case O_OUT: out = optarg; break;
-        case O_LOG: log = optarg; break;
-        case O_JOBS: bad = count("--jobs", optarg, 1, 256, &jobs); break;
-        case O_QUIET: quiet = 1; break;
-        case 'h':
-        case O_HELP: pitt_usage(stdout); return TRAINER_EXIT_OK;
-        case ':':
-            fprintf(stderr, "trainer pitt: %s needs a value\n", on);
-            return TRAINER_EXIT_USAGE;
+        case TRAINER_OPT_HELP: pitt_usage(stdout); return TRAINER_EXIT_OK;
         default:
-            fprintf(stderr, "trainer pitt: unknown option '%s' (trainer pitt --help lists them)\n",
-                    on);
+            trainer_opt_unknown(PROG, c, on);
             return TRAINER_EXIT_USAGE;
         }
         if (bad) {
             return TRAINER_EXIT_USAGE;
         }
     }
+    const int base = co.base, quiet = co.quiet;
+    const unsigned long long seed = co.seed, jobs = co.jobs;
+    const char *world_spec = co.world, *init = co.init, *out = co.out, *log = co.log;
     if (optind != argc) {
-        fprintf(stderr, "trainer pitt: unexpected argument '%s'\n", argv[optind]);
+        trainer_opt_extra(PROG, argv[optind]);
         return TRAINER_EXIT_USAGE;
     }
     if (given_steps && given_gens) {
@@ -439,20 +318,18 @@ int trainer_pitt(int argc, char **argv)
         return TRAINER_EXIT_USAGE;
     }
     if (world_spec == NULL) {
-        static const char *const train[NAV_N_BASES] = {"train-bg", "train-bl", "train-br"};
-        world_spec = train[base];
+        world_spec = trainer_train_world((nav_base_t)base);
     }
 
     char err[RB_ERR_MAX];
-    inputs_t in;
-    memset(&in, 0, sizeof in);
-    world_init(&in.world);
+    trainer_inputs_t in;
+    trainer_inputs_init(&in);
     int rc = TRAINER_EXIT_OK;
     pitt_run_t *run = NULL;
     rb_file_t *result = NULL;
     buf_t lg = {0};
-    if (load_world(world_spec, &in, err, sizeof err) != 0 ||
-        build_rules(init, &in, err, sizeof err) != 0) {
+    if (trainer_load_world(world_spec, NULL, &in, err, sizeof err) != 0 ||
+        trainer_build_rules(init, (nav_base_t)base, 0, &in, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         rc = TRAINER_EXIT_INPUT;
         goto done;
@@ -483,12 +360,7 @@ int trainer_pitt(int argc, char **argv)
     int have_pth = !quiet && pthread_create(&pth, NULL, progress_thread, &pg) == 0;
 
     atomic_store(&pitt_stop, 0);
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    trainer_catch_signals(on_signal);
     pitt_gen_t g;
     int io = 0;
     while ((g = pitt_generation(run, &budget, &pitt_stop)) == PITT_GEN_DONE) {
@@ -515,8 +387,7 @@ int trainer_pitt(int argc, char **argv)
         pg.have = 1;
         pthread_mutex_unlock(&pg.lock);
     }
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
+    trainer_release_signals();
     if (have_pth) {
         pthread_mutex_lock(&pg.lock);
         pg.done = 1;
@@ -577,7 +448,6 @@ done:
     free(lg.text);
     free(result);
     pitt_free(run);
-    world_free(&in.world);
-    free(in.rules);
+    trainer_inputs_free(&in);
     return rc;
 }

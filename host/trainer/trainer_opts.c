@@ -1,0 +1,223 @@
+/* trainer_opts.c: the learners' shared command-line pieces (trainer_opts.h). */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "host/rules/rb_util.h"
+#include "host/trainer/trainer_opts.h"
+
+/* The default rule file as text (build/gen/default_fcl.c, tools/embed-text). */
+extern const char fgctl_default_fcl[];
+extern const unsigned long fgctl_default_fcl_len;
+
+int trainer_opt_bad(const char *prog, const char *opt, const char *arg, const char *expected)
+{
+    fprintf(stderr, "%s: %s '%s': expected %s\n", prog, opt, arg, expected);
+    return -1;
+}
+
+int trainer_opt_count(const char *prog, const char *opt, const char *arg, unsigned long long lo,
+                      unsigned long long hi, unsigned long long *out)
+{
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(arg, &end, 10);
+    if (arg[0] < '0' || arg[0] > '9' || *end != '\0' || errno != 0 || v < lo || v > hi) {
+        char what[96];
+        snprintf(what, sizeof what, "a whole number from %llu to %llu", lo, hi);
+        return trainer_opt_bad(prog, opt, arg, what);
+    }
+    *out = v;
+    return 0;
+}
+
+int trainer_opt_num(const char *prog, const char *opt, const char *arg, double lo, double hi,
+                    double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(arg, &end);
+    if (arg[0] == '\0' || *end != '\0' || errno != 0 || !isfinite(v) || v < lo || v > hi) {
+        char what[96];
+        snprintf(what, sizeof what, "a number from %g to %g", lo, hi);
+        return trainer_opt_bad(prog, opt, arg, what);
+    }
+    *out = v;
+    return 0;
+}
+
+void trainer_opt_unknown(const char *prog, int c, const char *on)
+{
+    if (c == ':') {
+        fprintf(stderr, "%s: %s needs a value\n", prog, on);
+    } else {
+        fprintf(stderr, "%s: unknown option '%s' (%s --help lists them)\n", prog, on, prog);
+    }
+}
+
+void trainer_opt_extra(const char *prog, const char *arg)
+{
+    fprintf(stderr, "%s: unexpected argument '%s'\n", prog, arg);
+}
+
+int trainer_opt_common(const char *prog, int c, const char *arg, trainer_common_t *o)
+{
+    switch (c) {
+    case TRAINER_OPT_BASE:
+        o->base = learn_base_of(arg);
+        return o->base < 0 ? trainer_opt_bad(prog, "--base", arg, "BG, BL or BR") : 1;
+    case TRAINER_OPT_WORLD: o->world = arg; return 1;
+    case TRAINER_OPT_SEED:
+        return trainer_opt_count(prog, "--seed", arg, 0, UINT32_MAX, &o->seed) != 0 ? -1 : 1;
+    case TRAINER_OPT_INIT: o->init = arg; return 1;
+    case TRAINER_OPT_OUT: o->out = arg; return 1;
+    case TRAINER_OPT_LOG:
+        if (arg[0] == '\0') {
+            return trainer_opt_bad(prog, "--log", arg, "a file name");
+        }
+        o->log = arg;
+        return 1;
+    case TRAINER_OPT_JOBS:
+        return trainer_opt_count(prog, "--jobs", arg, 1, o->jobs_max, &o->jobs) != 0 ? -1 : 1;
+    case TRAINER_OPT_QUIET: o->quiet = 1; return 1;
+    default: return 0;
+    }
+}
+
+void trainer_catch_signals(void (*on)(int))
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+void trainer_release_signals(void)
+{
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+}
+
+const char *trainer_train_world(nav_base_t base)
+{
+    static const char *const train[NAV_N_BASES] = {"train-bg", "train-bl", "train-br"};
+    return (unsigned)base < NAV_N_BASES ? train[base] : train[NAV_BG];
+}
+
+void trainer_inputs_init(trainer_inputs_t *in)
+{
+    memset(in, 0, sizeof *in);
+    world_init(&in->world);
+}
+
+void trainer_inputs_free(trainer_inputs_t *in)
+{
+    world_free(&in->world);
+    free(in->rules);
+    in->rules = NULL;
+}
+
+int trainer_build_rules(const char *init, nav_base_t base, int need_block, trainer_inputs_t *in,
+                        char *err, size_t errlen)
+{
+    rb_file_t *expert = calloc(1, sizeof *expert);
+    rb_file_t *from = NULL;
+    in->rules = calloc(1, sizeof *in->rules);
+    char *text = NULL;
+    size_t len = 0;
+    int rc = -1;
+    if (expert == NULL || in->rules == NULL) {
+        snprintf(err, errlen, "out of memory");
+        goto out;
+    }
+    if (rb_read_fcl_text("builtin:expert", fgctl_default_fcl, (size_t)fgctl_default_fcl_len,
+                         expert, err, errlen) != 0) {
+        goto out;
+    }
+    if (init == NULL) {
+        *in->rules = *expert;
+        snprintf(in->env.rules_spec, sizeof in->env.rules_spec, "builtin:expert");
+        in->env.rules_hash = learn_hash(fgctl_default_fcl, (size_t)fgctl_default_fcl_len);
+    } else {
+        from = calloc(1, sizeof *from);
+        if (from == NULL) {
+            snprintf(err, errlen, "out of memory");
+            goto out;
+        }
+        if (rb_slurp(init, &text, &len, err, errlen) != 0 ||
+            rb_read_fcl_text(init, text, len, from, err, errlen) != 0) {
+            goto out;
+        }
+        if (need_block && rb_find_block_const(from, learn_base_name(base)) == NULL) {
+            snprintf(err, errlen,
+                     "%s: no function block %s to start from, expected one (or --scratch to "
+                     "start from random messages with this file's other blocks)",
+                     init, learn_base_name(base));
+            goto out;
+        }
+        snprintf(in->env.rules_spec, sizeof in->env.rules_spec, "%s", init);
+        in->env.rules_hash = learn_hash(text, len);
+        rb_file_t *o = in->rules;
+        memset(o, 0, sizeof *o);
+        for (int k = 0; k < NAV_N_BASES; k++) {
+            const char *name = learn_base_name((nav_base_t)k);
+            const rb_block_t *b = rb_find_block_const(from, name);
+            o->block[o->n_blocks++] = b != NULL ? *b : *rb_find_block_const(expert, name);
+        }
+        for (int i = 0; i < from->n_blocks && o->n_blocks < RB_MAX_BLOCKS; i++) {
+            if (learn_base_of(from->block[i].name) < 0) {
+                o->block[o->n_blocks++] = from->block[i];
+            }
+        }
+    }
+    for (int i = 0; i < in->rules->n_blocks; i++) {
+        rb_block_link(&in->rules->block[i]);
+    }
+    ctl_rules_t check;
+    if (ctl_rules_from_file(in->rules, in->env.rules_spec, &check, err, errlen) != 0) {
+        goto out;
+    }
+    in->env.rules = in->rules;
+    rc = 0;
+out:
+    free(text);
+    free(expert);
+    free(from);
+    return rc;
+}
+
+int trainer_load_world(const char *spec, const char *robot, trainer_inputs_t *in, char *err,
+                       size_t errlen)
+{
+    if (world_load_arg(&in->world, spec, err, errlen) != 0) {
+        return -1;
+    }
+    if (in->world.n_robots == 0) {
+        snprintf(err, errlen, "%s: no robot to learn with, expected one", spec);
+        return -1;
+    }
+    in->env.robot = 0;
+    if (robot != NULL) {
+        in->env.robot = world_find_robot(&in->world, robot);
+        if (in->env.robot < 0) {
+            snprintf(err, errlen, "%s: no robot '%s'", spec, robot);
+            return -1;
+        }
+    }
+    char *text = world_to_string(&in->world);
+    if (text == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    in->env.world_hash = learn_hash(text, strlen(text));
+    free(text);
+    snprintf(in->env.world_spec, sizeof in->env.world_spec, "%s", spec);
+    in->env.world = &in->world;
+    return 0;
+}
