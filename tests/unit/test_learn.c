@@ -1,4 +1,5 @@
-/* test_learn.c: the trainer's learning runs (host/trainer/learn.c): the
+/* test_learn.c: the trainer's learning runs (host/trainer/learn.c) and its
+ * episode runner (learn_episode.c): the
  * reward, the start poses, determinism, resuming in the middle of an
  * episode, the learned controller file. */
 #include <math.h>
@@ -131,6 +132,82 @@ static void test_start_pose(void **state)
     learn_start_pose(&t->env, &d, 7, 3, &scratch, &x, &y, &th);
     assert_true(x == wr->x && y == wr->y);
     assert_near(th, wr->deg * M_PI / 180, 1e-12);
+    world_free(&scratch);
+    test_env_free(t);
+}
+
+/* The episode runner (learn_episode_*): a function of (seed, index, sim
+ * seed); learn_episode_run is begin, steps and end; a stop is honoured. */
+static void test_episode_runner(void **state)
+{
+    (void)state;
+    test_env_t *t = test_env_new("train-bg");
+    learn_def_t d = test_def(NAV_BG, 1);
+    char err[RB_ERR_MAX];
+    const rb_block_t *bg = rb_find_block_const(&t->rules, "BG");
+    assert_non_null(bg);
+    nav_def_t nav;
+    assert_int_equal(learn_nav_def(&t->env, NAV_BG, &bg->engine, &nav, err, sizeof err), 0);
+    assert_int_equal(nav.selector, NAV_SEL_FIXED);
+    assert_int_equal(nav.fixed_base, NAV_BG);
+    world_t scratch;
+    world_init(&scratch);
+    assert_int_equal(world_copy(&scratch, &t->world), 0);
+    learn_episode_t e = {.env = &t->env, .def = &d, .nav = &nav, .scratch = &scratch};
+    learn_episode_end(&e); /* nothing running: no-op */
+    assert_int_equal(learn_max_steps(&d), 150u);
+    int some_reward = 0;
+    for (uint32_t index = 0; index < 3; index++) {
+        uint64_t ss = learn_sim_seed(5, index);
+        learn_episode_result_t a, b;
+        assert_int_equal(learn_episode_run(&e, 5, index, ss, NULL, &a, err, sizeof err), 0);
+        assert_null(e.sim);
+        assert_int_equal(learn_episode_run(&e, 5, index, ss, NULL, &b, err, sizeof err), 0);
+        assert_true(a.reward == b.reward && a.steps == b.steps && a.success == b.success &&
+                    a.collision == b.collision);
+        assert_true(a.steps >= 1 && a.steps <= learn_max_steps(&d));
+        assert_false(a.success && a.collision);
+        some_reward |= a.reward != 0;
+        /* The same by hand. */
+        assert_int_equal(learn_episode_begin(&e, 5, index, ss, err, sizeof err), 0);
+        learn_episode_result_t m = {0};
+        for (;;) {
+            learn_outcome_t x;
+            nav_status_t halted = NAV_RUNNING;
+            int k = learn_episode_step(&e, &x, &halted, err, sizeof err);
+            assert_true(k == 0 || k == 1);
+            if (k == 1) {
+                m.success = halted == NAV_AT_GOAL;
+                m.collision = halted == NAV_BUMPED;
+                break;
+            }
+            if (x.o.collision) {
+                m.collision = 1;
+                break;
+            }
+            m.reward += learn_reward(&d, &x);
+            if (e.step >= e.max_steps) {
+                break;
+            }
+        }
+        m.steps = e.step;
+        learn_episode_end(&e);
+        assert_true(m.reward == a.reward && m.steps == a.steps && m.success == a.success &&
+                    m.collision == a.collision);
+    }
+    assert_true(some_reward);
+    /* Another simulation seed or start: another episode (the start pose moves). */
+    learn_episode_result_t x0, x1;
+    assert_int_equal(learn_episode_run(&e, 5, 0, learn_sim_seed(5, 0), NULL, &x0, err, sizeof err), 0);
+    assert_int_equal(learn_episode_run(&e, 5, 1, learn_sim_seed(5, 1), NULL, &x1, err, sizeof err), 0);
+    assert_true(x0.reward != x1.reward || x0.steps != x1.steps);
+    /* A stop already set: nothing runs. */
+    atomic_int stop;
+    atomic_init(&stop, 1);
+    learn_episode_result_t s;
+    assert_int_equal(learn_episode_run(&e, 5, 0, learn_sim_seed(5, 0), &stop, &s, err, sizeof err), 1);
+    assert_int_equal(s.steps, 0);
+    assert_null(e.sim);
     world_free(&scratch);
     test_env_free(t);
 }
@@ -300,6 +377,7 @@ int main(void)
         cmocka_unit_test(test_reward_shaping_bg),
         cmocka_unit_test(test_reward_shaping_wall),
         cmocka_unit_test(test_start_pose),
+        cmocka_unit_test(test_episode_runner),
         cmocka_unit_test(test_same_seed_same_run),
         cmocka_unit_test(test_resume_mid_episode),
         cmocka_unit_test(test_rules_file),
