@@ -1,7 +1,7 @@
 /* test_learn.c: the trainer's learning runs (host/trainer/learn.c) and its
- * episode runner (learn_episode.c): the
- * reward, the start poses, determinism, resuming in the middle of an
- * episode, the learned controller file. */
+ * episode runner (learn_episode.c): the reward, the start poses, one
+ * episode, determinism, resuming in the middle of an episode, the learned
+ * controller file. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
