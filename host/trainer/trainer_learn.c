@@ -347,23 +347,17 @@ int trainer_learn(int argc, char **argv)
                                       O_RUNS, O_KEEP, O_CHECK_EVERY, O_CHECK_EPISODES,
                                       O_KEEP_LAST, O_SHAPING, O_DISCOUNT};
     int given[O_LAST] = {0};
-    /* First pass: the base, because the defaults depend on it. */
+    /* First pass: the base, because the defaults depend on it. getopt_long
+     * with the same table, so that --base is recognised however the second
+     * pass will recognise it (an abbreviation such as --bas included). */
     int base = NAV_BG;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = NULL;
-        if (strcmp(a, "--") == 0) {
-            break;
-        }
-        if (strcmp(a, "--base") == 0 && i + 1 < argc) {
-            v = argv[i + 1];
-        } else if (strncmp(a, "--base=", 7) == 0) {
-            v = a + 7;
-        }
-        if (v != NULL) {
-            base = learn_base_of(v);
+    optind = 1;
+    opterr = 0;
+    for (int c1; (c1 = getopt_long(argc, argv, ":k:o:h", opts, NULL)) != -1;) {
+        if (c1 == O_BASE) {
+            base = learn_base_of(optarg);
             if (base < 0) {
-                fprintf(stderr, "trainer: --base '%s': expected BG, BL or BR\n", v);
+                fprintf(stderr, "trainer: --base '%s': expected BG, BL or BR\n", optarg);
                 return TRAINER_EXIT_USAGE;
             }
         }

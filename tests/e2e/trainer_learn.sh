@@ -130,6 +130,9 @@ $T --episodes 3 --time-limit 20 --seed 5 $Q -o "$tmp/one5.fcl" >/dev/null 2>&1
 cmp -s "$tmp/one5.fcl" "$tmp/p-s5.fcl"; check "a run in --runs = the same seed alone" $?
 
 # ---- --init: start from a file's block, keep its other blocks ----
+# An abbreviated --base (getopt_long takes it) sets the base's defaults too.
+$T --bas BR --episodes 1 --time-limit 10 $Q -o "$tmp/ab.fcl" >/dev/null 2>&1
+grep -q '^base BR$' "$tmp/ab.pop"; check "--bas BR learns BR" $?
 $T --base BL --init "$tmp/BG.fcl" --episodes 2 --time-limit 20 $Q -o "$tmp/i.fcl" >/dev/null 2>&1
 check "--init exits 0" $?
 block() { awk -v b=$1 '$1=="FUNCTION_BLOCK"{on=($2==b)} on' "$2"; }
