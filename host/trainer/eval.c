@@ -1,7 +1,9 @@
 /* eval.c: scoring rules in the simulator, every robot of a world at once. */
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "host/simulator/path.h"
 #include "host/simulator/render.h"
@@ -16,6 +18,8 @@ eval_opts_t eval_default_opts(void)
     o.time_limit = 300.0;
     o.selector = NAV_SEL_DISTANCE;
     o.control_dt = 0.1;
+    o.frame_every = 10;
+    o.px_per_m = 40.0;
     return o;
 }
 
@@ -81,9 +85,86 @@ static int eval_png(const world_t *w, sim_t *s, eval_robot_t *r, int n, uint64_t
     return rc;
 }
 
+/* A directory for pictures: made when missing; 0, or -1 with err. */
+static int eval_mkdir(const char *dir, char *err, size_t errlen)
+{
+    struct stat sb;
+    if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
+        snprintf(err, errlen, "%s:0: cannot create the directory (%s); expected a writable place "
+                 "for the frames", dir, strerror(errno));
+        return -1;
+    }
+    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        snprintf(err, errlen, "%s:0: not a directory; expected a directory for the frames", dir);
+        return -1;
+    }
+    return 0;
+}
+
+/* One frame of a simulation: the paths so far, every robot now, the
+ * collisions so far, the time. */
+static int eval_frame(render_t *pic, const world_t *w, sim_t *s, const eval_robot_t *r, int n,
+                      uint64_t seed, const char *dir, int index, char *err, size_t errlen)
+{
+    render_frame_reset(pic);
+    for (int i = 0; i < n; i++) {
+        const world_robot *wr = sim_robot(s, i);
+        char label[RENDER_LABEL_MAX];
+        snprintf(label, sizeof label, "%s%s", wr->name,
+                 r[i].hit ? ": collision" : r[i].done ? ": at the goal" : "");
+        render_start_goal(pic, i);
+        render_path(pic, r[i].trail, r[i].n_trail, i, label);
+    }
+    for (int i = 0; i < n; i++) {
+        if (r[i].hit) {
+            render_mark_collision(pic, r[i].hit_x, r[i].hit_y);
+        }
+        sim_pose p = sim_truth_pose(s, i);
+        render_robot(pic, i, p.x, p.y, p.theta);
+    }
+    char caption[160];
+    snprintf(caption, sizeof caption, "%s, seed %llu, t = %.1f s", w->name,
+             (unsigned long long)seed, sim_time(s));
+    render_caption(pic, caption);
+    return render_save_frame(pic, dir, index, err, errlen);
+}
+
+static void eval_add(eval_result_t *a, int collided, double clearance, int success, double path,
+                     double t, double shortest)
+{
+    a->runs++;
+    a->collisions += collided;
+    if (isfinite(clearance)) {
+        a->clearance_m += clearance;
+    }
+    if (success) {
+        a->successes++;
+        a->path_m += path;
+        a->time_s += t;
+        if (isfinite(shortest) && shortest > 0) {
+            a->shortest_m += shortest;
+            a->path_ratio += path / shortest;
+        }
+    }
+}
+
+static void eval_finish(eval_result_t *out)
+{
+    if (out->runs > 0) {
+        out->clearance_m /= out->runs;
+    }
+    if (out->successes > 0) {
+        out->path_m /= out->successes;
+        out->shortest_m /= out->successes;
+        out->path_ratio /= out->successes;
+        out->time_s /= out->successes;
+    }
+}
+
 /* One simulation: all robots until each is at its goal or time runs out. */
 static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_t *o,
-                    uint64_t seed, const char *png_dir, eval_result_t *acc, char *err,
+                    uint64_t seed, const char *png_dir, const char *frames_dir,
+                    eval_result_t *acc, eval_result_t *racc, int max_robots, char *err,
                     size_t errlen)
 {
     sim_def sd = sim_default_def();
@@ -119,10 +200,26 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
         }
         r[i].shortest = len;
     }
+    int trails = png_dir != NULL || frames_dir != NULL;
+    render_t *pic = NULL;
+    char fdir[4096];
+    int frame = 0, steps = 0, every = o->frame_every > 0 ? o->frame_every : 10;
+    if (frames_dir != NULL) {
+        snprintf(fdir, sizeof fdir, "%s/%s", frames_dir, w->name);
+        pic = (eval_mkdir(frames_dir, err, errlen) == 0 && eval_mkdir(fdir, err, errlen) == 0)
+                  ? render_begin(w, o->px_per_m > 0 ? o->px_per_m : 40.0, err, errlen)
+                  : NULL;
+        if (pic == NULL) {
+            free(r);
+            sim_destroy(s);
+            return -1;
+        }
+    }
     int remaining = n;
+    int rc = 0;
     while (remaining > 0 && sim_time(s) < o->time_limit) {
         for (int i = 0; i < n; i++) {
-            if (png_dir != NULL) {
+            if (trails) {
                 sim_pose p = sim_truth_pose(s, i);
                 eval_trail_add(&r[i], p.x, p.y);
                 if (!r[i].hit && sim_collisions(s, i) > 0) {
@@ -139,7 +236,11 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
                 if (hal_frame_to_nav(&r[i].frame, d, &r[i].sensors) != HAL_OK) {
                     snprintf(err, errlen, "%s: robot %s's frame does not fit the controller",
                              w->name, d->name);
+                    for (int j = 0; j < n; j++) {
+                        free(r[j].trail);
+                    }
                     free(r);
+                    render_end(pic);
                     sim_destroy(s);
                     return -1;
                 }
@@ -160,33 +261,52 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
             }
             (void)sim_set_cmd(s, i, &cmd);
         }
+        /* Frames at steps 0, N, 2N, ... (the poses before the step). */
+        if (pic != NULL && rc == 0 && steps % every == 0) {
+            if (frame > 99999) {
+                snprintf(err, errlen, "%s:0: more than 100000 frames; expected a larger "
+                         "--frame-every", fdir);
+                rc = -1;
+            } else {
+                rc = eval_frame(pic, w, s, r, n, seed, fdir, frame++, err, errlen);
+            }
+        }
         sim_step(s, o->control_dt);
+        steps++;
     }
-    int rc = 0;
-    if (png_dir != NULL) {
+    if (pic != NULL && rc == 0) {
+        /* The last frame: the end of the run, collisions marked. */
+        for (int i = 0; i < n; i++) {
+            sim_pose p = sim_truth_pose(s, i);
+            eval_trail_add(&r[i], p.x, p.y);
+            if (!r[i].hit && sim_collisions(s, i) > 0) {
+                r[i].hit = 1;
+                r[i].hit_x = p.x;
+                r[i].hit_y = p.y;
+            }
+        }
+        rc = frame > 99999 ? -1 : eval_frame(pic, w, s, r, n, seed, fdir, frame, err, errlen);
+    }
+    render_end(pic);
+    if (png_dir != NULL && rc == 0) {
         rc = eval_png(w, s, r, n, seed, png_dir, err, errlen);
     }
     for (int i = 0; i < n; i++) {
         free(r[i].trail);
         int collided = sim_collisions(s, i) > 0;
-        acc->runs++;
-        acc->collisions += collided;
-        if (isfinite(r[i].clearance)) {
-            acc->clearance_m += r[i].clearance;
-        }
-        if (r[i].done && !collided) {
+        int success = r[i].done && !collided;
+        double path = 0.0;
+        if (success) {
             /* The run stops within the goal tolerance; the last straight bit
              * to the goal counts, so that paths compare with the shortest. */
             const world_robot *wr = sim_robot(s, i);
             sim_pose end = sim_truth_pose(s, i);
-            double path = sim_distance(s, i) + hypot(wr->goal_x - end.x, wr->goal_y - end.y);
-            acc->successes++;
-            acc->path_m += path;
-            acc->time_s += r[i].t_goal;
-            if (isfinite(r[i].shortest) && r[i].shortest > 0) {
-                acc->shortest_m += r[i].shortest;
-                acc->path_ratio += path / r[i].shortest;
-            }
+            path = sim_distance(s, i) + hypot(wr->goal_x - end.x, wr->goal_y - end.y);
+        }
+        eval_add(acc, collided, r[i].clearance, success, path, r[i].t_goal, r[i].shortest);
+        if (racc != NULL && i < max_robots) {
+            eval_add(&racc[i], collided, r[i].clearance, success, path, r[i].t_goal,
+                     r[i].shortest);
         }
     }
     free(r);
@@ -194,27 +314,40 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
     return rc;
 }
 
-int eval_world(const world_t *w, const char *name, const ctl_rules_t *rules,
-               const eval_opts_t *o, eval_result_t *out, char *err, size_t errlen)
+int eval_world_robots(const world_t *w, const char *name, const ctl_rules_t *rules,
+                      const eval_opts_t *o, eval_result_t *out, eval_result_t *robots,
+                      int max_robots, int *n_robots, char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
     snprintf(out->world, sizeof out->world, "%s", name);
+    int nr = w->n_robots;
+    int m = robots != NULL ? (nr < max_robots ? nr : max_robots) : 0;
+    for (int i = 0; i < m; i++) {
+        memset(&robots[i], 0, sizeof robots[i]);
+        snprintf(robots[i].world, sizeof robots[i].world, "%s", w->robot[i].name);
+    }
+    if (n_robots != NULL) {
+        *n_robots = nr;
+    }
     for (int k = 1; k <= o->seeds; k++) {
         const char *png = (k == 1) ? o->png_dir : NULL;
-        if (eval_one(w, rules, o, o->seed_base + (uint64_t)k, png, out, err, errlen) != 0) {
+        const char *frames = (k == 1) ? o->frames_dir : NULL;
+        if (eval_one(w, rules, o, o->seed_base + (uint64_t)k, png, frames, out,
+                     m > 0 ? robots : NULL, m, err, errlen) != 0) {
             return -1;
         }
     }
-    if (out->runs > 0) {
-        out->clearance_m /= out->runs;
-    }
-    if (out->successes > 0) {
-        out->path_m /= out->successes;
-        out->shortest_m /= out->successes;
-        out->path_ratio /= out->successes;
-        out->time_s /= out->successes;
+    eval_finish(out);
+    for (int i = 0; i < m; i++) {
+        eval_finish(&robots[i]);
     }
     return 0;
+}
+
+int eval_world(const world_t *w, const char *name, const ctl_rules_t *rules,
+               const eval_opts_t *o, eval_result_t *out, char *err, size_t errlen)
+{
+    return eval_world_robots(w, name, rules, o, out, NULL, 0, NULL, err, errlen);
 }
 
 eval_result_t eval_overall(const eval_result_t *r, int n)
@@ -257,6 +390,36 @@ void eval_print_json(FILE *f, const eval_result_t *r, int overall)
             r->clearance_m);
 }
 
+void eval_print_json_robots(FILE *f, const eval_result_t *r, const eval_result_t *robots,
+                            int n_robots)
+{
+    fprintf(f,
+            "{\"world\": \"%s\", \"runs\": %d, \"successes\": %d, \"collisions\": %d, "
+            "\"path_m\": %.3f, \"shortest_m\": %.3f, \"path_ratio\": %.4f, \"time_s\": %.2f, "
+            "\"clearance_m\": %.3f, \"robots\": [",
+            r->world, r->runs, r->successes, r->collisions, r->path_m, r->shortest_m, r->path_ratio,
+            r->time_s, r->clearance_m);
+    for (int i = 0; robots != NULL && i < n_robots; i++) {
+        const eval_result_t *x = &robots[i];
+        fprintf(f,
+                "%s{\"robot\": \"%s\", \"index\": %d, \"runs\": %d, \"successes\": %d, "
+                "\"collisions\": %d, \"path_m\": %.3f, \"shortest_m\": %.3f, "
+                "\"path_ratio\": %.4f, \"time_s\": %.2f, \"clearance_m\": %.3f}",
+                i ? ", " : "", x->world, i, x->runs, x->successes, x->collisions, x->path_m,
+                x->shortest_m, x->path_ratio, x->time_s, x->clearance_m);
+    }
+    fprintf(f, "]}");
+}
+
+void eval_print_row(FILE *f, const eval_result_t *x, int indent)
+{
+    char name[WORLD_NAME_MAX + 4];
+    snprintf(name, sizeof name, "%s%s", indent ? "  " : "", x->world);
+    fprintf(f, "%-12s %5d %9d %10d %8.2f %10.2f %6.2f %7.1f %9.2f\n", name, x->runs,
+            x->successes, x->collisions, x->path_m, x->shortest_m, x->path_ratio, x->time_s,
+            x->clearance_m);
+}
+
 void eval_print_table(FILE *f, const eval_result_t *r, int n, const eval_result_t *overall)
 {
     fprintf(f, "%-12s %5s %9s %10s %8s %10s %6s %7s %9s\n", "world", "runs", "successes",
@@ -266,8 +429,6 @@ void eval_print_table(FILE *f, const eval_result_t *r, int n, const eval_result_
         if (x == NULL) {
             break;
         }
-        fprintf(f, "%-12s %5d %9d %10d %8.2f %10.2f %6.2f %7.1f %9.2f\n", x->world, x->runs,
-                x->successes, x->collisions, x->path_m, x->shortest_m, x->path_ratio, x->time_s,
-                x->clearance_m);
+        eval_print_row(f, x, 0);
     }
 }

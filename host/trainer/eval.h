@@ -20,6 +20,9 @@ typedef struct {
     int selector;        /* nav_selector_t (distance) */
     double control_dt;   /* s (0.1) */
     const char *png_dir; /* a picture of each world's first run, or NULL */
+    const char *frames_dir; /* frames of each world's first run, DIR/WORLD/frame-NNNNN.png */
+    int frame_every;     /* control steps between frames (10; 0 means 10) */
+    double px_per_m;     /* picture scale (40; 0 means 40) */
 } eval_opts_t;
 
 eval_opts_t eval_default_opts(void);
@@ -40,11 +43,25 @@ typedef struct {
 int eval_world(const world_t *w, const char *name, const ctl_rules_t *rules,
                const eval_opts_t *o, eval_result_t *out, char *err, size_t errlen);
 
+/* The same, and per robot: robots[i] (i < the world's robot count, at most
+ * max_robots of them are filled; robots may be NULL) holds robot i's figures
+ * over the seeds, its "world" field the robot's name. *n_robots (may be
+ * NULL) gets the world's robot count. */
+int eval_world_robots(const world_t *w, const char *name, const ctl_rules_t *rules,
+                      const eval_opts_t *o, eval_result_t *out, eval_result_t *robots,
+                      int max_robots, int *n_robots, char *err, size_t errlen);
+
 /* The overall figures of several results (world "overall"). */
 eval_result_t eval_overall(const eval_result_t *r, int n);
 
 /* One result as a JSON object (with "world" unless overall is set). */
 void eval_print_json(FILE *f, const eval_result_t *r, int overall);
+/* The same with a "robots" array: {"robot": NAME, "index": i, "runs": ...}
+ * per robot (robots NULL or n_robots 0: an empty array). */
+void eval_print_json_robots(FILE *f, const eval_result_t *r, const eval_result_t *robots,
+                            int n_robots);
 void eval_print_table(FILE *f, const eval_result_t *r, int n, const eval_result_t *overall);
+/* One table row, indented under its world when indent is set (a robot). */
+void eval_print_row(FILE *f, const eval_result_t *x, int indent);
 
 #endif /* EVAL_H */

@@ -14,7 +14,9 @@ static void eval_usage(FILE *f)
 {
     fprintf(f,
             "usage: trainer eval [--rules FILE.fcl] [--world FILE|NAME ...] [--seeds N]\n"
-            "                    [--selector distance|bearing] [--time-limit S] [--json]\n"
+            "                    [--seed-base B] [--selector distance|bearing]\n"
+            "                    [--time-limit S] [--json] [--png DIR] [--frames DIR]\n"
+            "                    [--frame-every N] [--px-per-m P]\n"
             "\n"
             "Runs the controller with its behaviour selector on every robot of each world\n"
             "(all robots of a world at once, each to its own goal), over N seeds, and\n"
@@ -22,6 +24,9 @@ static void eval_usage(FILE *f)
             "collision within the time limit), collisions (runs with one), mean path\n"
             "length and mean shortest path of the successful runs, their mean ratio,\n"
             "mean time, and mean clearance (the smallest range reading of a run).\n"
+            "Worlds with several robots also get the same figures per robot (rows\n"
+            "indented under the world; in JSON a \"robots\" array per world, each\n"
+            "{\"robot\": NAME, \"index\": I, \"runs\": ..., the world's other keys}).\n"
             "\n"
             "  --rules FILE.fcl   the controller (default: the built-in expert rules)\n"
             "  --world W          a world file or built-in name; repeatable (default:\n"
@@ -32,6 +37,11 @@ static void eval_usage(FILE *f)
             "  --time-limit S     simulated seconds per simulation (300)\n"
             "  --json             one JSON object: {\"worlds\": [...], \"overall\": {...}}\n"
             "  --png DIR          a picture of each world's first simulation, DIR/WORLD.png\n"
+            "  --frames DIR       frames of each world's first simulation (seed B+1):\n"
+            "                     DIR/WORLD/frame-00000.png ... every N control steps and\n"
+            "                     at the end (directories made when missing)\n"
+            "  --frame-every N    control steps between frames (10, i.e. 1 s)\n"
+            "  --px-per-m P       scale of --png and --frames pictures (40)\n"
             "\n"
             "Exit codes: 0 done, 1 bad rule file or world, 2 bad command line.\n");
 }
@@ -43,7 +53,8 @@ int trainer_eval(int argc, char **argv)
         {"seeds", required_argument, NULL, 's'},   {"selector", required_argument, NULL, 'S'},
         {"time-limit", required_argument, NULL, 't'}, {"json", no_argument, NULL, 'j'},
         {"png", required_argument, NULL, 'p'},     {"seed-base", required_argument, NULL, 'B'},
-        {"help", no_argument, NULL, 'h'},
+        {"frames", required_argument, NULL, 'f'}, {"frame-every", required_argument, NULL, 'F'},
+        {"px-per-m", required_argument, NULL, 'P'}, {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
     eval_opts_t o = eval_default_opts();
@@ -101,6 +112,24 @@ int trainer_eval(int argc, char **argv)
         }
         case 'j': json = 1; break;
         case 'p': o.png_dir = optarg; break;
+        case 'f': o.frames_dir = optarg; break;
+        case 'F': {
+            long v = strtol(optarg, &end, 10);
+            if (*end != '\0' || v < 1 || v > 1000000) {
+                fprintf(stderr, "trainer eval: --frame-every '%s': expected 1..1000000 steps\n",
+                        optarg);
+                return TRAINER_EXIT_USAGE;
+            }
+            o.frame_every = (int)v;
+            break;
+        }
+        case 'P':
+            o.px_per_m = strtod(optarg, &end);
+            if (*end != '\0' || !(o.px_per_m >= 1.0 && o.px_per_m <= 1000.0)) {
+                fprintf(stderr, "trainer eval: --px-per-m '%s': expected 1..1000\n", optarg);
+                return TRAINER_EXIT_USAGE;
+            }
+            break;
         case 'h': eval_usage(stdout); return TRAINER_EXIT_OK;
         default: eval_usage(stderr); return TRAINER_EXIT_USAGE;
         }
@@ -124,12 +153,21 @@ int trainer_eval(int argc, char **argv)
         return TRAINER_EXIT_INPUT;
     }
     eval_result_t res[EVAL_MAX_WORLDS];
+    /* Per robot: WORLD_MAX_ROBOTS results per world, on the heap. */
+    eval_result_t *rob = calloc((size_t)n_worlds * WORLD_MAX_ROBOTS, sizeof *rob);
+    int n_rob[EVAL_MAX_WORLDS] = {0};
+    if (rob == NULL) {
+        fprintf(stderr, "trainer eval: out of memory\n");
+        free(file);
+        return TRAINER_EXIT_INPUT;
+    }
     int rc = TRAINER_EXIT_OK;
     for (int i = 0; i < n_worlds && rc == TRAINER_EXIT_OK; i++) {
         world_t w;
         world_init(&w);
         if (world_load_arg(&w, worlds[i], err, sizeof err) != 0 ||
-            eval_world(&w, w.name, &rules, &o, &res[i], err, sizeof err) != 0) {
+            eval_world_robots(&w, w.name, &rules, &o, &res[i], rob + (size_t)i * WORLD_MAX_ROBOTS,
+                              WORLD_MAX_ROBOTS, &n_rob[i], err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             rc = TRAINER_EXIT_INPUT;
         } else if (!json) {
@@ -143,16 +181,25 @@ int trainer_eval(int argc, char **argv)
             printf("{\"worlds\": [");
             for (int i = 0; i < n_worlds; i++) {
                 printf("%s", i ? ", " : "");
-                eval_print_json(stdout, &res[i], 0);
+                eval_print_json_robots(stdout, &res[i], rob + (size_t)i * WORLD_MAX_ROBOTS,
+                                       n_rob[i]);
             }
             printf("], \"overall\": ");
             eval_print_json(stdout, &all, 1);
             printf("}\n");
         } else {
             fprintf(stderr, "\n");
-            eval_print_table(stdout, res, n_worlds, &all);
+            eval_print_table(stdout, res, 0, NULL);
+            for (int i = 0; i < n_worlds; i++) {
+                eval_print_row(stdout, &res[i], 0);
+                for (int k = 0; n_rob[i] > 1 && k < n_rob[i]; k++) {
+                    eval_print_row(stdout, &rob[(size_t)i * WORLD_MAX_ROBOTS + k], 1);
+                }
+            }
+            eval_print_row(stdout, &all, 0);
         }
     }
+    free(rob);
     free(file);
     return rc;
 }

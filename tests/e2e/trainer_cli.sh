@@ -34,6 +34,50 @@ t_parts=$(for b in 0 1 2; do ./trainer eval --world open --seeds 1 --seed-base $
 
 ./trainer eval --world crossing --seeds 1 --json >"$tmp/x.json" 2>/dev/null
 python3 -c "import json,sys; d=json.load(open('$tmp/x.json')); assert d['worlds'][0]['runs']==4, d" ; check "a four-robot world counts four runs" $?
+python3 - "$tmp/x.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+w = d["worlds"][0]
+keys = {"runs", "successes", "collisions", "path_m", "shortest_m", "path_ratio", "time_s",
+        "clearance_m"}
+rs = w["robots"]
+assert [r["robot"] for r in rs] == ["r1", "r2", "r3", "r4"], rs
+assert [r["index"] for r in rs] == [0, 1, 2, 3], rs
+for r in rs:
+    assert keys <= set(r) and r["runs"] == 1, r
+# The robots add up to the world; the means are the successes' means.
+for k in ("runs", "successes", "collisions"):
+    assert sum(r[k] for r in rs) == w[k], k
+if w["successes"]:
+    t = sum(r["time_s"] * r["successes"] for r in rs) / w["successes"]
+    assert abs(t - w["time_s"]) < 0.02, (t, w["time_s"])
+assert "robots" not in d["overall"]
+PY
+check "a four-robot world: per-robot records that add up to the world's" $?
+./trainer eval --world head-on --seeds 2 --json 2>/dev/null | python3 -c "
+import json, sys
+w = json.load(sys.stdin)['worlds'][0]
+assert len(w['robots']) == 2 and all(r['runs'] == 2 for r in w['robots']), w
+assert sum(r['collisions'] for r in w['robots']) == w['collisions'], w"
+check "head-on: two robots, two seeds each" $?
+./trainer eval --world crossing --seeds 1 2>/dev/null | grep -c '^  r[1-4] ' | grep -qx 4
+check "the text table has a row per robot under a multi-robot world" $?
+
+# --frames: one run's frames, PNGs, every N steps and at the end; the scores unchanged.
+./trainer eval --world open --seeds 2 --json --frames "$tmp/fr" --frame-every 50 >"$tmp/f.json" 2>"$tmp/err"
+check "eval --frames exits 0" $?
+n=$(ls "$tmp/fr/open" | grep -c '^frame-[0-9]\{5\}\.png$')
+[ "$n" -ge 3 ] && [ "$(head -c 8 "$tmp/fr/open/frame-00000.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]
+check "frames are PNGs in DIR/WORLD ($n of them)" $?
+./trainer eval --world open --seeds 1 --json --frame-every 10 --frames "$tmp/fr10" >/dev/null 2>&1
+n10=$(ls "$tmp/fr10/open" | wc -l)
+[ "$n10" -gt "$n" ]; check "a smaller --frame-every gives more frames ($n10 > $n)" $?
+./trainer eval --world open --seeds 2 --json >"$tmp/nof.json" 2>/dev/null
+cmp -s "$tmp/f.json" "$tmp/nof.json"; check "the scores are the same with and without frames" $?
+: >"$tmp/afile"
+./trainer eval --world open --seeds 1 --frames "$tmp/afile" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -q "afile:0: " "$tmp/err"; check "--frames on a file: exit 1, path:0: message" $?
+./trainer eval --frame-every 0 >/dev/null 2>&1; check "bad --frame-every exits 2" "$([ $? -eq 2 ]; echo $?)"
 
 printf 'world bad\nbounds 5 5\nbox 1 1 0 1\n' >"$tmp/bad.world"
 ./trainer eval --world "$tmp/bad.world" >/dev/null 2>"$tmp/err"; rc=$?
