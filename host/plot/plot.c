@@ -5,6 +5,11 @@
  *   fgplot line DATA.tsv -o OUT.png [--title T] [--xlabel X] [--ylabel Y]
  *                        [--ymin A] [--ymax B] [--size WxH]
  *   fgplot bar  DATA.tsv -o OUT.png [same options]
+ *   fgplot sheet -o OUT.png [--cols C] [--scale F] [--title T] IMG.png ...
+ *
+ * sheet: a contact sheet, the PNGs (e.g. trainer eval --frames) scaled by F
+ * (0.5) and laid out C (3) per row in the order given, each under its file
+ * name, with the title above.
  *
  * DATA.tsv: tab-separated; the first line names the columns. The first
  * column is x (line: a number; bar: a category label); every other column
@@ -47,6 +52,10 @@ static void usage(FILE *f)
             "DATA.tsv: tab-separated, a header line, the first column x (bar: a category),\n"
             "the others series; columns \"S:lo\" and \"S:hi\" are series S's interval.\n"
             "Missing values: nan, - or empty. The PNG is written atomically.\n"
+            "\n"
+            "       fgplot sheet -o OUT.png [--cols C] [--scale F] [--title T] IMG.png ...\n"
+            "a contact sheet: the images scaled by F (0.5), C (3) per row, each captioned\n"
+            "with its file name.\n"
             "Exit codes: 0 done, 1 bad data, 2 bad command line, 3 read/write failure.\n");
 }
 
@@ -452,11 +461,128 @@ static int save_png(cairo_surface_t *s, const char *path)
     return 0;
 }
 
+#define SHEET_MAX 64
+#define SHEET_PAD 8
+#define SHEET_CAPTION 18
+
+static int sheet(int argc, char **argv)
+{
+    const char *out = NULL, *title = NULL, *img[SHEET_MAX];
+    int n = 0, cols = 3;
+    double scale = 0.5;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        char *end = NULL;
+        if (a[0] != '-') {
+            if (n == SHEET_MAX) {
+                fprintf(stderr, "fgplot: sheet: more than %d images\n", SHEET_MAX);
+                return 2;
+            }
+            img[n++] = a;
+            continue;
+        }
+        if (v == NULL) {
+            fprintf(stderr, "fgplot: %s needs a value\n", a);
+            return 2;
+        }
+        if (strcmp(a, "-o") == 0) {
+            out = v;
+        } else if (strcmp(a, "--title") == 0) {
+            title = v;
+        } else if (strcmp(a, "--cols") == 0) {
+            long c = strtol(v, &end, 10);
+            if (*end != '\0' || c < 1 || c > 16) {
+                fprintf(stderr, "fgplot: --cols '%s': expected 1..16\n", v);
+                return 2;
+            }
+            cols = (int)c;
+        } else if (strcmp(a, "--scale") == 0) {
+            scale = strtod(v, &end);
+            if (*end != '\0' || !(scale >= 0.05 && scale <= 2.0)) {
+                fprintf(stderr, "fgplot: --scale '%s': expected 0.05..2\n", v);
+                return 2;
+            }
+        } else {
+            fprintf(stderr, "fgplot: unexpected argument '%s'\n", a);
+            return 2;
+        }
+        i++;
+    }
+    if (out == NULL || n == 0) {
+        fprintf(stderr, "fgplot: sheet needs -o OUT.png and at least one image\n");
+        return 2;
+    }
+    cairo_surface_t *src[SHEET_MAX];
+    int cw = 0, ch = 0;
+    for (int k = 0; k < n; k++) {
+        src[k] = cairo_image_surface_create_from_png(img[k]);
+        if (cairo_surface_status(src[k]) != CAIRO_STATUS_SUCCESS) {
+            fprintf(stderr, "%s:0: cannot read as PNG (%s); expected a PNG image\n", img[k],
+                    cairo_status_to_string(cairo_surface_status(src[k])));
+            for (int j = 0; j <= k; j++) {
+                cairo_surface_destroy(src[j]);
+            }
+            return 1;
+        }
+        int w = (int)ceil(cairo_image_surface_get_width(src[k]) * scale);
+        int h = (int)ceil(cairo_image_surface_get_height(src[k]) * scale);
+        cw = w > cw ? w : cw;
+        ch = h > ch ? h : ch;
+    }
+    int c = n < cols ? n : cols, rows = (n + cols - 1) / cols;
+    int top = title ? 28 : 0;
+    int W = SHEET_PAD + c * (cw + SHEET_PAD);
+    int H = top + SHEET_PAD + rows * (ch + SHEET_CAPTION + SHEET_PAD);
+    int rc = 0;
+    if (W > 16384 || H > 16384) {
+        fprintf(stderr, "fgplot: sheet: %dx%d pixels is too large; expected a smaller --scale\n",
+                W, H);
+        rc = 2;
+    } else {
+        cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+        cairo_t *cr = cairo_create(s);
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_paint(cr);
+        cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+        cairo_set_font_size(cr, 16);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        if (title) {
+            text_at(cr, SHEET_PAD, 20, title, 0, 0.5);
+        }
+        cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                               CAIRO_FONT_WEIGHT_NORMAL);
+        cairo_set_font_size(cr, 12);
+        for (int k = 0; k < n; k++) {
+            double x = SHEET_PAD + (k % cols) * (cw + SHEET_PAD);
+            double y = top + SHEET_PAD + (k / cols) * (ch + SHEET_CAPTION + SHEET_PAD);
+            const char *base = strrchr(img[k], '/');
+            cairo_set_source_rgb(cr, 0, 0, 0);
+            text_at(cr, x, y + SHEET_CAPTION / 2.0, base ? base + 1 : img[k], 0, 0.5);
+            cairo_save(cr);
+            cairo_translate(cr, x, y + SHEET_CAPTION);
+            cairo_scale(cr, scale, scale);
+            cairo_set_source_surface(cr, src[k], 0, 0);
+            cairo_paint(cr);
+            cairo_restore(cr);
+        }
+        cairo_destroy(cr);
+        rc = save_png(s, out);
+        cairo_surface_destroy(s);
+    }
+    for (int k = 0; k < n; k++) {
+        cairo_surface_destroy(src[k]);
+    }
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
         usage(stdout);
         return 0;
+    }
+    if (argc >= 2 && strcmp(argv[1], "sheet") == 0) {
+        return sheet(argc, argv);
     }
     if (argc < 3 || (strcmp(argv[1], "line") != 0 && strcmp(argv[1], "bar") != 0)) {
         usage(stderr);
