@@ -5,11 +5,13 @@
  *   fgplot line DATA.tsv -o OUT.png [--title T] [--xlabel X] [--ylabel Y]
  *                        [--ymin A] [--ymax B] [--size WxH]
  *   fgplot bar  DATA.tsv -o OUT.png [same options]
- *   fgplot sheet -o OUT.png [--cols C] [--scale F] [--title T] IMG.png ...
+ *   fgplot sheet -o OUT.png [--cols C] [--scale F] [--title T] [--labels A,B,..]
+ *                IMG.png ...
  *
  * sheet: a contact sheet, the PNGs (e.g. trainer eval --frames) scaled by F
- * (0.5) and laid out C (3) per row in the order given, each under its file
- * name, with the title above.
+ * (0.5) and laid out C (3) per row in the order given, each under its label
+ * (--labels, comma-separated, in order; else its file name), with the title
+ * above.
  *
  * DATA.tsv: tab-separated; the first line names the columns. The first
  * column is x (line: a number; bar: a category label); every other column
@@ -53,9 +55,10 @@ static void usage(FILE *f)
             "the others series; columns \"S:lo\" and \"S:hi\" are series S's interval.\n"
             "Missing values: nan, - or empty. The PNG is written atomically.\n"
             "\n"
-            "       fgplot sheet -o OUT.png [--cols C] [--scale F] [--title T] IMG.png ...\n"
+            "       fgplot sheet -o OUT.png [--cols C] [--scale F] [--title T]\n"
+            "                    [--labels A,B,...] IMG.png ...\n"
             "a contact sheet: the images scaled by F (0.5), C (3) per row, each captioned\n"
-            "with its file name.\n"
+            "with its label (--labels, comma-separated) or its file name.\n"
             "Exit codes: 0 done, 1 bad data, 2 bad command line, 3 read/write failure.\n");
 }
 
@@ -467,7 +470,7 @@ static int save_png(cairo_surface_t *s, const char *path)
 
 static int sheet(int argc, char **argv)
 {
-    const char *out = NULL, *title = NULL, *img[SHEET_MAX];
+    const char *out = NULL, *title = NULL, *img[SHEET_MAX], *labels = NULL;
     int n = 0, cols = 3;
     double scale = 0.5;
     for (int i = 2; i < argc; i++) {
@@ -489,6 +492,8 @@ static int sheet(int argc, char **argv)
             out = v;
         } else if (strcmp(a, "--title") == 0) {
             title = v;
+        } else if (strcmp(a, "--labels") == 0) {
+            labels = v;
         } else if (strcmp(a, "--cols") == 0) {
             long c = strtol(v, &end, 10);
             if (*end != '\0' || c < 1 || c > 16) {
@@ -556,8 +561,19 @@ static int sheet(int argc, char **argv)
             double x = SHEET_PAD + (k % cols) * (cw + SHEET_PAD);
             double y = top + SHEET_PAD + (k / cols) * (ch + SHEET_CAPTION + SHEET_PAD);
             const char *base = strrchr(img[k], '/');
+            char lab[128];
+            snprintf(lab, sizeof lab, "%s", base ? base + 1 : img[k]);
+            const char *l = labels;
+            for (int j = 0; l != NULL && j < k; j++) {
+                l = strchr(l, ',');
+                l = l ? l + 1 : NULL;
+            }
+            if (l != NULL) {
+                size_t len = strcspn(l, ",");
+                snprintf(lab, sizeof lab, "%.*s", (int)(len < 127 ? len : 127), l);
+            }
             cairo_set_source_rgb(cr, 0, 0, 0);
-            text_at(cr, x, y + SHEET_CAPTION / 2.0, base ? base + 1 : img[k], 0, 0.5);
+            text_at(cr, x, y + SHEET_CAPTION / 2.0, lab, 0, 0.5);
             cairo_save(cr);
             cairo_translate(cr, x, y + SHEET_CAPTION);
             cairo_scale(cr, scale, scale);

@@ -18,7 +18,72 @@ printf 'x\ta\n0\tzz\n' >"$tmp/bad.tsv"
 [ $rc = 1 ] && grep -q "bad.tsv:2:" "$tmp/err" && [ ! -e "$tmp/bad.png" ]; check "fgplot: bad cell is file:line, exit 1, no file" $?
 "$plot" pie "$tmp/d.tsv" -o "$tmp/x.png" 2>/dev/null; [ $? = 2 ]; check "fgplot: bad kind exits 2" $?
 
-tools/experiments --smoke --plot "$plot" --out "$tmp/out" >"$tmp/log" 2>&1; rc=$?
+# The driver's log reader and curves on hand-made logs of the two formats
+# (trainer learn --log, trainer pitt --log), plotted by fgplot.
+python3 - "$tmp" "$plot" <<'PY'
+import importlib.machinery, importlib.util, os, subprocess, sys
+tmp, plot = sys.argv[1], sys.argv[2]
+ld = importlib.machinery.SourceFileLoader("experiments", "tools/experiments")
+spec = importlib.util.spec_from_loader("experiments", ld)
+X = importlib.util.module_from_spec(spec)
+ld.exec_module(X)
+errors = []
+def write(name, text):
+    p = os.path.join(tmp, name)
+    open(p, "w").write(text)
+    return p
+H = "episode\tsteps\treward\tsuccess\tcollision\tmean_strength\n"
+a = write("a.tsv", H + "".join("%d\t%d\t%g\t%d\t%d\t9.5\n" % (e, 100 + e, e / 10.0, e > 6, e <= 6)
+                               for e in range(1, 11)))
+b = write("b.tsv", H + "".join("%d\t%d\t%g\t%d\t%d\t9.5\n" % (e, 50, 1.0, e > 8, 0)
+                               for e in range(1, 11)))
+ra, rb = X.read_log(a, X.LEARN_LOG_HEADER), X.read_log(b, X.LEARN_LOG_HEADER)
+if len(ra) != 10 or ra[0] != {"episode": 1, "steps": 101, "reward": 0.1, "success": 0,
+                              "collision": 1, "mean_strength": 9.5}:
+    errors.append("read_log: %r" % ra[:1])
+if sum(r["steps"] for r in ra) != 1055:
+    errors.append("steps column sum")
+w, bins = X.binned([ra, rb], "episode", ["success", "reward"], bins=5)
+# windows of 2 episodes; the last (9, 10): a 1.0, b 1.0 -> mean 1; first: 0, 0
+if w != 2 or len(bins) != 5 or bins[-1][0] != 10 or bins[-1][1]["success"] != (1.0, 1.0, 1.0):
+    errors.append("binned: %r" % bins)
+m, lo, hi = bins[0][1]["reward"]
+if abs(m - 0.575) > 1e-9 or abs(lo - 0.15) > 1e-9 or hi != 1.0:
+    errors.append("binned reward: %r" % (bins[0][1]["reward"],))
+for bad, where in [("episode\tsteps\n1\t2\n", ":1: header"),
+                   (H + "1\t2\t3\t1\t0\n", ":2: 5 cells"),
+                   (H + "1\t2\t3\t1\t0\t9.5\n2\tx\t3\t1\t0\t9\n", ":3: a cell")]:
+    try:
+        X.read_log(write("bad.tsv", bad), X.LEARN_LOG_HEADER)
+        errors.append("bad log accepted: %r" % bad)
+    except ValueError as ex:
+        if where not in str(ex) or "bad.tsv" not in str(ex):
+            errors.append("bad log message: %s" % ex)
+P = "generation\tsteps\tbest_fitness\tmean_fitness\tbest_successes\n"
+pl = X.read_log(write("p.tsv", P + "1\t500\t0.5\t0.1\t2\n2\t500\t0.7\t0.3\t4\n"),
+                X.PITT_LOG_HEADER)
+if [r["best_successes"] for r in pl] != [2, 4]:
+    errors.append("pitt log")
+rows = [[x] + list(c["success"]) for x, c in bins]
+t = write("curve.tsv", "x\tBG\tBG:lo\tBG:hi\n" + "".join("\t".join(X.fmt_cell(v) for v in r) + "\n"
+                                                     for r in rows))
+if subprocess.run([plot, "line", t, "-o", os.path.join(tmp, "curve.png")]).returncode != 0 or \
+        open(os.path.join(tmp, "curve.png"), "rb").read(8) != b"\x89PNG\r\n\x1a\n":
+    errors.append("fgplot of a learning curve")
+for e in errors:
+    print(e)
+sys.exit(1 if errors else 0)
+PY
+check "the learning-log reader, the curves and their plot (hand-made logs)" $?
+
+# fgplot sheet: a contact sheet of PNGs; a file that is not a PNG is file:0, exit 1.
+"$plot" sheet -o "$tmp/sheet.png" --cols 2 --labels "a,b" "$tmp/d.png" "$tmp/d.png"; rc=$?
+[ $rc = 0 ] && [ "$(head -c 8 "$tmp/sheet.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]
+check "fgplot sheet writes a PNG" $?
+"$plot" sheet -o "$tmp/sheet2.png" "$tmp/d.tsv" 2>"$tmp/err"; rc=$?
+[ $rc = 1 ] && grep -q "d.tsv:0:" "$tmp/err" && [ ! -e "$tmp/sheet2.png" ]; check "fgplot sheet: not a PNG is file:0, exit 1" $?
+
+tools/experiments --smoke --trainer "${TRAINER:-./trainer}" --plot "$plot" --out "$tmp/out" >"$tmp/log" 2>&1; rc=$?
 check "tools/experiments --smoke exits 0" $rc
 [ $rc = 0 ] || cat "$tmp/log"
 ! grep -qs "(smoke run)" docs/results.md && [ -s "$tmp/out/results.md" ] && [ -d "$tmp/out/results/paths" ]
@@ -33,7 +98,7 @@ md = open(os.path.join(out, "results.md")).read()
 errors = []
 # Every figure the page links is there, a PNG, non-empty.
 figs = re.findall(r"!\[[^\]]*\]\(([^)]+\.png)\)", md)
-if len(figs) < 15:
+if len(figs) < 25:
     errors.append("only %d figures linked" % len(figs))
 for f in figs:
     p = os.path.join(out, f)
@@ -62,14 +127,47 @@ if rows_after("## 1. The expert rules") != worlds:
 if rows_after("## 2. Selectors") != worlds + ["overall"]:
     errors.append("section 2 rows")
 for h, n in [("### 3a.", 6), ("### 3b.", 6), ("### 3c.", 6), ("### 4a.", 6), ("### 4b.", 6),
-             ("### 4c.", 7), ("## 5. Several robots", 4)]:
+             ("### 4c.", 7), ("### 5a.", 6), ("### 5b.", 6), ("### 6a.", 7),
+             ("### 6c.", 2), ("### 6e.", 6)]:
     r = rows_after(h)
     if len(r) != n:
         errors.append("%s: %d rows, expected %d" % (h, len(r), n))
 if "## 6. Learned rules" not in md:
     errors.append("no section 6")
-if "needs trainer learn" not in md:
-    errors.append("no placeholder for what needs trainer learn")
+# 6a's second table (path, ratio, time, clearance) and the paths of both.
+i = md.find("### 6a.")
+if md[i:].find("| world | path m |") < 0:
+    errors.append("6a: no path/time/clearance table")
+for w in worlds:
+    if "(results/paths/learned-vs-expert-%s.png)" % w not in md:
+        errors.append("6a: no picture of both paths in " + w)
+# 5b: a row per robot of crossing (4) and head-on (2).
+if [r for r in rows_after("### 5b.")] != ["crossing"] * 4 + ["head-on"] * 2:
+    errors.append("5b: rows")
+for f in ("frames-crossing-expert.png", "frames-crossing-learned.png"):
+    if "(results/%s)" % f not in md:
+        errors.append("5c: no contact sheet " + f)
+# 6b: either the curves from the log (BG, BL, BR: success and reward) or the marker.
+sec = md[md.find("### 6b."):md.find("### 6c.")]
+if "needs trainer learn --log" in sec:
+    if "results/learning-curve-bg.png" not in sec:
+        errors.append("6b: fallback curve missing")
+else:
+    for b in ("bg", "bl", "br"):
+        for k in ("curve", "reward"):
+            if "results/learning-%s-%s.png" % (k, b) not in sec:
+                errors.append("6b: no learning-%s-%s.png" % (k, b))
+    if len(rows_after("### 6b.")) != 3:
+        errors.append("6b: table rows")
+sec = md[md.find("### 6d."):md.find("### 6e.")]
+if "needs trainer pitt" not in sec and (len(rows_after("### 6d.")) != 8 or
+                                         "results/learning-curve-pitt.png" not in sec):
+    errors.append("6d: neither the comparison (8 rows, the curve) nor 'needs trainer pitt'")
+if "results/noise-transfer.png" not in md:
+    errors.append("6e: no figure")
+i = md.find("## Against the paper")
+if i < 0 or md[i:].count("\n- **") < 8:
+    errors.append("no generated comparison with the paper (8 claims or more)")
 # Every .tsv next to a figure has a header and rows.
 for f in os.listdir(os.path.join(out, "results")):
     if f.endswith(".tsv"):
