@@ -150,7 +150,9 @@ for f in ("frames-crossing-expert.png", "frames-crossing-learned.png"):
 # 6b: either the curves from the log (BG, BL, BR: success and reward) or the marker.
 sec = md[md.find("### 6b."):md.find("### 6c.")]
 if "needs trainer learn --log" in sec:
-    if "results/learning-curve-bg.png" not in sec:
+    if "could not be read" in sec:
+        errors.append("6b: " + [l for l in sec.split("\n") if "could not be read" in l][0])
+    elif "results/learning-curve-bg.png" not in sec:
         errors.append("6b: fallback curve missing")
 else:
     for b in ("bg", "bl", "br"):
