@@ -285,7 +285,13 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
                 r[i].hit_y = p.y;
             }
         }
-        rc = frame > 99999 ? -1 : eval_frame(pic, w, s, r, n, seed, fdir, frame, err, errlen);
+        if (frame > 99999) {
+            snprintf(err, errlen, "%s:0: more than 100000 frames; expected a larger "
+                     "--frame-every", fdir);
+            rc = -1;
+        } else {
+            rc = eval_frame(pic, w, s, r, n, seed, fdir, frame, err, errlen);
+        }
     }
     render_end(pic);
     if (png_dir != NULL && rc == 0) {
