@@ -27,13 +27,15 @@ static const int32_t fx_hypot_poly[10] = {461383,    -2900604,  8669980,    -172
 #define FX_Q30 ((int64_t)1 << 30)
 
 /* p(s) by Horner; |p| < 2^31 and 0 <= s <= 2^30 on [0, 1], so every
- * product fits in 62 bits. Division (not a shift) keeps it defined C for
- * negative partial sums. */
+ * product fits in 62 bits. The partial sums can be negative: >> on them
+ * is the arithmetic shift that gcc and clang define, as
+ * fixed-point code such as CMSIS-DSP assumes; it is the same on the host
+ * and on the M4 (the golden vectors check it). */
 static int64_t fx_poly(const int32_t *c, uint32_t n, int64_t s)
 {
     int64_t acc = c[0];
     for (uint32_t k = 1; k < n; k++) {
-        acc = (acc * s) / FX_Q30 + c[k];
+        acc = ((acc * s + (FX_Q30 >> 1)) >> 30) + c[k]; /* rounded: no drift */
     }
     return acc;
 }

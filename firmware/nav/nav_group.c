@@ -25,6 +25,9 @@ fx_q16_t nav_group_range(const nav_groups_t *g, uint8_t group, const nav_sensors
         return NAV_NO_ECHO;
     }
     fx_q16_t sonar = nav_shortest(s->sonar, s->n_sonar, NAV_MAX_SONARS, g->sonar_mask[group]);
+    if (s->n_ir == 0u || g->ir_mask[group] == 0u) {
+        return sonar; /* a robot without IR (the Pioneer) */
+    }
     fx_q16_t ir = nav_shortest(s->ir, s->n_ir, NAV_MAX_IR, g->ir_mask[group]);
     /* The IR wins when it sees closer, which includes the case where the
      * sonars heard no echo (specular reflection). */
