@@ -90,8 +90,10 @@ typedef struct {
 
 /* Scratch and results of one evaluation, owned by the caller. After
  * fz_eval, mu holds each input's term degrees and act each output's term
- * activations, for callers that look inside (the classifier system does).
- * A caller that fills mu itself and then calls fz_infer fills nz too. */
+ * activations, for callers that look inside (the classifier system does),
+ * except that with a rule grid the inputs no rule tests are not fuzzified
+ * (nz 0, mu left as it was). A caller that fills mu itself and then calls
+ * fz_infer fills nz too. */
 typedef struct {
     fx_q15_t mu[FZ_MAX_INPUTS][FZ_MAX_TERMS];
     uint16_t nz[FZ_MAX_INPUTS];        /* bit t: mu[i][t] > 0 (fz_fuzzify) */

@@ -67,9 +67,17 @@ fx_q15_t fz_term_degree(const fz_term_t *t, fx_q16_t x)
 /* Here rather than in fz_engine.c so that fz_term_degree inlines. */
 void fz_fuzzify(const fz_engine_t *e, fz_work_t *w, const fx_q16_t *in)
 {
+    /* With a rule grid, an input that no rule tests (Heading in the wall
+     * followers) is skipped: nz says none of its terms is above zero, and
+     * its mu row is left as it was. */
+    uint32_t skip = e->rule_grid != NULL ? ~(uint32_t)e->grid_inputs : 0u;
     for (uint8_t i = 0; i < e->n_inputs; i++) {
         const fz_var_t *v = &e->inputs[i];
         uint32_t nz = 0;
+        if (((skip >> i) & 1u) != 0u) {
+            w->nz[i] = 0;
+            continue;
+        }
         for (uint8_t t = 0; t < v->n_terms; t++) {
             fx_q15_t d = fz_term_degree(&v->terms[t], in[i]);
             w->mu[i][t] = d;
