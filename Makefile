@@ -30,9 +30,13 @@ FW_WARN := -Wconversion -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 SAN := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
 # Host objects: build/host/<path>.o; sanitized ones: build/san/<path>.o.
+# The controller core is the hot path of every host program (and of the
+# benchmarks against fuzzylite): -O3 there. The M4 build is -Os
+# (mk/firmware.mk); both give the same bits (make target-test).
+FW_HOST_OPT := -O3
 $(BUILD)/host/firmware/%.o: firmware/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_COMMON) $(FW_WARN) -MMD -MP -c $< -o $@
+	$(CC) $(CFLAGS_COMMON) $(FW_HOST_OPT) $(FW_WARN) -MMD -MP -c $< -o $@
 $(BUILD)/san/firmware/%.o: firmware/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_COMMON) $(FW_WARN) $(SAN) -MMD -MP -c $< -o $@

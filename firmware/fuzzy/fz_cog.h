@@ -21,12 +21,36 @@ typedef struct {
     int64_t moment6; /* six times the first moment, in du * u * degree */
 } fz_cog_t;
 
-/* Start integrating over v's range. */
-void fz_cog_begin(fz_cog_t *g, const fz_var_t *v);
-
 static inline int64_t fz_cog_u(const fz_cog_t *g, fx_q16_t x)
 {
     return (int64_t)(((uint64_t)((int64_t)x - (int64_t)g->min)) >> g->shift);
+}
+
+/* Three small functions each defuzzification calls: inline on the host,
+ * where speed is measured, and one out-of-line copy when built for size
+ * (-Os, the M4 image), where flash is counted. fz_cog.c defines
+ * FZ_COG_DEFINE and includes this file to make that copy. */
+#if defined(__OPTIMIZE_SIZE__)
+void fz_cog_begin(fz_cog_t *g, const fz_var_t *v);
+fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h);
+int fz_cog_end(const fz_cog_t *g, const fz_var_t *v, fx_q16_t *out);
+#if defined(FZ_COG_DEFINE)
+#define FZ_COG_FN
+#endif
+#else
+#define FZ_COG_FN static inline
+#endif
+
+#if defined(FZ_COG_FN)
+/* Start integrating over v's range. */
+FZ_COG_FN void fz_cog_begin(fz_cog_t *g, const fz_var_t *v)
+{
+    g->min = v->min;
+    g->area2 = 0;
+    g->moment6 = 0;
+    /* The smallest shift that brings the span (< 2^32) under 2^16. */
+    uint32_t wide = (uint32_t)((uint64_t)((int64_t)v->max - (int64_t)v->min) >> 16);
+    g->shift = wide == 0u ? 0u : 32u - (uint32_t)__builtin_clz(wide);
 }
 
 /* The x at which a straight edge from lo (degree 0) to hi (degree 1)
@@ -35,7 +59,7 @@ static inline int64_t fz_cog_u(const fz_cog_t *g, fx_q16_t x)
  * is h * 2^16 / 32767 rounded (0 at 0, exactly 2^16 at ONE); then
  * |hi - lo| * f < 2^49 and no division is left (on the M4 a 64-bit
  * division is a library call). */
-static inline fx_q16_t fz_edge_at_inline(fx_q16_t lo, fx_q16_t hi, fx_q15_t h)
+FZ_COG_FN fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h)
 {
     uint64_t f = ((uint64_t)(uint32_t)h * 65538u + 16384u) >> 15;
     int64_t span = (int64_t)hi - (int64_t)lo;
@@ -43,20 +67,22 @@ static inline fx_q16_t fz_edge_at_inline(fx_q16_t lo, fx_q16_t hi, fx_q15_t h)
     int64_t step = (int64_t)((mag * f + 32768u) >> 16);
     return (fx_q16_t)((int64_t)lo + (span < 0 ? -step : step));
 }
-#if defined(__OPTIMIZE_SIZE__)
-/* Built for size (the M4): one copy, in fz_cog.c. */
-fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h);
-#else
-static inline fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h)
-{
-    return fz_edge_at_inline(lo, hi, h);
-}
-#endif
-
 
 /* The centre of gravity, or the default when the set is empty: the
  * defuzzifiers' common end. Returns 1 when a set was there. */
-int fz_cog_end(const fz_cog_t *g, const fz_var_t *v, fx_q16_t *out);
+FZ_COG_FN int fz_cog_end(const fz_cog_t *g, const fz_var_t *v, fx_q16_t *out)
+{
+    if (g->area2 <= 0) {
+        *out = v->default_value;
+        return 0;
+    }
+    int64_t den = 3 * g->area2;
+    int64_t uc = (g->moment6 + den / 2) / den;
+    int64_t xr = (int64_t)v->min + (uc << g->shift) + (int64_t)((1u << g->shift) >> 1);
+    *out = fx_q16_clamp(fx_q16_sat(xr), v->min, v->max);
+    return 1;
+}
+#endif
 
 /* The two defuzzifiers: fz_cog_chain for a variable whose terms
  * fz_var_is_chain accepts, fz_cog_sweep for any. */

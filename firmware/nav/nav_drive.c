@@ -13,6 +13,22 @@ static int64_t nav_mag(int64_t x)
     return x < 0 ? -x : x;
 }
 
+/* Scale the pair (a, b) so that the larger magnitude becomes exactly lim
+ * (>= 0) when it exceeds it, the other by the same factor: one division,
+ * not two (a 64-bit division is the dearest operation of a step). */
+static void nav_limit_pair(int64_t *a, int64_t *b, int64_t lim)
+{
+    int64_t ma = nav_mag(*a);
+    int64_t mb = nav_mag(*b);
+    if (ma >= mb && ma > lim) {
+        *b = *b * lim / ma;
+        *a = *a < 0 ? -lim : lim;
+    } else if (mb > ma && mb > lim) {
+        *a = *a * lim / mb;
+        *b = *b < 0 ? -lim : lim;
+    }
+}
+
 void nav_drive_update(nav_drive_t *dr, const nav_def_t *d, fx_q16_t v, fx_q16_t w_deg,
                       uint32_t dt_ms, nav_command_t *cmd)
 {
@@ -26,22 +42,14 @@ void nav_drive_update(nav_drive_t *dr, const nav_def_t *d, fx_q16_t v, fx_q16_t 
     int64_t left = (int64_t)v - half;
     int64_t right = (int64_t)v + half;
 
-    int64_t m = nav_mag(left) > nav_mag(right) ? nav_mag(left) : nav_mag(right);
-    if (m > (int64_t)d->wheel_max && m > 0) {
-        left = left * d->wheel_max / m;
-        right = right * d->wheel_max / m;
-    }
+    nav_limit_pair(&left, &right, d->wheel_max);
 
     /* Acceleration: the larger wheel change is cut to accel_max * dt, the
      * other by the same factor. */
     int64_t step = ((int64_t)d->accel_max * (int64_t)dt_ms + 500) / 1000;
     int64_t dl = left - dr->left;
     int64_t dright = right - dr->right;
-    int64_t dm = nav_mag(dl) > nav_mag(dright) ? nav_mag(dl) : nav_mag(dright);
-    if (dm > step) {
-        dl = (dm > 0) ? dl * step / dm : 0;
-        dright = (dm > 0) ? dright * step / dm : 0;
-    }
+    nav_limit_pair(&dl, &dright, step);
     dr->left = fx_q16_sat((int64_t)dr->left + dl);
     dr->right = fx_q16_sat((int64_t)dr->right + dright);
 

@@ -11,12 +11,10 @@ static fx_q16_t nav_shortest(const fx_q16_t *r, uint8_t n, uint8_t cap, uint32_t
     for (uint32_t turn = 0; turn < 32u && left != 0u; turn++) {
         uint32_t i = (uint32_t)__builtin_ctz(left);
         left &= left - 1u;
-        fx_q16_t v = r[i] < 0 ? 0 : r[i];
-        if (v < best) {
-            best = v;
-        }
+        best = r[i] < best ? r[i] : best;
     }
-    return best;
+    /* A negative reading counts as 0; max(., 0) commutes with the min. */
+    return best < 0 ? 0 : best;
 }
 
 fx_q16_t nav_group_range(const nav_groups_t *g, uint8_t group, const nav_sensors_t *s)
