@@ -4,7 +4,8 @@
  * engines (exported with rb_write_fll) on the same inputs, at resolution
  * 100 (fuzzylite's default) and at the resolution the reference tests use;
  * then nanoseconds per nav_step of the default controller with 8 sonars
- * (Pioneer-style groups) and 24 sonars (Labmate-style ring).
+ * (Pioneer-style groups) and 24 sonars (Labmate-style ring), with the
+ * selector and with each base alone, against fuzzylite on that base.
  *
  * Each figure is the median of several runs; a run is many evaluations
  * over a pre-generated input array (CLOCK_MONOTONIC around the loop).

@@ -13,9 +13,7 @@
 #include "fz.h"
 #include "fz_grid.h"
 
-/* The strides of the tested inputs (0 for the others) and the grid's size,
- * or 0 when it would exceed cap. */
-static uint32_t fz_grid_strides(const fz_engine_t *e, uint8_t inputs, uint32_t cap,
+uint32_t fz_grid_strides(const fz_engine_t *e, uint8_t inputs, uint32_t cap,
                                 uint32_t *stride)
 {
     uint32_t size = 1;

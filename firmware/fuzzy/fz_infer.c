@@ -11,6 +11,7 @@
  * so the results are bit for bit the same.
  */
 #include "fz.h"
+#include "fz_grid.h"
 
 /* Rule r fires at `fire` (> 0): weight it and raise its conclusions. */
 static inline void fz_conclude(const fz_engine_t *e, fz_work_t *w, uint32_t r, fx_q15_t fire)
@@ -54,11 +55,13 @@ static void fz_infer_grid(const fz_engine_t *e, fz_work_t *w)
      * in the grid, its terms above zero (fz_fuzzify's w->nz) and the
      * odometer's wheel, whose lowest bit is the current term. */
     const fx_q15_t *mu[FZ_MAX_INPUTS];
+    uint32_t stride_of[FZ_MAX_INPUTS]; /* per input, fz_grid.c's layout */
     uint32_t stride[FZ_MAX_INPUTS];
     uint16_t mask[FZ_MAX_INPUTS];
     uint16_t wheel[FZ_MAX_INPUTS];
     uint32_t n = 0;
-    uint32_t size = 1;
+    /* fz_engine_check has checked the grid, so it fits FZ_MAX_RULES. */
+    uint32_t size = fz_grid_strides(e, e->grid_inputs, FZ_MAX_RULES, stride_of);
     for (uint32_t k = e->n_inputs; k > 0u; k--) {
         uint32_t i = k - 1u;
         if ((e->grid_inputs & (1u << i)) == 0u) {
@@ -68,11 +71,10 @@ static void fz_infer_grid(const fz_engine_t *e, fz_work_t *w)
             return; /* no rule fires */
         }
         mu[n] = w->mu[i];
-        stride[n] = size;
+        stride[n] = stride_of[i];
         mask[n] = w->nz[i];
         wheel[n] = w->nz[i];
         n++;
-        size *= e->inputs[i].n_terms; /* <= FZ_MAX_RULES: fz_engine_check */
     }
     /* At most one visit per cell of the grid. */
     for (uint32_t visit = 0; visit < size; visit++) {
