@@ -26,6 +26,24 @@ static inline int64_t fz_cog_u(const fz_cog_t *g, fx_q16_t x)
     return (int64_t)(((uint64_t)((int64_t)x - (int64_t)g->min)) >> g->shift);
 }
 
+/* A term's corners with an open side at the range's end (both
+ * defuzzifiers start from these). */
+typedef struct {
+    fx_q16_t a, b, c, d;
+} fz_quad_t;
+
+static inline fz_quad_t fz_quad(const fz_term_t *t, const fz_var_t *v)
+{
+    fz_quad_t q;
+    int open_left = (t->flags & FZ_OPEN_LEFT) != 0u;
+    int open_right = (t->flags & FZ_OPEN_RIGHT) != 0u;
+    q.a = open_left ? v->min : t->a;
+    q.b = open_left ? v->min : t->b;
+    q.c = open_right ? v->max : t->c;
+    q.d = open_right ? v->max : t->d;
+    return q;
+}
+
 /* Three small functions each defuzzification calls: inline on the host,
  * where speed is measured, and one out-of-line copy when built for size
  * (-Os, the M4 image), where flash is counted. fz_cog.c defines

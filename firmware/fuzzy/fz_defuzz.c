@@ -39,20 +39,11 @@ static fx_q16_t fz_clamp_range(fx_q16_t x, const fz_var_t *v)
  * c[3] foot of the fall. An open side has its corners at the range end. */
 static void fz_corners(const fz_term_t *t, fx_q15_t h, const fz_var_t *v, fx_q16_t *c)
 {
-    if ((t->flags & FZ_OPEN_LEFT) != 0u) {
-        c[0] = v->min;
-        c[1] = v->min;
-    } else {
-        c[0] = fz_clamp_range(t->a, v);
-        c[1] = fz_clamp_range(fz_edge_at(t->a, t->b, h), v);
-    }
-    if ((t->flags & FZ_OPEN_RIGHT) != 0u) {
-        c[2] = v->max;
-        c[3] = v->max;
-    } else {
-        c[2] = fz_clamp_range(fz_edge_at(t->d, t->c, h), v);
-        c[3] = fz_clamp_range(t->d, v);
-    }
+    fz_quad_t q = fz_quad(t, v);
+    c[0] = fz_clamp_range(q.a, v);
+    c[1] = fz_clamp_range(fz_edge_at(q.a, q.b, h), v);
+    c[2] = fz_clamp_range(fz_edge_at(q.d, q.c, h), v);
+    c[3] = fz_clamp_range(q.d, v);
     if (c[1] > c[2]) { /* rounding at a spike: keep the corners ordered */
         c[1] = c[2];
     }

@@ -23,23 +23,6 @@
  */
 #include "fz_cog.h"
 
-/* A term's corners inside v's range; an open side at the range's end. */
-typedef struct {
-    fx_q16_t a, b, c, d;
-} fz_quad_t;
-
-static fz_quad_t fz_quad(const fz_term_t *t, const fz_var_t *v)
-{
-    fz_quad_t q;
-    int open_left = (t->flags & FZ_OPEN_LEFT) != 0u;
-    int open_right = (t->flags & FZ_OPEN_RIGHT) != 0u;
-    q.a = open_left ? v->min : t->a;
-    q.b = open_left ? v->min : t->b;
-    q.c = open_right ? v->max : t->c;
-    q.d = open_right ? v->max : t->d;
-    return q;
-}
-
 /* Add the trapezoid a <= p <= q <= d clipped at h (subtract it when h is
  * negative): 0 at a,
  * rising to h at p, h up to q, 0 again at d. Summing the three pieces'
