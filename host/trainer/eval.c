@@ -91,11 +91,11 @@ static int eval_mkdir(const char *dir, char *err, size_t errlen)
     struct stat sb;
     if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
         snprintf(err, errlen, "%s:0: cannot create the directory (%s); expected a writable place "
-                 "for the frames", dir, strerror(errno));
+                 "for the pictures", dir, strerror(errno));
         return -1;
     }
     if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-        snprintf(err, errlen, "%s:0: not a directory; expected a directory for the frames", dir);
+        snprintf(err, errlen, "%s:0: not a directory; expected a directory for the pictures", dir);
         return -1;
     }
     return 0;
@@ -294,6 +294,9 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
         }
     }
     render_end(pic);
+    if (png_dir != NULL && rc == 0) {
+        rc = eval_mkdir(png_dir, err, errlen);
+    }
     if (png_dir != NULL && rc == 0) {
         rc = eval_png(w, s, r, n, seed, png_dir, err, errlen);
     }

@@ -77,6 +77,13 @@ cmp -s "$tmp/f.json" "$tmp/nof.json"; check "the scores are the same with and wi
 : >"$tmp/afile"
 ./trainer eval --world open --seeds 1 --frames "$tmp/afile" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] && grep -q "afile:0: " "$tmp/err"; check "--frames on a file: exit 1, path:0: message" $?
+# --png: the directory is made when missing; a file in its place is refused.
+./trainer eval --world open --seeds 1 --json --png "$tmp/pics" >"$tmp/p.json" 2>"$tmp/err"
+check "eval --png into a missing directory exits 0" $?
+[ "$(head -c 8 "$tmp/pics/open.png" 2>/dev/null | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]
+check "--png made DIR/WORLD.png" $?
+./trainer eval --world open --seeds 1 --png "$tmp/afile" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -q "afile:0: not a directory" "$tmp/err"; check "--png on a file: exit 1, path:0: message" $?
 ./trainer eval --frame-every 0 >/dev/null 2>&1; check "bad --frame-every exits 2" "$([ $? -eq 2 ]; echo $?)"
 
 printf 'world bad\nbounds 5 5\nbox 1 1 0 1\n' >"$tmp/bad.world"
