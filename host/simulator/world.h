@@ -123,10 +123,15 @@ int world_robot_outline(const world_robot *r, geom_vec out[16]);
 
 /* ---- built-in worlds (worlds_builtin.c) ---- */
 
-/* The names, NULL-terminated: train-bg, train-bl, train-br (training, the
- * paper's Fig. 2), open, cluttered, narrow, corridor, u-trap, crossing,
- * head-on (testing). */
+/* The names, NULL-terminated: train-bg, train-bg2, train-bl, train-br
+ * (training, the paper's Fig. 2), val-doors, val-posts, val-trap, val-bend
+ * (validation: the trainer's checks), open, cluttered, narrow, corridor,
+ * u-trap, crossing, head-on (testing). */
 extern const char *const world_builtin_names[];
+/* The validation worlds, NULL-terminated. */
+extern const char *const world_builtin_val_names[];
+/* Whether a built-in name is a test world (neither train-* nor val-*). */
+int world_builtin_is_test(const char *name);
 /* One line describing the world, or NULL for an unknown name. */
 const char *world_builtin_summary(const char *name);
 /* The world's text, or NULL. */

@@ -7,6 +7,10 @@
  * scattered obstacles, for goal seeking (train-bg2: posts and a barrier
  * across the straight way, so that avoidance must be learned); train-bl / train-br, a block with
  * corners and a recess that the robot must keep on its left / right.
+ * Validation worlds (val-doors, val-posts, val-trap, val-bend): what the
+ * test worlds ask for, doors, posts, a trap and a bent corridor, in other
+ * places and sizes; the trainer's `--check val` chooses among the rules it
+ * learns by them, so that the test worlds stay unseen.
  * Test worlds: open, cluttered, narrow, corridor, u-trap, crossing (Fig. 4:
  * four robots through a crossroads), head-on.
  */
@@ -68,6 +72,46 @@ static const builtin_t builtins[] = {
      "box 5 1.6 1 0.8\n"
      "wall 0 4.5 2 4.5\n"
      "robot r1 pioneer2dx 1.2 7.5 0 goal 3 1\n"},
+    {"val-doors", "validation: a wall across the way with a 1 m door off the straight line",
+     "world val-doors\n"
+     "bounds 11 7\n"
+     "box 5.5 1.75 0.15 3.5\n"
+     "box 5.5 5.75 0.15 2.5\n"
+     "# a post before the door\n"
+     "circle 3.5 3.8 0.2\n"
+     "robot r1 pioneer2dx 1 2 0 goal 10 5\n"},
+    {"val-posts", "validation: 9 x 9 m, posts 1.1-1.2 m apart across the way",
+     "world val-posts\n"
+     "bounds 9 9\n"
+     "circle 2 2.5 0.15\n"
+     "circle 3.1 2 0.15\n"
+     "circle 2.6 3.6 0.2\n"
+     "circle 3.7 3.1 0.15\n"
+     "circle 4.8 2.6 0.2\n"
+     "circle 3.2 4.7 0.15\n"
+     "circle 4.3 4.2 0.2\n"
+     "circle 5.4 3.7 0.15\n"
+     "circle 3.8 5.8 0.2\n"
+     "circle 4.9 5.3 0.15\n"
+     "circle 6 4.8 0.2\n"
+     "circle 5.5 6.4 0.15\n"
+     "circle 6.6 5.9 0.2\n"
+     "circle 6.1 7.1 0.15\n"
+     "circle 7.2 6.6 0.15\n"
+     "box 2.2 6 0.5 0.5 20\n"
+     "box 6.5 2.3 0.5 0.5 40\n"
+     "robot r1 pioneer2dx 1 1 45 goal 8 8\n"},
+    {"val-trap", "validation: a U 3 m wide and 2 m deep open towards the robot, the goal behind it",
+     "world val-trap\n"
+     "bounds 10 10\n"
+     "polygon 3.5 4.5 3.7 4.5 3.7 6.3 6.3 6.3 6.3 4.5 6.5 4.5 6.5 6.5 3.5 6.5\n"
+     "robot r1 pioneer2dx 4.6 1.5 80 goal 5.2 9\n"},
+    {"val-bend", "validation: a 1.8 m corridor east, north, then east again",
+     "world val-bend\n"
+     "bounds 12 9\n"
+     "box 4.5 5.4 9 7.2\n"
+     "box 11.4 3.6 1.2 7.2\n"
+     "robot r1 pioneer2dx 1 0.9 0 goal 11.4 8.1\n"},
     {"open", "test: 10 x 10 m with nothing in the way",
      "world open\n"
      "bounds 10 10\n"
@@ -143,9 +187,20 @@ static const builtin_t builtins[] = {
 #define N_BUILTIN (sizeof builtins / sizeof builtins[0])
 
 const char *const world_builtin_names[] = {
-    "train-bg", "train-bg2", "train-bl", "train-br", "open", "cluttered", "narrow",
-    "corridor", "u-trap",   "crossing", "head-on",  NULL,
+    "train-bg",  "train-bg2", "train-bl", "train-br", "val-doors", "val-posts",
+    "val-trap",  "val-bend",  "open",     "cluttered", "narrow",   "corridor",
+    "u-trap",    "crossing",  "head-on",  NULL,
 };
+
+/* The validation worlds, in the order the trainer's checks run them. */
+const char *const world_builtin_val_names[] = {
+    "val-doors", "val-posts", "val-trap", "val-bend", NULL,
+};
+
+int world_builtin_is_test(const char *name)
+{
+    return name != NULL && strncmp(name, "train-", 6) != 0 && strncmp(name, "val-", 4) != 0;
+}
 
 static const builtin_t *find(const char *name)
 {

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "host/rules/rb_util.h" /* rb_write_atomic: temporary file, fsync, rename */
+#include "host/trainer/eval.h"
 #include "host/trainer/learn.h"
 #include "host/trainer/learn_pop.h"
 
@@ -279,15 +280,77 @@ void learn_publish(learn_run_t *r)
                           memory_order_relaxed);
 }
 
+uint32_t learn_check_runs(const learn_def_t *def)
+{
+    uint32_t n = 0;
+    while (def->check_val && world_builtin_val_names[n] != NULL) {
+        n++;
+    }
+    return def->check_episodes * (def->check_val ? n : 1u);
+}
+
+/* A validation check: the whole controller (the rule file's bases, this
+ * one replaced by the rules as they would be written now), selector on, as
+ * `trainer eval` runs it, check_episodes seeds on every validation world.
+ * Successes count; the reward that breaks ties is minus the runs with a
+ * collision, then minus the total time to the goal (ms), so that of rules
+ * that succeed as often the safer, then the faster, are kept. */
+static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
+{
+    ctl_rules_t cr;
+    if (ctl_rules_from_file(r->env->rules, r->env->rules_spec, &cr, r->err, sizeof r->err) != 0) {
+        return -1;
+    }
+    cr.base[r->def.base] = &r->check.engine;
+    eval_opts_t o = eval_default_opts();
+    o.seeds = (int)r->def.check_episodes;
+    o.control_dt = r->def.control_dt;
+    *succ = 0;
+    *reward = 0;
+    for (int i = 0; world_builtin_val_names[i] != NULL; i++) {
+        world_t w;
+        world_init(&w);
+        eval_result_t res;
+        int rc = world_builtin(&w, world_builtin_val_names[i], r->err, sizeof r->err);
+        if (rc == 0) {
+            rc = eval_world(&w, world_builtin_val_names[i], &cr, &o, &res, r->err, sizeof r->err);
+        }
+        world_free(&w);
+        if (rc != 0) {
+            return -1;
+        }
+        *succ += (uint32_t)res.successes;
+        *reward -= (int64_t)res.collisions * LEARN_VAL_COLLISION +
+                   llround(res.time_s * res.successes * 1000.0);
+    }
+    return 0;
+}
+
 /* The check: the rules as they would be written now (lcs_extract), with no
- * learning, on check_episodes fixed starts of the training world; the best
- * by (successes, reward) is kept. */
+ * learning, on check_episodes fixed starts of the training world (or, with
+ * check_val, val_check); the best by (successes, reward) is kept. */
 static int run_check(learn_run_t *r)
 {
     lcs_status_t ls = lcs_table_init(&r->lcs, &r->check, r->check_in, r->check_out, FZ_MAX_RULES);
     if (ls != LCS_OK) {
         snprintf(r->err, sizeof r->err, "the classifier system: %s", lcs_status_str(ls));
         return -1;
+    }
+    if (r->def.check_val) {
+        uint32_t succ = 0;
+        int64_t reward = 0;
+        if (val_check(r, &succ, &reward) != 0) {
+            return -1;
+        }
+        if (!r->best.have || succ > r->best.successes ||
+            (succ == r->best.successes && reward > r->best.reward)) {
+            r->best.have = 1;
+            r->best.episode = r->st.episode;
+            r->best.successes = succ;
+            r->best.reward = reward;
+            memcpy(r->best.rule_out, r->check_out, (size_t)r->lcs.n_ante * r->lcs.out.n_fields);
+        }
+        return 0;
     }
     nav_def_t nd = r->nav;
     nd.base[r->def.base] = &r->check.engine;

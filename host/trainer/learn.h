@@ -69,10 +69,20 @@ typedef struct {
     fx_q16_t danger_m;      /* shaping: the danger zone, ahead (0.8 m; beside: half) */
     lcs_reward_def_t reward;
     uint32_t check_every;   /* check the rules every this many episodes (BG 100, BL/BR 50; 0 off) */
-    uint32_t check_episodes;/* on this many fixed starts (10) */
+    uint32_t check_episodes;/* on this many fixed starts (10); --check val: seeds per world */
+    int check_val;          /* 0: check on the training world, the base alone; 1: the whole
+                               controller, selector on, on the validation worlds (0) */
     int keep_best;          /* write the best rules checked, not the last (1) */
     int scratch;            /* random messages, not the rule file's block (used by learn_new) */
 } learn_def_t;
+
+/* The runs of one check: check_episodes, times the validation worlds with
+ * check_val. */
+uint32_t learn_check_runs(const learn_def_t *def);
+/* A validation check's reward: minus this per run with a collision, minus
+ * the milliseconds to the goal of the successful runs (less than this in
+ * any check). */
+#define LEARN_VAL_COLLISION 1000000000000ll
 
 /* The check episodes are numbered from here (their seeds never meet a
  * learning episode's, which are below LEARN_MAX_EPISODES). */

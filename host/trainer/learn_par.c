@@ -25,7 +25,7 @@ int learn_eval_rules(const ctl_rules_t *rules, int seeds, learn_eval_t *out, cha
     o.seeds = seeds;
     for (int i = 0; world_builtin_names[i] != NULL; i++) {
         const char *name = world_builtin_names[i];
-        if (strncmp(name, "train-", 6) == 0 || out->n == LEARN_EVAL_MAX_WORLDS) {
+        if (!world_builtin_is_test(name) || out->n == LEARN_EVAL_MAX_WORLDS) {
             continue;
         }
         world_t w;
@@ -266,7 +266,7 @@ static void print_progress(learn_batch_t *b, double t0, const uint32_t *ep0, int
         snprintf(runs, sizeof runs, "runs %d/%d  ", n_done, b->n_jobs);
     }
     char checked[48] = "";
-    uint32_t per_check = b->resume != NULL ? b->resume->def.check_episodes : b->def->check_episodes;
+    uint32_t per_check = learn_check_runs(b->resume != NULL ? &b->resume->def : b->def);
     if (best >= 0) {
         snprintf(checked, sizeof checked, "  best check %d/%u", best, (unsigned)per_check);
     }

@@ -23,7 +23,7 @@ typedef struct {
     eval_result_t overall;
 } learn_eval_t;
 
-/* Score a controller on every built-in test world (not the train-* ones),
+/* Score a controller on every built-in test world (not the train-* or val-* ones),
  * seeds simulations each. 0, or -1 with err. */
 int learn_eval_rules(const ctl_rules_t *rules, int seeds, learn_eval_t *out, char *err,
                      size_t errlen);

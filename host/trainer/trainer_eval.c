@@ -140,7 +140,7 @@ int trainer_eval(int argc, char **argv)
     }
     if (n_worlds == 0) {
         for (int i = 0; world_builtin_names[i] != NULL && n_worlds < EVAL_MAX_WORLDS; i++) {
-            if (strncmp(world_builtin_names[i], "train-", 6) != 0) {
+            if (world_builtin_is_test(world_builtin_names[i])) {
                 worlds[n_worlds++] = world_builtin_names[i];
             }
         }

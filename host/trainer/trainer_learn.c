@@ -59,7 +59,10 @@ static void learn_usage(FILE *f)
         "                         BL/BR 0.5,20)\n"
         "  --check-every N        every N episodes, run the rules as they would be written\n"
         "                         on fixed starts, without learning (BG 100, BL/BR 50; 0 off)\n"
-        "  --check-episodes N     that many starts (10)\n"
+        "  --check-episodes N     that many starts (10); with --check val, seeds per world\n"
+        "  --check train|val      check the base alone on the training world (train), or\n"
+        "                         the whole controller, selector on, on the validation\n"
+        "                         worlds val-doors, val-posts, val-trap, val-bend (val)\n"
         "  --keep-last            write the last rules, not the best checked\n"
         "\n"
         "Reward (lcs_reward, docs/lcs.md; shaping: docs/trainer.md):\n"
@@ -288,7 +291,7 @@ enum {
     O_NO_SHAPING, O_DANGER, O_BAND, O_MIN_PROGRESS, O_FORWARD, O_K, O_SEED_COPIES, O_S0, O_FBID,
     O_SIGMA, O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM, O_PMR, O_REPLACE,
     O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN, O_RUNS, O_KEEP, O_POP_OUT, O_EVAL_SEEDS,
-    O_SAVE_EVERY, O_STOP_AFTER, O_CHECK_EVERY, O_CHECK_EPISODES, O_KEEP_LAST, O_SHAPING,
+    O_SAVE_EVERY, O_STOP_AFTER, O_CHECK_EVERY, O_CHECK_EPISODES, O_CHECK, O_KEEP_LAST, O_SHAPING,
     O_DISCOUNT, O_LAST
 };
 
@@ -333,6 +336,7 @@ int trainer_learn(int argc, char **argv)
         {"stop-after", required_argument, NULL, O_STOP_AFTER},
         {"check-every", required_argument, NULL, O_CHECK_EVERY},
         {"check-episodes", required_argument, NULL, O_CHECK_EPISODES},
+        {"check", required_argument, NULL, O_CHECK},
         {"keep-last", no_argument, NULL, O_KEEP_LAST},
         {"shaping", required_argument, NULL, O_SHAPING},
         {"discount", required_argument, NULL, O_DISCOUNT},
@@ -345,7 +349,7 @@ int trainer_learn(int argc, char **argv)
                                       O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM,
                                       O_PMR, O_REPLACE, O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN,
                                       O_RUNS, O_KEEP, O_CHECK_EVERY, O_CHECK_EPISODES,
-                                      O_KEEP_LAST, O_SHAPING, O_DISCOUNT};
+                                      O_CHECK, O_KEEP_LAST, O_SHAPING, O_DISCOUNT};
     int given[O_LAST] = {0};
     /* First pass: the base, because the defaults depend on it. getopt_long
      * with the same table, so that --base is recognised however the second
@@ -430,6 +434,13 @@ int trainer_learn(int argc, char **argv)
         case O_CHECK_EPISODES:
             bad = count("--check-episodes", optarg, 0, 10000, &u);
             d.check_episodes = (uint32_t)u;
+            break;
+        case O_CHECK:
+            if (strcmp(optarg, "train") == 0 || strcmp(optarg, "val") == 0) {
+                d.check_val = optarg[0] == 'v';
+            } else {
+                bad = bad_opt("--check", optarg, "train or val");
+            }
             break;
         case O_KEEP_LAST: d.keep_best = 0; break;
         case O_DANGER: bad = q16_opt("--danger", optarg, 0, 100, &d.danger_m); break;
@@ -826,10 +837,17 @@ int trainer_learn(int argc, char **argv)
            bj->wall_s, bj->wall_s > 0 ? (double)st->steps / bj->wall_s : 0.0);
     const learn_best_t *lb = learn_best(bj->run);
     if (d.keep_best && lb->have) {
-        printf("the rules written are the best checked: after episode %u, %u of %u check "
-               "episodes %s\n",
-               (unsigned)lb->episode, (unsigned)lb->successes, (unsigned)d.check_episodes,
-               d.base == NAV_BG ? "reached the goal" : "ran their time without a collision");
+        if (d.check_val) {
+            printf("the rules written are the best checked: after episode %u, %u of %u runs "
+                   "of the whole controller on the validation worlds reached the goal\n",
+                   (unsigned)lb->episode, (unsigned)lb->successes,
+                   (unsigned)learn_check_runs(&d));
+        } else {
+            printf("the rules written are the best checked: after episode %u, %u of %u check "
+                   "episodes %s\n",
+                   (unsigned)lb->episode, (unsigned)lb->successes, (unsigned)d.check_episodes,
+                   d.base == NAV_BG ? "reached the goal" : "ran their time without a collision");
+        }
     }
     if (!io) {
         printf("wrote %s (%s learned; the other bases from %s) and %s\n", names.out,

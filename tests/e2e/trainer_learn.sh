@@ -54,6 +54,26 @@ $T --population "$tmp/h.pop" --episodes 6 $Q -o "$tmp/h2.fcl" >/dev/null 2>&1
 cmp -s "$tmp/h2.fcl" "$tmp/u.fcl" && cmp -s "$tmp/h2.pop" "$tmp/u.pop"
 check "resumed between episodes with more --episodes = uninterrupted" $?
 
+# ---- --check val: the whole controller on the validation worlds ----
+$T --episodes 4 --time-limit 30 --seed 7 --check val --check-every 2 --check-episodes 1 \
+   --quiet --eval-seeds 0 -o "$tmp/v.fcl" >"$tmp/v.out" 2>"$tmp/err"
+check "--check val exits 0" $?
+grep -q 'runs of the whole controller on the validation worlds' "$tmp/v.out"
+check "--check val: the summary says what was checked" $?
+grep -q '^check val$' "$tmp/v.pop"; check "--check val is saved in the population" $?
+grep -q '^check train$' "$tmp/u.pop"; check "the default check is saved as train" $?
+$T --episodes 2 --time-limit 30 --seed 7 --check val --check-every 2 --check-episodes 1 $Q \
+   -o "$tmp/v2.fcl" >/dev/null 2>&1
+$T --population "$tmp/v2.pop" --episodes 4 $Q -o "$tmp/v3.fcl" >/dev/null 2>&1
+cmp -s "$tmp/v3.fcl" "$tmp/v.fcl" && cmp -s "$tmp/v3.pop" "$tmp/v.pop"
+check "--check val: resumed = uninterrupted" $?
+$T --check nope $Q -o "$tmp/x.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--check" "$tmp/err"; check "--check nope: exit 2, names the option" $?
+sed 's/^check val$/check maybe/' "$tmp/v.pop" >"$tmp/bad.pop"
+$T --population "$tmp/bad.pop" $Q -o "$tmp/x.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -q "bad.pop:[0-9]*: check 'maybe'" "$tmp/err"
+check "a population with a bad check line: exit 1, file:line:" $?
+
 # ---- signals: stop after the step, save both, exit 5 ----
 for sig in INT TERM; do
   $T --episodes 10000000 --eval-seeds 0 -o "$tmp/sig.fcl" 2>"$tmp/sig.err" >/dev/null &

@@ -11,6 +11,8 @@
 
 #include "test_learn_util.h"
 
+#include "host/trainer/eval.h"
+
 #define Q(x) ((fx_q16_t)lround((x) * 65536.0))
 
 static learn_outcome_t outcome(double d0, double d1, double travel, double near0, double near1)
@@ -370,6 +372,67 @@ static void test_bad_setup(void **state)
     test_env_free(t);
 }
 
+/* --check val: a check scores the whole controller on the validation worlds
+ * exactly as `trainer eval` does. With the GA off and every classifier
+ * seeded from the expert's rules, the checked rules are the expert's, so the
+ * check's successes are eval_world's on those worlds; random messages score
+ * fewer. */
+static void test_validation_check(void **state)
+{
+    (void)state;
+    test_env_t *t = test_env_new("train-bg");
+    learn_def_t d = test_def(NAV_BG, 1);
+    d.check_val = 1;
+    d.check_every = 1;
+    d.check_episodes = 1;
+    d.scratch = 0;
+    d.lcs.n_gen = 0;
+    d.lcs.ga_after_collision = 0;
+    d.lcs.no_progress_steps = 0;
+    int n_val = 0;
+    while (world_builtin_val_names[n_val] != NULL) {
+        n_val++;
+    }
+    assert_true(n_val >= 3);
+    assert_int_equal(learn_check_runs(&d), (uint32_t)n_val);
+    learn_run_t *r = run_steps(&t->env, &d, 1, 0);
+    const learn_best_t *b = learn_best(r);
+    assert_true(b->have);
+    assert_int_equal(b->episode, 1);
+
+    ctl_rules_t expert;
+    char err[RB_ERR_MAX];
+    assert_int_equal(ctl_rules_from_file(&t->rules, "expert", &expert, err, sizeof err), 0);
+    eval_opts_t o = eval_default_opts();
+    o.seeds = 1;
+    int succ = 0, coll = 0;
+    for (int i = 0; i < n_val; i++) {
+        world_t w;
+        eval_result_t res;
+        assert_int_equal(world_builtin(&w, world_builtin_val_names[i], err, sizeof err), 0);
+        assert_int_equal(eval_world(&w, world_builtin_val_names[i], &expert, &o, &res, err,
+                                    sizeof err), 0);
+        world_free(&w);
+        assert_false(world_builtin_is_test(world_builtin_val_names[i]));
+        succ += res.successes;
+        coll += res.collisions;
+    }
+    assert_true(succ > 0);
+    assert_int_equal(b->successes, (uint32_t)succ);
+    assert_true(b->reward <= -(int64_t)coll * LEARN_VAL_COLLISION);
+    assert_true(b->reward > -(int64_t)(coll + 1) * LEARN_VAL_COLLISION);
+    char *text = test_pop_text(r);
+    assert_non_null(strstr(text, "\ncheck val\n"));
+    free(text);
+    learn_free(r);
+
+    d.scratch = 1; /* random messages */
+    learn_run_t *x = run_steps(&t->env, &d, 1, 0);
+    assert_true(learn_best(x)->successes < (uint32_t)succ);
+    learn_free(x);
+    test_env_free(t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -383,6 +446,7 @@ int main(void)
         cmocka_unit_test(test_rules_file),
         cmocka_unit_test(test_every_base_runs),
         cmocka_unit_test(test_bad_setup),
+        cmocka_unit_test(test_validation_check),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

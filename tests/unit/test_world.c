@@ -218,7 +218,19 @@ static void test_builtin_worlds(void **state)
         sim_destroy(s);
         world_free(&w);
     }
-    assert_int_equal(n, 11); /* 4 training worlds, 7 test worlds */
+    assert_int_equal(n, 15); /* 4 training worlds, 4 validation worlds, 7 test worlds */
+    int n_val = 0, n_test = 0;
+    for (int i = 0; world_builtin_names[i]; i++) {
+        n_test += world_builtin_is_test(world_builtin_names[i]);
+    }
+    for (int i = 0; world_builtin_val_names[i]; i++, n_val++) {
+        assert_non_null(world_builtin_text(world_builtin_val_names[i]));
+        assert_false(world_builtin_is_test(world_builtin_val_names[i]));
+    }
+    assert_int_equal(n_val, 4);
+    assert_int_equal(n_test, 7);
+    assert_false(world_builtin_is_test("train-bg"));
+    assert_true(world_builtin_is_test("u-trap"));
     world_t w;
     char err[WORLD_ERR_MAX];
     assert_int_equal(world_builtin(&w, "nowhere", err, sizeof err), -1);
