@@ -80,8 +80,9 @@ static void test_list_write_check(void **state)
     for (char *p = out; (p = strchr(p, '\n')); p++) {
         lines++;
     }
-    assert_int_equal(lines, 11);
+    assert_int_equal(lines, 15); /* 4 training, 4 validation, 7 test worlds */
     assert_non_null(strstr(out, "u-trap"));
+    assert_non_null(strstr(out, "val-doors"));
     assert_int_equal(sim("--write-world crossing -o %s/c.world", dir), 0);
     assert_int_equal(sim("--check-world %s/c.world", dir), 0);
     assert_non_null(strstr(out, "ok: world crossing, 12 x 12 m, 4 obstacles, 4 robots"));
