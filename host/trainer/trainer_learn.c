@@ -99,7 +99,8 @@ static void learn_usage(FILE *f)
         "\n"
         "Runs and output:\n"
         "  --runs N               N independent runs, seeds S, S+1, ...; the best by the\n"
-        "                         evaluation (by the checks without one) is written (1)\n"
+        "                         evaluation (by the checks without one, or with --check\n"
+        "                         val) is written (1)\n"
         "  --jobs J               runs at a time, one thread each (the cores)\n"
         "  --keep-runs            also write every run's files as OUT-sSEED.fcl/.pop\n"
         "  -o, --out FILE.fcl     the controller (learned-BASE.fcl)\n"
@@ -259,10 +260,13 @@ static void print_eval(const learn_eval_t *ex, const learn_eval_t *le, const lea
 }
 
 /* Whether run a is better than run b: by the evaluation when both have
- * one, else (or on a tie) by their best checks. */
-static int run_better(const learn_job_t *a, const learn_job_t *b, nav_base_t base)
+ * one, else (or on a tie) by their best checks. With --check val, by the
+ * checks alone: the evaluation is on the test worlds, which must not choose
+ * (it is still printed). */
+static int run_better(const learn_job_t *a, const learn_job_t *b, const learn_def_t *d)
 {
-    if (a->evaluated && b->evaluated) {
+    nav_base_t base = d->base;
+    if (!d->check_val && a->evaluated && b->evaluated) {
         if (learn_eval_better(&a->eval, &b->eval)) {
             return 1;
         }
@@ -274,7 +278,7 @@ static int run_better(const learn_job_t *a, const learn_job_t *b, nav_base_t bas
     if (!x->have || !y->have) {
         return x->have && !y->have;
     }
-    if (base == NAV_BG) {
+    if (base == NAV_BG || d->check_val) {
         return x->successes > y->successes ||
                (x->successes == y->successes && x->reward > y->reward);
     }
@@ -790,7 +794,7 @@ int trainer_learn(int argc, char **argv)
     /* Every run finished: the best one is the result. */
     int best = 0;
     for (unsigned long i = 1; i < runs; i++) {
-        if (run_better(&jobs_v[i], &jobs_v[best], d.base)) {
+        if (run_better(&jobs_v[i], &jobs_v[best], &d)) {
             best = (int)i;
         }
     }

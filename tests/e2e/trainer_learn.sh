@@ -73,6 +73,23 @@ sed 's/^check val$/check maybe/' "$tmp/v.pop" >"$tmp/bad.pop"
 $T --population "$tmp/bad.pop" $Q -o "$tmp/x.fcl" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] && grep -q "bad.pop:[0-9]*: check 'maybe'" "$tmp/err"
 check "a population with a bad check line: exit 1, file:line:" $?
+# --runs with --check val: the validation checks choose, not the test-world evaluation.
+# (From the expert's rules, seeds 4-6: on this build the test worlds would
+# choose seed 4 and the validation worlds choose seed 6.)
+$T --runs 3 --jobs 2 --keep-runs --episodes 4 --time-limit 30 --seed 4 --init rules/expert.fcl \
+   --check val --check-every 2 --check-episodes 1 --quiet --eval-seeds 1 -o "$tmp/rv.fcl" \
+   >"$tmp/rv.out" 2>&1
+check "--runs 3 --check val exits 0" $?
+best=""; bs=-1; br=""
+for sd in 4 5 6; do
+  s=$(sed -n 's/^best_successes \([0-9]*\).*/\1/p' "$tmp/rv-s$sd.pop")
+  r=$(sed -n 's/^best_reward_q16 \(-*[0-9]*\).*/\1/p' "$tmp/rv-s$sd.pop")
+  if [ -z "$best" ] || [ "$s" -gt "$bs" ] || { [ "$s" -eq "$bs" ] && [ "$r" -gt "$br" ]; }; then
+    best=$sd; bs=$s; br=$r
+  fi
+done
+cmp -s "$tmp/rv.fcl" "$tmp/rv-s$best.fcl"
+check "--runs --check val writes the run with the best validation check (seed $best)" $?
 
 # ---- signals: stop after the step, save both, exit 5 ----
 for sig in INT TERM; do
