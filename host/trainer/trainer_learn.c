@@ -59,7 +59,7 @@ static void learn_usage(FILE *f)
         "                         BL/BR 0.5,20)\n"
         "  --check-every N        every N episodes, run the rules as they would be written\n"
         "                         on fixed starts, without learning (BG 100, BL/BR 50; 0 off)\n"
-        "  --check-episodes N     that many starts (10); with --check val, seeds per world\n"
+        "  --check-episodes N     that many starts (10); --check val: seeds a world\n"
         "  --check train|val      check the base alone on the training world (train), or\n"
         "                         the whole controller, selector on, on the validation\n"
         "                         worlds val-doors, val-posts, val-trap, val-bend (val)\n"
