@@ -326,6 +326,18 @@ static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
     return 0;
 }
 
+/* Keep the rules just checked when they beat the best so far. */
+static void keep_if_better(learn_run_t *r, int better, uint32_t succ, int64_t reward)
+{
+    if (!r->best.have || better) {
+        r->best.have = 1;
+        r->best.episode = r->st.episode;
+        r->best.successes = succ;
+        r->best.reward = reward;
+        memcpy(r->best.rule_out, r->check_out, (size_t)r->lcs.n_ante * r->lcs.out.n_fields);
+    }
+}
+
 /* The check: the rules as they would be written now (lcs_extract), with no
  * learning, on check_episodes fixed starts of the training world (or, with
  * check_val, val_check); the best by (successes, reward) is kept. */
@@ -342,14 +354,9 @@ static int run_check(learn_run_t *r)
         if (val_check(r, &succ, &reward) != 0) {
             return -1;
         }
-        if (!r->best.have || succ > r->best.successes ||
-            (succ == r->best.successes && reward > r->best.reward)) {
-            r->best.have = 1;
-            r->best.episode = r->st.episode;
-            r->best.successes = succ;
-            r->best.reward = reward;
-            memcpy(r->best.rule_out, r->check_out, (size_t)r->lcs.n_ante * r->lcs.out.n_fields);
-        }
+        keep_if_better(r, succ > r->best.successes ||
+                              (succ == r->best.successes && reward > r->best.reward),
+                       succ, reward);
         return 0;
     }
     nav_def_t nd = r->nav;
@@ -369,23 +376,12 @@ static int run_check(learn_run_t *r)
     }
     /* BG: the goals first; BL/BR: the reward first (standing still or
      * turning on the spot runs its time without a collision too). */
-    int better;
-    if (!r->best.have) {
-        better = 1;
-    } else if (r->def.base == NAV_BG) {
-        better = succ > r->best.successes ||
-                 (succ == r->best.successes && reward > r->best.reward);
-    } else {
-        better = reward > r->best.reward ||
-                 (reward == r->best.reward && succ > r->best.successes);
-    }
-    if (better) {
-        r->best.have = 1;
-        r->best.episode = r->st.episode;
-        r->best.successes = succ;
-        r->best.reward = reward;
-        memcpy(r->best.rule_out, r->check_out, (size_t)r->lcs.n_ante * r->lcs.out.n_fields);
-    }
+    int better = r->def.base == NAV_BG
+                     ? succ > r->best.successes ||
+                           (succ == r->best.successes && reward > r->best.reward)
+                     : reward > r->best.reward ||
+                           (reward == r->best.reward && succ > r->best.successes);
+    keep_if_better(r, better, succ, reward);
     return 0;
 }
 

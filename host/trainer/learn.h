@@ -93,7 +93,9 @@ typedef struct {
     int have;
     uint32_t episode;    /* checked after this many episodes */
     uint32_t successes;  /* of check_episodes */
-    int64_t reward;      /* Q15.16, over the check episodes */
+    int64_t reward;      /* Q15.16, over the check episodes; with check_val, minus
+                            LEARN_VAL_COLLISION per run with a collision, minus the ms
+                            to the goal */
     uint8_t rule_out[FZ_MAX_RULES * FZ_MAX_OUTPUTS]; /* one message per antecedent */
 } learn_best_t;
 
