@@ -326,10 +326,22 @@ static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
     return 0;
 }
 
-/* Keep the rules just checked when they beat the best so far. */
-static void keep_if_better(learn_run_t *r, int better, uint32_t succ, int64_t reward)
+int learn_check_beats(const learn_def_t *def, uint32_t succ, int64_t reward,
+                      const learn_best_t *best)
 {
-    if (!r->best.have || better) {
+    if (!best->have) {
+        return 1;
+    }
+    if (def->base == NAV_BG || def->check_val) {
+        return succ > best->successes || (succ == best->successes && reward > best->reward);
+    }
+    return reward > best->reward || (reward == best->reward && succ > best->successes);
+}
+
+/* Keep the rules just checked when they beat the best so far. */
+static void keep_if_better(learn_run_t *r, uint32_t succ, int64_t reward)
+{
+    if (learn_check_beats(&r->def, succ, reward, &r->best)) {
         r->best.have = 1;
         r->best.episode = r->st.episode;
         r->best.successes = succ;
@@ -354,9 +366,7 @@ static int run_check(learn_run_t *r)
         if (val_check(r, &succ, &reward) != 0) {
             return -1;
         }
-        keep_if_better(r, succ > r->best.successes ||
-                              (succ == r->best.successes && reward > r->best.reward),
-                       succ, reward);
+        keep_if_better(r, succ, reward);
         return 0;
     }
     nav_def_t nd = r->nav;
@@ -374,14 +384,7 @@ static int run_check(learn_run_t *r)
         succ += res.success ? 1u : 0u;
         reward += res.reward;
     }
-    /* BG: the goals first; BL/BR: the reward first (standing still or
-     * turning on the spot runs its time without a collision too). */
-    int better = r->def.base == NAV_BG
-                     ? succ > r->best.successes ||
-                           (succ == r->best.successes && reward > r->best.reward)
-                     : reward > r->best.reward ||
-                           (reward == r->best.reward && succ > r->best.successes);
-    keep_if_better(r, better, succ, reward);
+    keep_if_better(r, succ, reward);
     return 0;
 }
 

@@ -99,6 +99,13 @@ typedef struct {
     uint8_t rule_out[FZ_MAX_RULES * FZ_MAX_OUTPUTS]; /* one message per antecedent */
 } learn_best_t;
 
+/* Whether a check's figures beat the best so far (always, when there is
+ * none). BG and every --check val: the successes first, then the reward;
+ * BL/BR on the training world: the reward first (standing still or turning
+ * on the spot runs its time without a collision too), then successes. */
+int learn_check_beats(const learn_def_t *def, uint32_t succ, int64_t reward,
+                      const learn_best_t *best);
+
 learn_def_t learn_default_def(nav_base_t base);
 
 /* A run's figures. */

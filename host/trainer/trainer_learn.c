@@ -265,7 +265,6 @@ static void print_eval(const learn_eval_t *ex, const learn_eval_t *le, const lea
  * (it is still printed). */
 static int run_better(const learn_job_t *a, const learn_job_t *b, const learn_def_t *d)
 {
-    nav_base_t base = d->base;
     if (!d->check_val && a->evaluated && b->evaluated) {
         if (learn_eval_better(&a->eval, &b->eval)) {
             return 1;
@@ -278,11 +277,7 @@ static int run_better(const learn_job_t *a, const learn_job_t *b, const learn_de
     if (!x->have || !y->have) {
         return x->have && !y->have;
     }
-    if (base == NAV_BG || d->check_val) {
-        return x->successes > y->successes ||
-               (x->successes == y->successes && x->reward > y->reward);
-    }
-    return x->reward > y->reward || (x->reward == y->reward && x->successes > y->successes);
+    return learn_check_beats(d, x->successes, x->reward, y);
 }
 
 /* ---- the command ---------------------------------------------------------- */
