@@ -56,6 +56,8 @@ $(LEARN_BENCH): $(BUILD)/host/bench/bench_learn.o $(TRAINER_LINK_HOST)
 	@mkdir -p $(@D)
 	$(CXX) -o $@ $^ $(TRAINER_LDLIBS)
 BENCHES += $(LEARN_BENCH)
+# Issue 4's figures: the pipeline's wall time per base and its success (about 4 min).
+BENCHES += bench/bench_pipeline.sh
 
 .PHONY: learn-test
 learn-test: $(LEARN_TESTS) trainer
