@@ -53,8 +53,32 @@ static void eval_trail_add(eval_robot_t *r, double x, double y)
     r->n_trail++;
 }
 
-/* The picture of one simulation: every robot's path, start, goal, end
- * pose and first collision. */
+/* Every robot's start, goal and path so far, labelled with how it is
+ * doing (at the end, a robot still under way has timed out), then every
+ * robot where it is now and its first collision. */
+static void eval_draw(render_t *pic, sim_t *s, const eval_robot_t *r, int n, int at_end)
+{
+    for (int i = 0; i < n; i++) {
+        const world_robot *wr = sim_robot(s, i);
+        char label[RENDER_LABEL_MAX];
+        snprintf(label, sizeof label, "%s%s", wr->name,
+                 r[i].hit    ? ": collision"
+                 : r[i].done ? ": at the goal"
+                 : at_end    ? ": timed out"
+                             : "");
+        render_start_goal(pic, i);
+        render_path(pic, r[i].trail, r[i].n_trail, i, label);
+    }
+    for (int i = 0; i < n; i++) {
+        if (r[i].hit) {
+            render_mark_collision(pic, r[i].hit_x, r[i].hit_y);
+        }
+        sim_pose p = sim_truth_pose(s, i);
+        render_robot(pic, i, p.x, p.y, p.theta);
+    }
+}
+
+/* The picture of one simulation at its end. */
 static int eval_png(const world_t *w, sim_t *s, eval_robot_t *r, int n, uint64_t seed,
                     const char *dir, char *err, size_t errlen)
 {
@@ -62,19 +86,7 @@ static int eval_png(const world_t *w, sim_t *s, eval_robot_t *r, int n, uint64_t
     if (pic == NULL) {
         return -1;
     }
-    for (int i = 0; i < n; i++) {
-        const world_robot *wr = sim_robot(s, i);
-        char label[RENDER_LABEL_MAX];
-        snprintf(label, sizeof label, "%s: %s", wr->name,
-                 r[i].hit ? "collision" : r[i].done ? "at the goal" : "timed out");
-        render_start_goal(pic, i);
-        render_path(pic, r[i].trail, r[i].n_trail, i, label);
-        sim_pose p = sim_truth_pose(s, i);
-        render_robot(pic, i, p.x, p.y, p.theta);
-        if (r[i].hit) {
-            render_mark_collision(pic, r[i].hit_x, r[i].hit_y);
-        }
-    }
+    eval_draw(pic, s, r, n, 1);
     char caption[128], path[4096];
     snprintf(caption, sizeof caption, "%s, seed %llu, %.0f s", w->name, (unsigned long long)seed,
              sim_time(s));
@@ -107,21 +119,7 @@ static int eval_frame(render_t *pic, const world_t *w, sim_t *s, const eval_robo
                       uint64_t seed, const char *dir, int index, char *err, size_t errlen)
 {
     render_frame_reset(pic);
-    for (int i = 0; i < n; i++) {
-        const world_robot *wr = sim_robot(s, i);
-        char label[RENDER_LABEL_MAX];
-        snprintf(label, sizeof label, "%s%s", wr->name,
-                 r[i].hit ? ": collision" : r[i].done ? ": at the goal" : "");
-        render_start_goal(pic, i);
-        render_path(pic, r[i].trail, r[i].n_trail, i, label);
-    }
-    for (int i = 0; i < n; i++) {
-        if (r[i].hit) {
-            render_mark_collision(pic, r[i].hit_x, r[i].hit_y);
-        }
-        sim_pose p = sim_truth_pose(s, i);
-        render_robot(pic, i, p.x, p.y, p.theta);
-    }
+    eval_draw(pic, s, r, n, 0);
     char caption[160];
     snprintf(caption, sizeof caption, "%s, seed %llu, t = %.1f s", w->name,
              (unsigned long long)seed, sim_time(s));
