@@ -90,6 +90,43 @@ learn_def_t learn_default_def(nav_base_t base)
     return d;
 }
 
+fx_q16_t learn_td_strength(const learn_def_t *d)
+{
+    fx_q16_t unit = d->base == NAV_BG ? d->reward.goal_reward : d->reward.wall_reward;
+    double f = (double)d->lcs.f_bid / LCS_RATE_ONE;
+    double keep = 1.0 - (double)d->lcs.discount / 65536.0;
+    keep = keep > 0.01 ? keep : 0.01;
+    double s0 = (double)unit / 65536.0 / ((f > 1e-6 ? f : 1e-6) * keep);
+    double max = (double)LCS_STRENGTH_MAX / 65536.0;
+    s0 = ceil(s0 * 16.0 * (1.0 - 1e-6)) / 16.0; /* up to a sixteenth (f_bid and the discount are rounded) */
+    s0 = s0 > max ? max : s0 < 1.0 / 16 ? 1.0 / 16 : s0;
+    return (fx_q16_t)(s0 * 65536.0 + 0.5);
+}
+
+void learn_def_td(learn_def_t *d)
+{
+    d->lcs.payment = LCS_PAY_BUCKET;
+    d->lcs.f_bid = (lcs_rate_t)(LEARN_TD_F_BID * LCS_RATE_ONE + 0.5);
+    d->lcs.life_tax = 0;
+    d->lcs.per_antecedent = LEARN_K_MESSAGES;
+    d->lcs.initial_strength = learn_td_strength(d);
+    d->lcs.n_gen = 0;
+    d->lcs.no_progress_steps = 0;
+    d->lcs.ga_after_collision = 1;
+    d->episodes = d->base == NAV_BG ? 4000u : 5000u;
+}
+
+/* The number of messages of a shape (the product of its outputs' term
+ * counts), for LEARN_K_MESSAGES. */
+static uint32_t shape_messages(const fz_engine_t *e)
+{
+    uint32_t n = 1;
+    for (uint8_t o = 0; o < e->n_outputs; o++) {
+        n *= e->outputs[o].n_terms;
+    }
+    return n;
+}
+
 /* How far a reading is from the band [near, far]; -1 for no echo. */
 static int64_t band_error(fx_q16_t r, const lcs_reward_def_t *d)
 {
@@ -185,10 +222,14 @@ static learn_run_t *learn_alloc(const learn_env_t *env, const learn_def_t *def, 
                  env->rules_spec, shape->name, lcs_status_str(ls));
         return NULL;
     }
-    uint32_t size = (uint32_t)n_ante * def->lcs.per_antecedent;
-    if (def->lcs.per_antecedent == 0 || size > LEARN_MAX_POP) {
+    uint32_t k = def->lcs.per_antecedent;
+    if (k == LEARN_K_MESSAGES) {
+        k = shape_messages(&shape->engine);
+    }
+    uint32_t size = (uint32_t)n_ante * k;
+    if (k == 0 || k > 65535u || size > LEARN_MAX_POP) {
         snprintf(err, errlen, "learning: %u antecedents x %u classifiers is more than %u",
-                 (unsigned)n_ante, (unsigned)def->lcs.per_antecedent, LEARN_MAX_POP);
+                 (unsigned)n_ante, (unsigned)k, LEARN_MAX_POP);
         return NULL;
     }
     learn_run_t *r = calloc(1, sizeof *r);
@@ -198,6 +239,7 @@ static learn_run_t *learn_alloc(const learn_env_t *env, const learn_def_t *def, 
     }
     r->env = env;
     r->def = *def;
+    r->def.lcs.per_antecedent = (uint16_t)k;
     r->shape = shape;
     r->pop = calloc(size, sizeof *r->pop);
     r->start_pop = calloc(size, sizeof *r->start_pop);

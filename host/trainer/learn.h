@@ -108,6 +108,30 @@ int learn_check_beats(const learn_def_t *def, uint32_t succ, int64_t reward,
 
 learn_def_t learn_default_def(nav_base_t base);
 
+/* per_antecedent LEARN_K_MESSAGES: one classifier for every message of the
+ * base (the product of its outputs' term counts: 15 for the shipped
+ * controller), resolved by learn_new, and saved so, in the population. */
+#define LEARN_K_MESSAGES 0u
+/* The TD learner (`trainer --learner td`, docs/trainer.md "The TD
+ * learner"): change d, a learn_default_def, to the setting in which the
+ * classifier system learns its training world. Strength becomes an action
+ * value: the bucket brigade (LCS_PAY_BUCKET) with f_bid = LEARN_TD_F_BID is
+ * TD(0) with learning rate f_bid on the scale 1/f_bid (docs/lcs.md); every
+ * message in every niche (LEARN_K_MESSAGES); an optimistic initial strength,
+ * unit reward / (f_bid (1 - discount)), the most a classifier can be worth,
+ * so that every message is tried before one is kept; no life tax (it would
+ * pull the values of rarely seen niches down); the GA only after a
+ * collision, with the raised mutation (periodic GA runs and the no-progress
+ * trigger replace classifiers faster than their values are learned); and
+ * more episodes (BG 4000, BL/BR 5000), because values are learned by visits. */
+#define LEARN_TD_F_BID 0.1
+void learn_def_td(learn_def_t *d);
+/* The TD learner's initial strength for d's f_bid, discount and unit reward:
+ * unit / (f_bid (1 - discount)), discount taken as at most 0.99, rounded up
+ * to a sixteenth (100 for the defaults, whose Q15.16 discount is 0.89999),
+ * within [1/16, LCS_STRENGTH_MAX]. */
+fx_q16_t learn_td_strength(const learn_def_t *d);
+
 /* A run's figures. */
 typedef struct {
     uint32_t episode;       /* episodes completed */

@@ -75,6 +75,12 @@ static void learn_usage(FILE *f)
         "  --forward-min V        BL/BR: moving forward, m/s (0.1)\n"
         "\n"
         "Classifier system (docs/lcs.md):\n"
+        "  --learner paper|td     paper: the paper's system, the defaults below (paper);\n"
+        "                         td: strength as an action value: the bucket brigade as\n"
+        "                         TD(0) with f_bid 0.1, every message in every niche\n"
+        "                         (k 15), the optimistic initial strength 1/(f_bid (1 -\n"
+        "                         discount)), no life tax, the GA only after collisions,\n"
+        "                         BG 4000 and BL/BR 5000 episodes; options change either\n"
         "  -k, --per-antecedent K classifiers per antecedent (3)\n"
         "  --seed-copies N        of them, seeded from --init's rule (3)\n"
         "  --initial-strength S   (10)\n"
@@ -291,7 +297,7 @@ enum {
     O_SIGMA, O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM, O_PMR, O_REPLACE,
     O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN, O_RUNS, O_KEEP, O_POP_OUT, O_EVAL_SEEDS,
     O_SAVE_EVERY, O_STOP_AFTER, O_CHECK_EVERY, O_CHECK_EPISODES, O_CHECK, O_KEEP_LAST, O_SHAPING,
-    O_DISCOUNT, O_LAST
+    O_DISCOUNT, O_LEARNER, O_LAST
 };
 
 int trainer_learn(int argc, char **argv)
@@ -339,6 +345,7 @@ int trainer_learn(int argc, char **argv)
         {"keep-last", no_argument, NULL, O_KEEP_LAST},
         {"shaping", required_argument, NULL, O_SHAPING},
         {"discount", required_argument, NULL, O_DISCOUNT},
+        {"learner", required_argument, NULL, O_LEARNER},
         {NULL, 0, NULL, 0},
     };
     /* Options that only a new run takes (a resumed one has them in its file). */
@@ -348,12 +355,14 @@ int trainer_learn(int argc, char **argv)
                                       O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM,
                                       O_PMR, O_REPLACE, O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN,
                                       O_RUNS, O_KEEP, O_CHECK_EVERY, O_CHECK_EPISODES,
-                                      O_CHECK, O_KEEP_LAST, O_SHAPING, O_DISCOUNT};
+                                      O_CHECK, O_KEEP_LAST, O_SHAPING, O_DISCOUNT,
+                                      O_LEARNER};
     int given[O_LAST] = {0};
-    /* First pass: the base, because the defaults depend on it. getopt_long
-     * with the same table, so that --base is recognised however the second
-     * pass will recognise it (an abbreviation such as --bas included). */
-    int base = NAV_BG;
+    /* First pass: the base and the learner, because the defaults depend on
+     * them. getopt_long with the same table, so that they are recognised
+     * however the second pass will recognise them (an abbreviation such as
+     * --bas included). */
+    int base = NAV_BG, td = 0;
     optind = 1;
     opterr = 0;
     for (int c1; (c1 = getopt_long(argc, argv, ":k:o:h", opts, NULL)) != -1;) {
@@ -363,9 +372,18 @@ int trainer_learn(int argc, char **argv)
                 fprintf(stderr, "trainer: --base '%s': expected BG, BL or BR\n", optarg);
                 return TRAINER_EXIT_USAGE;
             }
+        } else if (c1 == O_LEARNER) {
+            if (strcmp(optarg, "paper") != 0 && strcmp(optarg, "td") != 0) {
+                fprintf(stderr, "trainer: --learner '%s': expected paper or td\n", optarg);
+                return TRAINER_EXIT_USAGE;
+            }
+            td = optarg[0] == 't';
         }
     }
     learn_def_t d = learn_default_def((nav_base_t)base);
+    if (td) {
+        learn_def_td(&d); /* the options below change it further */
+    }
     /* --jobs: 0, the cores, when not given. --base is the first pass's. */
     trainer_common_t co = {.base = base, .seed = 1, .jobs = 0, .jobs_max = 1024};
     const char *robot = NULL, *pop_in = NULL, *pop_out = NULL;
@@ -529,6 +547,7 @@ int trainer_learn(int argc, char **argv)
             }
             break;
         }
+        case O_LEARNER: break; /* the first pass's */
         case O_HELP: learn_usage(stdout); return TRAINER_EXIT_OK;
         default:
             trainer_opt_unknown(PROG, c, on);
@@ -541,6 +560,9 @@ int trainer_learn(int argc, char **argv)
     if (optind != argc) {
         trainer_opt_extra(PROG, argv[optind]);
         return TRAINER_EXIT_USAGE;
+    }
+    if (td && !given[O_S0]) {
+        d.lcs.initial_strength = learn_td_strength(&d); /* for the f_bid and discount given */
     }
     const char *world_spec = co.world, *init = co.init, *out = co.out, *log_path = co.log;
     unsigned long long seed = co.seed, jobs = co.jobs;
@@ -575,7 +597,7 @@ int trainer_learn(int argc, char **argv)
             }
         }
     }
-    if (d.lcs.seed_copies > d.lcs.per_antecedent) {
+    if (d.lcs.per_antecedent != LEARN_K_MESSAGES && d.lcs.seed_copies > d.lcs.per_antecedent) {
         if (given[O_SEED_COPIES]) {
             fprintf(stderr, "trainer: --seed-copies %u: expected at most k = %u\n",
                     (unsigned)d.lcs.seed_copies, (unsigned)d.lcs.per_antecedent);

@@ -119,6 +119,51 @@ cmp -s "$tmp/bb1.fcl" "$tmp/bb2.fcl" && cmp -s "$tmp/bb1.pop" "$tmp/bb2.pop"
 check "--payment bucket: resumed mid-episode = uninterrupted" $?
 ! cmp -s "$tmp/bb1.fcl" "$tmp/d1.fcl"; check "--payment bucket learns other rules than match_set" $?
 
+# ---- --learner td: the TD learner's settings, overridable, saved, resumed ----
+L="--learner td --episodes 5 --time-limit 20 --seed 5"
+$T $L $Q -o "$tmp/td1.fcl" >/dev/null 2>&1
+check "--learner td: exit 0" $?
+pv() { awk -v k="$2" '$1==k{print $2}' "$1"; }
+check "--learner td: the bucket brigade" "$(is "$(pv "$tmp/td1.pop" payment)" bucket)"
+check "--learner td: f_bid 0.1" "$(is "$(awk '$1=="f_bid"{print $4}' "$tmp/td1.pop")" 0.0999999996)"
+check "--learner td: every message in every niche (81 x 15)" "$(is "$(pv "$tmp/td1.pop" classifiers)" 1215)"
+check "--learner td: k resolved to 15 in the file" "$(is "$(pv "$tmp/td1.pop" per_antecedent)" 15)"
+check "--learner td: the optimistic initial strength 1/(0.1 (1 - 0.9))" \
+  "$(is "$(pv "$tmp/td1.pop" initial_strength)" 100.000000)"
+check "--learner td: no life tax" "$(is "$(pv "$tmp/td1.pop" life_tax)" 0)"
+check "--learner td: no periodic GA" "$(is "$(pv "$tmp/td1.pop" n_gen)" 0)"
+check "--learner td: no no-progress GA" "$(is "$(pv "$tmp/td1.pop" no_progress_steps)" 0)"
+check "--learner td: the GA after collisions" "$(is "$(pv "$tmp/td1.pop" ga_after_collision)" 1)"
+$T --learner td --time-limit 0.1 --stop-after 1 $Q -o "$tmp/td4.fcl" >/dev/null 2>&1
+check "--learner td: BG's default is 4000 episodes" "$(is "$(pv "$tmp/td4.pop" episodes)" 4000)"
+$T --learner td --base BL --time-limit 0.1 --stop-after 1 $Q -o "$tmp/td5.fcl" >/dev/null 2>&1
+check "--learner td: BL's default is 5000 episodes" "$(is "$(pv "$tmp/td5.pop" episodes)" 5000)"
+$T --payment bucket --f-bid 0.1 --initial-strength 100 --life-tax 0 -k 15 --n-gen 0 --no-progress 0 \
+  --episodes 5 --time-limit 20 --seed 5 $Q -o "$tmp/tdo.fcl" >/dev/null 2>&1
+cmp -s "$tmp/td1.fcl" "$tmp/tdo.fcl" && cmp -s "$tmp/td1.pop" "$tmp/tdo.pop"
+check "--learner td = its options given one by one, byte for byte" $?
+$T --learner td --init rules/expert.fcl --episodes 1 --time-limit 5 $Q -o "$tmp/tdi.fcl" >/dev/null 2>&1
+check "--learner td --init: 3 of the 15 take the file's rule" "$(is "$(pv "$tmp/tdi.pop" seed_copies)" 3)"
+$T --learner td -k 4 --discount 0.8 --life-tax 0.001 --episodes 2 --time-limit 5 $Q -o "$tmp/td2.fcl" >/dev/null 2>&1
+check "--learner td -k 4: the option wins" "$(is "$(pv "$tmp/td2.pop" classifiers)" 324)"
+check "--learner td --discount 0.8: the initial strength follows, 1/(0.1 (1 - 0.8)), up to 1/16" \
+  "$(is "$(pv "$tmp/td2.pop" initial_strength)" 50.062500)"
+check "--learner td --life-tax: the option wins" "$(is "$(awk '$1=="life_tax"{print $4}' "$tmp/td2.pop")" 0.00100000016)"
+$T --learner td --initial-strength 7 --episodes 1 --time-limit 5 $Q -o "$tmp/td3.fcl" >/dev/null 2>&1
+check "--learner td --initial-strength: the option wins" "$(is "$(pv "$tmp/td3.pop" initial_strength)" 7.000000)"
+$T $L $Q -o "$tmp/td6.fcl" --stop-after 150 >/dev/null 2>&1
+$T --population "$tmp/td6.pop" $Q >/dev/null 2>&1
+cmp -s "$tmp/td1.fcl" "$tmp/td6.fcl" && cmp -s "$tmp/td1.pop" "$tmp/td6.pop"
+check "--learner td: resumed mid-episode = uninterrupted" $?
+$T --learner paper --episodes 6 --time-limit 30 --seed 7 $Q -o "$tmp/tp.fcl" >/dev/null 2>&1
+cmp -s "$tmp/tp.fcl" "$tmp/d1.fcl" && cmp -s "$tmp/tp.pop" "$tmp/d1.pop"
+check "--learner paper is the default" $?
+$T --learner tdx $Q -o "$tmp/tdx.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+check "--learner tdx: exit 2" "$(is $rc 2)"
+grep -q "expected paper or td" "$tmp/err"; check "--learner tdx: says what is expected" $?
+$T --population "$tmp/td1.pop" --learner td $Q >/dev/null 2>"$tmp/err"; rc=$?
+check "--learner with --population: refused (the file holds the settings)" "$(is $rc 2)"
+
 # ---- --log: the learning log (TSV, one row per episode) ----
 $T --episodes 7 --time-limit 20 --seed 3 $Q -o "$tmp/lg.fcl" --log "$tmp/lg.tsv" >/dev/null 2>&1
 check "--log: exit 0" $?

@@ -377,6 +377,61 @@ static void test_bad_setup(void **state)
  * seeded from the expert's rules, the checked rules are the expert's, so the
  * check's successes are eval_world's on those worlds; random messages score
  * fewer. */
+/* --learner td: the settings, the optimistic strength, k resolved to every
+ * message of the base. */
+static void test_td_learner(void **state)
+{
+    (void)state;
+    learn_def_t d = learn_default_def(NAV_BG);
+    learn_def_td(&d);
+    assert_int_equal(d.lcs.payment, LCS_PAY_BUCKET);
+    assert_int_equal(d.lcs.f_bid, (lcs_rate_t)(0.1 * LCS_RATE_ONE + 0.5));
+    assert_int_equal(d.lcs.life_tax, 0);
+    assert_int_equal(d.lcs.n_gen, 0);
+    assert_int_equal(d.lcs.no_progress_steps, 0);
+    assert_int_equal(d.lcs.ga_after_collision, 1);
+    assert_int_equal(d.lcs.per_antecedent, LEARN_K_MESSAGES);
+    assert_int_equal(d.episodes, 4000);
+    /* unit / (f_bid (1 - discount)) rounded up to a sixteenth: 1 / (0.1 *
+     * 0.1) = 99.994 with the Q15.16 discount 0.9 (58982/65536), so 100. */
+    assert_int_equal(d.lcs.initial_strength, FX_Q16_INT(100));
+    d.lcs.discount = FX_Q16_RATIO(1, 2); /* 1 / (0.1 * 0.5) = 20 */
+    assert_int_equal(learn_td_strength(&d), FX_Q16_INT(20));
+    d.lcs.discount = 52428; /* 0.799988: 49.997, up to 50 */
+    assert_int_equal(learn_td_strength(&d), FX_Q16_INT(50));
+    d.lcs.discount = 52429; /* 0.800003 (--discount 0.8): 50.0008, up to 50 + 1/16 */
+    assert_int_equal(learn_td_strength(&d), FX_Q16_INT(50) + FX_Q16_ONE / 16);
+    d.lcs.discount = FX_Q16_ONE; /* taken as 0.99: 1000, rounded up */
+    assert_true(learn_td_strength(&d) >= FX_Q16_INT(1000) &&
+                learn_td_strength(&d) <= FX_Q16_INT(1000) + FX_Q16_ONE / 16);
+    d.lcs.f_bid = 1; /* the largest value is the strength's limit */
+    assert_int_equal(learn_td_strength(&d), LCS_STRENGTH_MAX);
+    learn_def_t l = learn_default_def(NAV_BL);
+    learn_def_td(&l);
+    assert_int_equal(l.episodes, 5000);
+
+    test_env_t *t = test_env_new("open");
+    learn_def_t r_def = learn_default_def(NAV_BG);
+    learn_def_td(&r_def);
+    r_def.episodes = 1;
+    char err[256];
+    learn_run_t *r = learn_new(&t->env, &r_def, 3, err, sizeof err);
+    assert_non_null(r);
+    assert_int_equal(learn_get_def(r)->lcs.per_antecedent, 15); /* 3 LinVel x 5 RotVel */
+    char *text = test_pop_text(r);
+    assert_non_null(strstr(text, "\nclassifiers 1215\n"));
+    assert_non_null(strstr(text, "\nper_antecedent 15\n"));
+    free(text);
+    while (learn_step(r) != LEARN_DONE) {
+    }
+    /* The strengths start optimistic: no classifier is worth more. */
+    assert_true(learn_stats(r)->steps > 0);
+    assert_true(learn_mean_strength(r) <= r_def.lcs.initial_strength + 16);
+    assert_true(learn_mean_strength(r) < r_def.lcs.initial_strength); /* and some have fallen */
+    learn_free(r);
+    test_env_free(t);
+}
+
 static void test_validation_check(void **state)
 {
     (void)state;
@@ -447,6 +502,7 @@ int main(void)
         cmocka_unit_test(test_every_base_runs),
         cmocka_unit_test(test_bad_setup),
         cmocka_unit_test(test_validation_check),
+        cmocka_unit_test(test_td_learner),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
