@@ -6,7 +6,9 @@
  * Training worlds (the paper's Fig. 2): train-bg, open ground with
  * scattered obstacles, for goal seeking (train-bg2: posts and a barrier
  * across the straight way, so that avoidance must be learned); train-bl / train-br, a block with
- * corners and a recess that the robot must keep on its left / right.
+ * corners and a recess that the robot must keep on its left / right;
+ * train-bl2 / train-br2, a room with bays followed from inside, for the
+ * concave corners that the block lacks.
  * Validation worlds (val-doors, val-posts, val-trap, val-bend): what the
  * test worlds ask for, doors, posts, a trap and a bent corridor, in other
  * places and sizes; the trainer's `--check val` chooses among the rules it
@@ -72,6 +74,23 @@ static const builtin_t builtins[] = {
      "box 5 1.6 1 0.8\n"
      "wall 0 4.5 2 4.5\n"
      "robot r1 pioneer2dx 1.2 7.5 0 goal 3 1\n"},
+    {"train-bl2", "training BL: a room's walls on the robot's left, with three bays",
+     "world train-bl2\n"
+     "bounds 10 8\n"
+     "# the room is followed from inside: concave corners at its corners and\n"
+     "# beside the bays, convex ones at the bays' ends (the switch from BG in\n"
+     "# a trap or at a wall meets the concave ones)\n"
+     "box 5 7 2 2\n"
+     "box 8.9 3 2.2 0.8\n"
+     "box 0.6 5 1.2 0.8\n"
+     "robot r1 pioneer2dx 6 0.9 180 goal 1 7\n"},
+    {"train-br2", "training BR: the same room, its walls on the robot's right",
+     "world train-br2\n"
+     "bounds 10 8\n"
+     "box 5 7 2 2\n"
+     "box 8.9 3 2.2 0.8\n"
+     "box 0.6 5 1.2 0.8\n"
+     "robot r1 pioneer2dx 4 0.9 0 goal 9 7\n"},
     {"val-doors", "validation: a wall across the way with a 1 m door off the straight line",
      "world val-doors\n"
      "bounds 11 7\n"
@@ -187,9 +206,9 @@ static const builtin_t builtins[] = {
 #define N_BUILTIN (sizeof builtins / sizeof builtins[0])
 
 const char *const world_builtin_names[] = {
-    "train-bg",  "train-bg2", "train-bl", "train-br", "val-doors", "val-posts",
-    "val-trap",  "val-bend",  "open",     "cluttered", "narrow",   "corridor",
-    "u-trap",    "crossing",  "head-on",  NULL,
+    "train-bg",  "train-bg2", "train-bl",  "train-br", "train-bl2", "train-br2",
+    "val-doors", "val-posts", "val-trap",  "val-bend", "open",      "cluttered",
+    "narrow",    "corridor",  "u-trap",    "crossing", "head-on",   NULL,
 };
 
 /* The validation worlds, in the order the trainer's checks run them. */

@@ -80,7 +80,8 @@ static void test_list_write_check(void **state)
     for (char *p = out; (p = strchr(p, '\n')); p++) {
         lines++;
     }
-    assert_int_equal(lines, 15); /* 4 training, 4 validation, 7 test worlds */
+    assert_int_equal(lines, 17); /* 6 training, 4 validation, 7 test worlds */
+    assert_non_null(strstr(out, "train-bl2"));
     assert_non_null(strstr(out, "u-trap"));
     assert_non_null(strstr(out, "val-doors"));
     assert_int_equal(sim("--write-world crossing -o %s/c.world", dir), 0);

@@ -218,7 +218,7 @@ static void test_builtin_worlds(void **state)
         sim_destroy(s);
         world_free(&w);
     }
-    assert_int_equal(n, 15); /* 4 training worlds, 4 validation worlds, 7 test worlds */
+    assert_int_equal(n, 17); /* 6 training worlds, 4 validation worlds, 7 test worlds */
     int n_val = 0, n_test = 0;
     for (int i = 0; world_builtin_names[i]; i++) {
         n_test += world_builtin_is_test(world_builtin_names[i]);
