@@ -90,9 +90,15 @@ learn_def_t learn_default_def(nav_base_t base)
     return d;
 }
 
+/* The base's unit reward: what one step that does the base's job earns. */
+static fx_q16_t unit_reward(const learn_def_t *d)
+{
+    return d->base == NAV_BG ? d->reward.goal_reward : d->reward.wall_reward;
+}
+
 fx_q16_t learn_td_strength(const learn_def_t *d)
 {
-    fx_q16_t unit = d->base == NAV_BG ? d->reward.goal_reward : d->reward.wall_reward;
+    fx_q16_t unit = unit_reward(d);
     double f = (double)d->lcs.f_bid / LCS_RATE_ONE;
     double keep = 1.0 - (double)d->lcs.discount / 65536.0;
     keep = keep > 0.01 ? keep : 0.01;
@@ -152,7 +158,7 @@ fx_q16_t learn_reward(const learn_def_t *def, const learn_outcome_t *x)
     lcs_reward_def_t speed = def->reward;
     speed.goal_reward = 0;
     speed.wall_reward = 0;
-    fx_q16_t unit = def->base == NAV_BG ? def->reward.goal_reward : def->reward.wall_reward;
+    fx_q16_t unit = unit_reward(def);
     fx_q16_t r = lcs_reward(&plain, def->base, &x->o);
     if (def->shaping != 0) {
         if (x->near_after_m != NAV_NO_ECHO && x->near_after_m < def->danger_m) {

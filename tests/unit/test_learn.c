@@ -414,16 +414,12 @@ static void test_td_learner(void **state)
     learn_def_t r_def = learn_default_def(NAV_BG);
     learn_def_td(&r_def);
     r_def.episodes = 1;
-    char err[256];
-    learn_run_t *r = learn_new(&t->env, &r_def, 3, err, sizeof err);
-    assert_non_null(r);
+    learn_run_t *r = run_steps(&t->env, &r_def, 3, 0);
     assert_int_equal(learn_get_def(r)->lcs.per_antecedent, 15); /* 3 LinVel x 5 RotVel */
     char *text = test_pop_text(r);
     assert_non_null(strstr(text, "\nclassifiers 1215\n"));
     assert_non_null(strstr(text, "\nper_antecedent 15\n"));
     free(text);
-    while (learn_step(r) != LEARN_DONE) {
-    }
     /* The strengths start optimistic: no classifier is worth more. */
     assert_true(learn_stats(r)->steps > 0);
     assert_true(learn_mean_strength(r) <= r_def.lcs.initial_strength + 16);
