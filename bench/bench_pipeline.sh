@@ -6,7 +6,8 @@
 # next to the expert, for the paper's classifier system and for the TD
 # learner (--learner td). Prints figures; asserts nothing about them.
 # BENCH_PIPELINE_SEEDS (2) learning seeds, BENCH_PIPELINE_EVAL (20) seeds a world,
-# BENCH_PIPELINE_LEARNERS ("paper td").
+# BENCH_PIPELINE_LEARNERS ("paper td"). With 3 or more seeds it also scores the
+# vote of the seeds' controllers (trainer vote, docs/trainer.md "Voting over runs").
 set -u
 cd "$(dirname "$0")/.."
 T=${TRAINER:-./trainer}
@@ -37,10 +38,16 @@ for L in $learners; do
     t2=$(secs)
     "$T" --learner "$L" --base BR --init "$tmp/bl.fcl" --scratch $V --seed "$s" -o "$tmp/all.fcl" >/dev/null || exit 1
     t3=$(secs)
+    cp "$tmp/all.fcl" "$tmp/$L-s$s.fcl"
     read -r ls lr <<<"$(score "$tmp/all.fcl")"
     printf '%-5s %8.1f %8.1f %8.1f   %d/%d\n' "$s" "$(awk "BEGIN{print $t1 - $t0}")" \
            "$(awk "BEGIN{print $t2 - $t1}")" "$(awk "BEGIN{print $t3 - $t2}")" "$ls" "$lr"
     tot=$((tot + ls)); runs=$((runs + lr))
   done
   echo "learned ($L), mean over $n learning seeds: $tot/$runs ($(( 100 * tot / runs ))%); issue 4's target: 90%"
+  if [ "$n" -ge 3 ]; then # the vote of the n controllers (trainer vote; of 2 it is the first)
+    "$T" vote --quiet -o "$tmp/vote.fcl" "$tmp/$L"-s*.fcl || exit 1
+    read -r vs vr <<<"$(score "$tmp/vote.fcl")"
+    echo "the vote of the $n learned controllers (trainer vote, every block): $vs/$vr"
+  fi
 done

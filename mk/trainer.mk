@@ -34,7 +34,7 @@ TESTS += tests/e2e/trainer_cli.sh
 # ---- learning (host/trainer/learn*.c, docs/trainer.md) ----
 # Unit tests (cmocka, sanitizers): the reward, start poses, determinism,
 # resuming mid-episode, the controller file; the population file.
-LEARN_TESTS := $(BUILD)/tests/test_learn $(BUILD)/tests/test_learn_pop
+LEARN_TESTS := $(BUILD)/tests/test_learn $(BUILD)/tests/test_learn_pop $(BUILD)/tests/test_learn_vote
 $(LEARN_TESTS): $(BUILD)/tests/%: $(BUILD)/san/tests/unit/%.o $(TRAINER_LINK_SAN)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(TRAINER_LDLIBS)

@@ -15,6 +15,7 @@ enum {
 int trainer_export(int argc, char **argv);
 int trainer_eval(int argc, char **argv);
 int trainer_learn(int argc, char **argv);
+int trainer_vote(int argc, char **argv);
 
 /* Rules from a file, or the built-in expert rules when path is NULL; the
  * file (if any) is heap-allocated into *file for the caller to free. */

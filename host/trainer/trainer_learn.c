@@ -14,6 +14,7 @@
 #include "host/trainer/learn.h"
 #include "host/trainer/learn_par.h"
 #include "host/trainer/learn_pop.h"
+#include "host/trainer/learn_vote.h"
 #include "host/trainer/trainer.h"
 #include "host/trainer/trainer_opts.h"
 
@@ -107,6 +108,9 @@ static void learn_usage(FILE *f)
         "  --runs N               N independent runs, seeds S, S+1, ...; the best by the\n"
         "                         evaluation (by the checks without one, or with --check\n"
         "                         val) is written (1)\n"
+        "  --combine best|vote    what --runs writes: the best run (best), or for every\n"
+        "                         antecedent the medoid of the runs' messages (vote;\n"
+        "                         trainer vote --help); the population is the best run's\n"
         "  --jobs J               runs at a time, one thread each (the cores)\n"
         "  --keep-runs            also write every run's files as OUT-sSEED.fcl/.pop\n"
         "  -o, --out FILE.fcl     the controller (learned-BASE.fcl)\n"
@@ -286,6 +290,39 @@ static int run_better(const learn_job_t *a, const learn_job_t *b, const learn_de
     return learn_check_beats(d, x->successes, x->reward, y);
 }
 
+/* --combine vote: the vote of every run's rules for the base (runs in seed
+ * order), and its evaluation when eval_seeds > 0. *out on the heap. */
+static int vote_runs(const learn_job_t *jobs, int n, nav_base_t base, int eval_seeds,
+                     rb_file_t **out, learn_eval_t *ev, int *evaluated, char *err, size_t errlen)
+{
+    const rb_file_t *files[LEARN_VOTE_MAX_FILES];
+    char label[LEARN_VOTE_MAX_FILES][32];
+    const char *names[LEARN_VOTE_MAX_FILES];
+    for (int i = 0; i < n; i++) {
+        files[i] = jobs[i].rules;
+        snprintf(label[i], sizeof label[i], "run %d (seed %u)", i + 1, (unsigned)jobs[i].seed);
+        names[i] = label[i];
+    }
+    *out = malloc(sizeof **out);
+    if (*out == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    if (learn_vote_block(files, names, n, learn_base_name(base), *out, err, errlen) != 0) {
+        return -1;
+    }
+    *evaluated = 0;
+    if (eval_seeds > 0) {
+        ctl_rules_t cr;
+        if (ctl_rules_from_file(*out, "vote", &cr, err, errlen) != 0 ||
+            learn_eval_rules(&cr, eval_seeds, ev, err, errlen) != 0) {
+            return -1;
+        }
+        *evaluated = 1;
+    }
+    return 0;
+}
+
 /* ---- the command ---------------------------------------------------------- */
 
 enum {
@@ -297,7 +334,7 @@ enum {
     O_SIGMA, O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM, O_PMR, O_REPLACE,
     O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN, O_RUNS, O_KEEP, O_POP_OUT, O_EVAL_SEEDS,
     O_SAVE_EVERY, O_STOP_AFTER, O_CHECK_EVERY, O_CHECK_EPISODES, O_CHECK, O_KEEP_LAST, O_SHAPING,
-    O_DISCOUNT, O_LEARNER, O_LAST
+    O_DISCOUNT, O_LEARNER, O_COMBINE, O_LAST
 };
 
 int trainer_learn(int argc, char **argv)
@@ -346,6 +383,7 @@ int trainer_learn(int argc, char **argv)
         {"shaping", required_argument, NULL, O_SHAPING},
         {"discount", required_argument, NULL, O_DISCOUNT},
         {"learner", required_argument, NULL, O_LEARNER},
+        {"combine", required_argument, NULL, O_COMBINE},
         {NULL, 0, NULL, 0},
     };
     /* Options that only a new run takes (a resumed one has them in its file). */
@@ -356,7 +394,7 @@ int trainer_learn(int argc, char **argv)
                                       O_PMR, O_REPLACE, O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN,
                                       O_RUNS, O_KEEP, O_CHECK_EVERY, O_CHECK_EPISODES,
                                       O_CHECK, O_KEEP_LAST, O_SHAPING, O_DISCOUNT,
-                                      O_LEARNER};
+                                      O_LEARNER, O_COMBINE};
     int given[O_LAST] = {0};
     /* First pass: the base and the learner, because the defaults depend on
      * them. getopt_long with the same table, so that they are recognised
@@ -390,7 +428,7 @@ int trainer_learn(int argc, char **argv)
     unsigned long long u = 0, runs = 1, eval_seeds = 3, save_every = 0;
     unsigned long long stop_after = 0;
     double x = 0, y = 0, sigma = -1;
-    int keep = 0, scratch = 0;
+    int keep = 0, scratch = 0, vote = 0;
     optind = 1;
     opterr = 0;
     int c;
@@ -548,6 +586,13 @@ int trainer_learn(int argc, char **argv)
             break;
         }
         case O_LEARNER: break; /* the first pass's */
+        case O_COMBINE:
+            if (strcmp(optarg, "best") != 0 && strcmp(optarg, "vote") != 0) {
+                fprintf(stderr, "trainer: --combine '%s': expected best or vote\n", optarg);
+                return TRAINER_EXIT_USAGE;
+            }
+            vote = optarg[0] == 'v';
+            break;
         case O_HELP: learn_usage(stdout); return TRAINER_EXIT_OK;
         default:
             trainer_opt_unknown(PROG, c, on);
@@ -613,6 +658,15 @@ int trainer_learn(int argc, char **argv)
         fprintf(stderr, "trainer: --keep-runs goes with --runs N (N > 1)\n");
         return TRAINER_EXIT_USAGE;
     }
+    if (vote && runs == 1) {
+        fprintf(stderr, "trainer: --combine vote goes with --runs N (N > 1)\n");
+        return TRAINER_EXIT_USAGE;
+    }
+    if (runs > LEARN_VOTE_MAX_FILES && vote) {
+        fprintf(stderr, "trainer: --combine vote with --runs %llu: expected at most %d runs\n",
+                runs, LEARN_VOTE_MAX_FILES);
+        return TRAINER_EXIT_USAGE;
+    }
     if (seed + runs - 1 > UINT32_MAX) {
         fprintf(stderr, "trainer: --seed %llu with --runs %llu: the seeds pass %u\n", seed, runs,
                 UINT32_MAX);
@@ -632,6 +686,7 @@ int trainer_learn(int argc, char **argv)
     int rc = TRAINER_EXIT_OK;
     char def_out[4096];
     learn_job_t *jobs_v = NULL;
+    rb_file_t *voted = NULL; /* --combine vote's result */
     learn_batch_t batch;
     memset(&batch, 0, sizeof batch);
     if (pop_in != NULL) {
@@ -816,6 +871,18 @@ int trainer_learn(int argc, char **argv)
         }
     }
     int io = 0;
+    /* --combine vote: the runs' medoid, scored like a run. */
+    learn_eval_t veval;
+    int vevaluated = 0, vchanged = 0;
+    if (vote && vote_runs(jobs_v, (int)runs, d.base, (int)eval_seeds, &voted, &veval, &vevaluated,
+                          err, sizeof err) != 0) {
+        fprintf(stderr, "trainer: %s\n", err);
+        rc = TRAINER_EXIT_INPUT;
+        goto done;
+    }
+    if (voted != NULL) {
+        vchanged = learn_vote_changed(voted, jobs_v[best].rules, learn_base_name(d.base));
+    }
     if (runs > 1) {
         printf("%-4s %-10s %9s %9s %10s %10s %9s %8s  %s\n", "run", "seed", "episodes", "steps",
                d.base == NAV_BG ? "goals" : "ok", "collisions", "strength", "time_s",
@@ -838,10 +905,20 @@ int trainer_learn(int argc, char **argv)
                 io |= save_run(j->run, fcl, pop) != 0;
             }
         }
+        if (voted != NULL) {
+            printf("%-4s %-10s %9s %9s %10s %10s %9s %8s  ", "vote", "-", "-", "-", "-", "-", "-",
+                   "-");
+            if (vevaluated) {
+                printf("%d/%d (%d)\n", veval.overall.successes, veval.overall.runs,
+                       veval.overall.collisions);
+            } else {
+                printf("-\n");
+            }
+        }
     }
     learn_job_t *bj = &jobs_v[best];
     const learn_stats_t *st = learn_stats(bj->run);
-    if (rb_save_fcl(bj->rules, names.out, err, sizeof err) != 0) {
+    if (rb_save_fcl(voted != NULL ? voted : bj->rules, names.out, err, sizeof err) != 0) {
         fprintf(stderr, "trainer: %s\n", err);
         io = 1;
     }
@@ -857,7 +934,7 @@ int trainer_learn(int argc, char **argv)
            d.base == NAV_BG ? "goals" : "episodes without a collision", (unsigned)st->collisions,
            bj->wall_s, bj->wall_s > 0 ? (double)st->steps / bj->wall_s : 0.0);
     const learn_best_t *lb = learn_best(bj->run);
-    if (d.keep_best && lb->have) {
+    if (d.keep_best && lb->have && voted == NULL) {
         if (d.check_val) {
             printf("the rules written are the best checked: after episode %u, %u of %u runs "
                    "of the whole controller on the validation worlds reached the goal\n",
@@ -870,11 +947,18 @@ int trainer_learn(int argc, char **argv)
                    d.base == NAV_BG ? "reached the goal" : "ran their time without a collision");
         }
     }
+    if (voted != NULL) {
+        printf("the rules written are the vote of the %llu runs (each its best checked rules): "
+               "for every antecedent the medoid of their messages, %d of %u rules other than "
+               "run %d's (seed %u, the best); the population written is that run's\n",
+               runs, vchanged, (unsigned)rb_find_block_const(voted, learn_base_name(d.base))->n_rules,
+               best + 1, (unsigned)bj->seed);
+    }
     if (!io) {
         printf("wrote %s (%s learned; the other bases from %s) and %s\n", names.out,
                learn_base_name(d.base), others, names.pop);
     }
-    if (bj->evaluated) {
+    if (voted != NULL ? vevaluated : bj->evaluated) {
         learn_eval_t ex;
         ctl_rules_t er = ctl_rules_default();
         if (learn_eval_rules(&er, (int)eval_seeds, &ex, err, sizeof err) != 0) {
@@ -883,7 +967,7 @@ int trainer_learn(int argc, char **argv)
             printf("\nthe controller with the selector on, %llu seed%s per built-in test world: "
                    "successes (runs with a collision)\n",
                    eval_seeds, eval_seeds == 1 ? "" : "s");
-            print_eval(&ex, &bj->eval, NULL);
+            print_eval(&ex, voted != NULL ? &veval : &bj->eval, NULL);
         }
     }
     rc = io ? TRAINER_EXIT_IO : TRAINER_EXIT_OK;
@@ -896,6 +980,7 @@ done:
         }
     }
     free(jobs_v);
+    free(voted);
     learn_pop_free(&saved);
     trainer_inputs_free(&in);
     return rc;

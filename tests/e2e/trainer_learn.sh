@@ -9,6 +9,7 @@ T=${TRAINER:-./trainer}
 pass=0; fail=0
 check() { if [ "$2" = 0 ]; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL: $1"; fi; }
 is() { [ "$1" = "$2" ]; echo $?; }
+block() { awk -v b=$1 '$1=="FUNCTION_BLOCK"{on=($2==b)} on' "$2"; }  # block NAME FILE
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 Q="--quiet --eval-seeds 0"
 
@@ -211,13 +212,55 @@ check "the best run is written as OUT" $?
 $T --episodes 3 --time-limit 20 --seed 5 $Q -o "$tmp/one5.fcl" >/dev/null 2>&1
 cmp -s "$tmp/one5.fcl" "$tmp/p-s5.fcl"; check "a run in --runs = the same seed alone" $?
 
+# ---- --combine vote and trainer vote: the runs' medoid per antecedent ----
+$T --runs 3 --jobs 2 --episodes 3 --time-limit 20 --seed 4 --combine vote --keep-runs $Q \
+   -o "$tmp/cv.fcl" >"$tmp/cv.out" 2>"$tmp/err"; rc=$?
+check "--runs 3 --combine vote exits 0" "$(is $rc 0)"
+grep -q '^vote ' "$tmp/cv.out"; check "--combine vote adds a vote row to the runs' figures" $?
+grep -q 'the rules written are the vote of the 3 runs' "$tmp/cv.out"
+check "--combine vote says what it wrote" $?
+$T vote --base BG --quiet -o "$tmp/cv2.fcl" "$tmp/cv-s4.fcl" "$tmp/cv-s5.fcl" "$tmp/cv-s6.fcl"
+check "trainer vote exits 0" $?
+cmp -s "$tmp/cv.fcl" "$tmp/cv2.fcl"; check "--combine vote = trainer vote of the kept runs, byte for byte" $?
+! cmp -s "$tmp/cv.fcl" "$tmp/cv-s4.fcl" && ! cmp -s "$tmp/cv.fcl" "$tmp/cv-s5.fcl" && ! cmp -s "$tmp/cv.fcl" "$tmp/cv-s6.fcl"
+check "the vote is none of the runs (short random runs disagree)" $?
+# Every voted rule is one some run chose for that antecedent.
+rules() { awk -v b=BG '$1=="FUNCTION_BLOCK"{on=($2==b)} on && /^ *RULE [0-9]+ :/' "$1" | sed 's/ *(\*.*//'; }
+rules "$tmp/cv.fcl" >"$tmp/r.v"; rules "$tmp/cv-s4.fcl" >"$tmp/r.4"; rules "$tmp/cv-s5.fcl" >"$tmp/r.5"
+rules "$tmp/cv-s6.fcl" >"$tmp/r.6"
+check "every voted rule is one of the runs' rules for its antecedent" \
+  "$(paste -d '|' "$tmp/r.v" "$tmp/r.4" "$tmp/r.5" "$tmp/r.6" | awk -F'|' '$1!=$2 && $1!=$3 && $1!=$4{n++} END{print n+0}' | grep -qx 0; echo $?)"
+[ "$(block BL "$tmp/cv.fcl")" = "$(block BL "$tmp/cv-s4.fcl")" ]; check "--combine vote leaves the other blocks" $?
+$T vote --quiet -o "$tmp/same.fcl" "$tmp/cv-s5.fcl" "$tmp/cv-s5.fcl" "$tmp/cv-s5.fcl"
+cmp -s "$tmp/same.fcl" "$tmp/cv-s5.fcl"; check "the vote of one file three times is that file" $?
+$T vote -o "$tmp/all.fcl" "$tmp/cv-s4.fcl" "$tmp/cv-s5.fcl" "$tmp/cv-s6.fcl" >"$tmp/vote.out"
+check "trainer vote without --base votes every block" "$(is "$(grep -c 'rules differ from' "$tmp/vote.out")" 3)"
+$T --combine vote --episodes 2 $Q -o "$tmp/x.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+check "--combine vote without --runs: exit 2" "$(is $rc 2)"
+$T --combine mean --runs 2 --episodes 2 $Q -o "$tmp/x.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+check "--combine with a bad name: exit 2" "$(is $rc 2)"
+grep -q "expected best or vote" "$tmp/err"; check "--combine: the message says what is expected" $?
+$T vote "$tmp/cv-s4.fcl" >/dev/null 2>&1; check "trainer vote without -o: exit 2" "$(is $? 2)"
+$T vote --base BG --base BG -o "$tmp/x.fcl" "$tmp/cv-s4.fcl" >/dev/null 2>&1
+check "trainer vote --base twice: exit 2" "$(is $? 2)"
+$T vote -o "$tmp/x.fcl" "$tmp/cv-s4.fcl" "$tmp/missing.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+check "trainer vote with a missing file: exit 1" "$(is $rc 1)"
+grep -q "missing.fcl" "$tmp/err"; check "trainer vote: the message names the file" $?
+$T vote --base XY -o "$tmp/x.fcl" "$tmp/cv-s4.fcl" >/dev/null 2>"$tmp/err"
+check "trainer vote --base of no block: exit 1" "$(is $? 1)"
+grep -q "no function block XY" "$tmp/err"; check "trainer vote: the message names the block" $?
+$T vote --base BG -o "$tmp/x.fcl" "$tmp/cv-s4.fcl" rules/expert-2term.fcl >/dev/null 2>"$tmp/err"
+check "trainer vote of blocks with other terms: exit 1" "$(is $? 1)"
+grep -q "expert-2term.fcl: block BG has" "$tmp/err"; check "trainer vote: the message says which file differs" $?
+$T vote -o "$tmp/nodir/x.fcl" "$tmp/cv-s4.fcl" >/dev/null 2>&1; check "trainer vote: a write failure exits 3" "$(is $? 3)"
+$T vote --help | grep -q '^usage: trainer vote'; check "trainer vote --help" $?
+
 # ---- --init: start from a file's block, keep its other blocks ----
 # An abbreviated --base (getopt_long takes it) sets the base's defaults too.
 $T --bas BR --episodes 1 --time-limit 10 $Q -o "$tmp/ab.fcl" >/dev/null 2>&1
 grep -q '^base BR$' "$tmp/ab.pop"; check "--bas BR learns BR" $?
 $T --base BL --init "$tmp/BG.fcl" --episodes 2 --time-limit 20 $Q -o "$tmp/i.fcl" >/dev/null 2>&1
 check "--init exits 0" $?
-block() { awk -v b=$1 '$1=="FUNCTION_BLOCK"{on=($2==b)} on' "$2"; }
 [ "$(block BG "$tmp/i.fcl")" = "$(block BG "$tmp/BG.fcl")" ]
 check "--init: the bases not learned come from the file" $?
 $T --base BL --init "$tmp/BG.fcl" --scratch --episodes 2 --time-limit 20 $Q -o "$tmp/i2.fcl" >/dev/null 2>&1
