@@ -122,9 +122,7 @@ void learn_def_td(learn_def_t *d)
     d->episodes = d->base == NAV_BG ? 4000u : 5000u;
 }
 
-/* The number of messages of a shape (the product of its outputs' term
- * counts), for LEARN_K_MESSAGES. */
-static uint32_t shape_messages(const fz_engine_t *e)
+uint32_t learn_shape_messages(const fz_engine_t *e)
 {
     uint32_t n = 1;
     for (uint8_t o = 0; o < e->n_outputs; o++) {
@@ -230,7 +228,7 @@ static learn_run_t *learn_alloc(const learn_env_t *env, const learn_def_t *def, 
     }
     uint32_t k = def->lcs.per_antecedent;
     if (k == LEARN_K_MESSAGES) {
-        k = shape_messages(&shape->engine);
+        k = learn_shape_messages(&shape->engine);
     }
     uint32_t size = (uint32_t)n_ante * k;
     if (k == 0 || k > 65535u || size > LEARN_MAX_POP) {

@@ -112,6 +112,8 @@ learn_def_t learn_default_def(nav_base_t base);
  * base (the product of its outputs' term counts: 15 for the shipped
  * controller), resolved by learn_new, and saved so, in the population. */
 #define LEARN_K_MESSAGES 0u
+/* The number of messages of a shape: the product of its outputs' term counts. */
+uint32_t learn_shape_messages(const fz_engine_t *shape);
 /* The TD learner (`trainer --learner td`, docs/trainer.md "The TD
  * learner"): change d, a learn_default_def, to the setting in which the
  * classifier system learns its training world. Strength becomes an action

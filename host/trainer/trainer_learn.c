@@ -744,6 +744,17 @@ int trainer_learn(int argc, char **argv)
             rc = TRAINER_EXIT_INPUT;
             goto done;
         }
+        /* k from the base's messages (--learner td) is known only now. */
+        const rb_block_t *shape = rb_find_block_const(in.env.rules, learn_base_name(d.base));
+        if (given[O_SEED_COPIES] && d.lcs.per_antecedent == LEARN_K_MESSAGES && shape != NULL &&
+            d.lcs.seed_copies > learn_shape_messages(&shape->engine)) {
+            fprintf(stderr, "trainer: --seed-copies %u: expected at most k = %u (every message "
+                            "of %s)\n",
+                    (unsigned)d.lcs.seed_copies, (unsigned)learn_shape_messages(&shape->engine),
+                    learn_base_name(d.base));
+            rc = TRAINER_EXIT_USAGE;
+            goto done;
+        }
     }
     /* The output names. */
     if (out == NULL) {

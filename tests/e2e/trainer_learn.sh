@@ -145,6 +145,11 @@ cmp -s "$tmp/td1.fcl" "$tmp/tdo.fcl" && cmp -s "$tmp/td1.pop" "$tmp/tdo.pop"
 check "--learner td = its options given one by one, byte for byte" $?
 $T --learner td --init rules/expert.fcl --episodes 1 --time-limit 5 $Q -o "$tmp/tdi.fcl" >/dev/null 2>&1
 check "--learner td --init: 3 of the 15 take the file's rule" "$(is "$(pv "$tmp/tdi.pop" seed_copies)" 3)"
+$T --learner td --init rules/expert.fcl --seed-copies 15 --episodes 1 --time-limit 5 $Q -o "$tmp/tdj.fcl" >/dev/null 2>&1
+check "--learner td --seed-copies 15: all of the 15" "$(is "$(pv "$tmp/tdj.pop" seed_copies)" 15)"
+$T --learner td --init rules/expert.fcl --seed-copies 16 --episodes 1 $Q -o "$tmp/tdj.fcl" >/dev/null 2>"$tmp/err"
+check "--learner td --seed-copies 16: more than the base's 15 messages, exit 2" "$(is $? 2)"
+grep -q "expected at most k = 15" "$tmp/err"; check "--seed-copies: the message gives the resolved k" $?
 $T --learner td -k 4 --discount 0.8 --life-tax 0.001 --episodes 2 --time-limit 5 $Q -o "$tmp/td2.fcl" >/dev/null 2>&1
 check "--learner td -k 4: the option wins" "$(is "$(pv "$tmp/td2.pop" classifiers)" 324)"
 check "--learner td --discount 0.8: the initial strength follows, 1/(0.1 (1 - 0.8)), up to 1/16" \
