@@ -71,6 +71,8 @@ int rb_write_c(const rb_file_t *f, const char *prefix, const char *source_name, 
 /* Re-point b->engine and the fz_var_t copies at b's own arrays (after a
  * copy or an edit of the block). */
 void rb_block_link(rb_block_t *b);
+/* dst = src, every block linked to dst's own tables. */
+void rb_file_copy(rb_file_t *dst, const rb_file_t *src);
 
 /* The block named name, or NULL. */
 rb_block_t *rb_find_block(rb_file_t *f, const char *name);

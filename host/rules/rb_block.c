@@ -36,6 +36,14 @@ void rb_block_link(rb_block_t *b)
     }
 }
 
+void rb_file_copy(rb_file_t *dst, const rb_file_t *src)
+{
+    memcpy(dst, src, sizeof *dst);
+    for (int i = 0; i < dst->n_blocks && i < RB_MAX_BLOCKS; i++) {
+        rb_block_link(&dst->block[i]);
+    }
+}
+
 rb_block_t *rb_find_block(rb_file_t *f, const char *name)
 {
     if (f == NULL || name == NULL) {

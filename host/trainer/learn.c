@@ -584,10 +584,7 @@ fx_q16_t learn_mean_strength(const learn_run_t *r)
 
 int learn_rules(const learn_run_t *r, rb_file_t *out, char *err, size_t errlen)
 {
-    memcpy(out, r->env->rules, sizeof *out);
-    for (int i = 0; i < out->n_blocks; i++) {
-        rb_block_link(&out->block[i]);
-    }
+    rb_file_copy(out, r->env->rules);
     rb_block_t *b = rb_find_block(out, learn_base_name(r->def.base));
     if (b == NULL) {
         snprintf(err, errlen, "%s: no function block %s", r->env->rules_spec,

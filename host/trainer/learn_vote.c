@@ -92,16 +92,17 @@ int learn_vote_block(const rb_file_t *const *files, const char *const *names, in
             }
         }
     }
+    rb_block_t *ob = rb_find_block(out, block);
+    if (ob == NULL || shape_differs(b[0], ob) != NULL) {
+        snprintf(err, errlen, "vote: the output's block %s is not shaped like %s's; expected a "
+                 "copy of one of the files", block, names[0]);
+        return -1;
+    }
     const int n_out = b[0]->n_outputs;
     int rank[FZ_MAX_OUTPUTS][FZ_MAX_TERMS];
     for (int o = 0; o < n_out; o++) {
         term_ranks(&b[0]->out[o], rank[o]);
     }
-    *out = *files[0];
-    for (int k = 0; k < out->n_blocks; k++) {
-        rb_block_link(&out->block[k]);
-    }
-    rb_block_t *ob = rb_find_block(out, block);
     for (int r = 0; r < b[0]->n_rules; r++) {
         int best = 0;
         long best_sum = -1;

@@ -27,13 +27,14 @@
 
 #define LEARN_VOTE_MAX_FILES 256
 
-/* out = a copy of files[0] whose block `block` holds the vote of the n
- * files' blocks of that name (n in 1..LEARN_VOTE_MAX_FILES; out may not be
- * one of the files). Every file must have the block with the same
- * variables (names and terms) and the same antecedents in the same order,
- * and every rule must give every output a term. names[i] names files[i] in
- * messages. 0, or -1 with err ("NAME: block B: what differs, what was
- * expected"). */
+/* Write the vote of the n files' blocks named `block` (n in
+ * 1..LEARN_VOTE_MAX_FILES) into out's block of that name, which must have
+ * their shape: out is typically an rb_file_copy of one of the files, or
+ * one of them. Every file must have the block with the same variables
+ * (names and terms) and the same antecedents in the same order, and every
+ * rule must give every output a term. names[i] names files[i] in messages.
+ * 0, or -1 with err ("NAME: block B: what differs, what was expected") and
+ * out unchanged. */
 int learn_vote_block(const rb_file_t *const *files, const char *const *names, int n,
                      const char *block, rb_file_t *out, char *err, size_t errlen);
 

@@ -189,10 +189,7 @@ static void fill_block(rb_block_t *b, const pitt_shape_t *s, const uint8_t *gene
 int pitt_rules_of(const learn_env_t *env, nav_base_t base, const pitt_shape_t *s,
                   const uint8_t *genes, rb_file_t *out, char *err, size_t errlen)
 {
-    memcpy(out, env->rules, sizeof *out);
-    for (int i = 0; i < out->n_blocks; i++) {
-        rb_block_link(&out->block[i]);
-    }
+    rb_file_copy(out, env->rules);
     rb_block_t *b = rb_find_block(out, learn_base_name(base));
     if (b == NULL || !pitt_valid(s, genes)) {
         snprintf(err, errlen, "%s: no function block %s, or the rules do not fit it",

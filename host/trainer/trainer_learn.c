@@ -308,6 +308,7 @@ static int vote_runs(const learn_job_t *jobs, int n, nav_base_t base, int eval_s
         snprintf(err, errlen, "out of memory");
         return -1;
     }
+    rb_file_copy(*out, files[0]);
     if (learn_vote_block(files, names, n, learn_base_name(base), *out, err, errlen) != 0) {
         return -1;
     }

@@ -84,8 +84,8 @@ int trainer_vote(int argc, char **argv)
     char err[RB_ERR_MAX + 4200];
     const char *const *names = (const char *const *)&argv[optind];
     rb_file_t **files = calloc((size_t)n, sizeof *files);
-    rb_file_t *acc = calloc(2, sizeof *acc);
-    if (files == NULL || acc == NULL) {
+    rb_file_t *out = calloc(1, sizeof *out);
+    if (files == NULL || out == NULL) {
         fprintf(stderr, "trainer vote: out of memory\n");
         goto done;
     }
@@ -105,29 +105,21 @@ int trainer_vote(int argc, char **argv)
             blocks[n_blocks++] = files[0]->block[k].name;
         }
     }
-    /* Vote block by block: acc[0] holds the blocks voted so far. The first
-     * file stands in for the others' blocks not yet voted. */
-    rb_file_t *first = files[0];
+    /* The first file with the voted blocks in place. */
+    rb_file_copy(out, files[0]);
     for (int k = 0; k < n_blocks; k++) {
-        files[0] = k == 0 ? first : &acc[0];
-        int bad = learn_vote_block((const rb_file_t *const *)files, names, n, blocks[k], &acc[1],
-                                   err, sizeof err);
-        files[0] = first;
-        if (bad) {
+        if (learn_vote_block((const rb_file_t *const *)files, names, n, blocks[k], out, err,
+                             sizeof err) != 0) {
             fprintf(stderr, "trainer vote: %s\n", err);
             goto done;
         }
-        acc[0] = acc[1];
-        for (int b = 0; b < acc[0].n_blocks; b++) {
-            rb_block_link(&acc[0].block[b]);
-        }
         if (!quiet) {
             printf("%s: %d of %d rules differ from %s's\n", blocks[k],
-                   learn_vote_changed(&acc[0], first, blocks[k]),
-                   rb_find_block_const(first, blocks[k])->n_rules, names[0]);
+                   learn_vote_changed(out, files[0], blocks[k]),
+                   rb_find_block_const(files[0], blocks[k])->n_rules, names[0]);
         }
     }
-    if (rb_save_fcl(&acc[0], out_path, err, sizeof err) != 0) {
+    if (rb_save_fcl(out, out_path, err, sizeof err) != 0) {
         fprintf(stderr, "trainer vote: %s\n", err);
         rc = TRAINER_EXIT_IO;
         goto done;
@@ -143,6 +135,6 @@ done:
         }
     }
     free(files);
-    free(acc);
+    free(out);
     return rc;
 }

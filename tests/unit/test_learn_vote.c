@@ -80,9 +80,11 @@ static const char *msg(const rb_file_t *f, int r)
 
 static const char *const names[] = {"one.fcl", "two.fcl", "three.fcl", "four.fcl", "five.fcl"};
 
+/* out = the first file with block V voted over fs. */
 static void vote(rb_file_t **fs, int n, rb_file_t *out)
 {
     char err[RB_ERR_MAX + 256];
+    rb_file_copy(out, fs[0]);
     if (learn_vote_block((const rb_file_t *const *)fs, names, n, "V", out, err, sizeof err) != 0) {
         fail_msg("%s", err);
     }
@@ -206,6 +208,9 @@ static void test_refusals(void **state)
     assert_int_equal(learn_vote_block(fs, names, 2, "BG", out, err, sizeof err), -1);
     assert_non_null(strstr(err, "one.fcl: no function block BG"));
     assert_int_equal(learn_vote_block(fs, names, 0, "V", out, err, sizeof err), -1);
+    /* An output without the block (here an empty file) is refused too. */
+    assert_int_equal(learn_vote_block(fs, names, 2, "V", out, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not shaped like one.fcl's"));
     /* Different antecedents: the second file's rules in the other order. */
     rb_file_t *swapped = make("012", (const char *[]){"Slow", "Slow"}, (const char *[]){"Zero", "Zero"}, "Fast");
     rb_block_t *sb = rb_find_block(swapped, "V");
