@@ -25,6 +25,7 @@ SIM_LIB_SRCS := \
 	host/simulator/world_check.c \
 	host/simulator/world_write.c \
 	host/simulator/worlds_builtin.c \
+	host/simulator/world_gen.c \
 	host/simulator/sim_physics.cpp \
 	host/simulator/sensors.c \
 	host/simulator/sim_pose.c \

@@ -13,6 +13,7 @@ int sim_cmd_list_worlds(int argc, char **argv)
     for (int i = 0; world_builtin_names[i]; i++) {
         printf("%-10s %s\n", world_builtin_names[i], world_builtin_summary(world_builtin_names[i]));
     }
+    printf("%-10s %s\n", "gen-SEED", WORLD_GEN_SUMMARY);
     return SIM_EXIT_OK;
 }
 

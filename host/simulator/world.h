@@ -132,14 +132,18 @@ extern const char *const world_builtin_names[];
 extern const char *const world_builtin_val_names[];
 /* Whether a built-in name is a test world (neither train-* nor val-*). */
 int world_builtin_is_test(const char *name);
-/* One line describing the world, or NULL for an unknown name. */
+/* The summary of every generated world, gen-SEED (world_gen.h). */
+#define WORLD_GEN_SUMMARY "generated from SEED: 1-2 barriers with 0.9-1.3 m gaps, posts (world_gen.h)"
+/* One line describing the world (a built-in or gen-SEED), or NULL for an
+ * unknown name. */
 const char *world_builtin_summary(const char *name);
 /* The world's text, or NULL. */
 const char *world_builtin_text(const char *name);
-/* Parse a built-in world (messages name "builtin:NAME"). */
+/* Parse a built-in world (messages name "builtin:NAME"), or generate
+ * gen-SEED with world_gen_default_def. */
 int world_builtin(world_t *w, const char *name, char *err, size_t err_len);
-/* A world named on a command line: a built-in name (no '/' in it), or else
- * a file. */
+/* A world named on a command line: a built-in name or gen-SEED (no '/' in
+ * it), or else a file. */
 int world_load_arg(world_t *w, const char *arg, char *err, size_t err_len);
 
 #ifdef __cplusplus

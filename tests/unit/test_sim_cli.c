@@ -80,7 +80,8 @@ static void test_list_write_check(void **state)
     for (char *p = out; (p = strchr(p, '\n')); p++) {
         lines++;
     }
-    assert_int_equal(lines, 17); /* 6 training, 4 validation, 7 test worlds */
+    assert_int_equal(lines, 18); /* 6 training, 4 validation, 7 test worlds, gen-SEED */
+    assert_non_null(strstr(out, "\ngen-SEED "));
     assert_non_null(strstr(out, "train-bl2"));
     assert_non_null(strstr(out, "u-trap"));
     assert_non_null(strstr(out, "val-doors"));
@@ -89,6 +90,12 @@ static void test_list_write_check(void **state)
     assert_non_null(strstr(out, "ok: world crossing, 12 x 12 m, 4 obstacles, 4 robots"));
     assert_int_equal(sim("--write-world head-on"), 0); /* to stdout */
     assert_non_null(strstr(out, "robot b pioneer2dx 11 0.8 180 goal 1 0.8"));
+    assert_int_equal(sim("--write-world gen-42 -o %s/g.world", dir), 0);
+    assert_int_equal(sim("--check-world %s/g.world", dir), 0);
+    assert_non_null(strstr(out, "ok: world gen-42, 10 x 10 m, "));
+    assert_non_null(strstr(out, " obstacles, 1 robots"));
+    assert_int_equal(sim("--write-world gen-042"), 1);
+    assert_non_null(strstr(out, "builtin:gen-042:0: no such built-in world"));
     assert_int_equal(sim("--write-world nowhere -o %s/n.world", dir), 1);
     assert_non_null(strstr(out, "no such built-in world"));
     assert_int_equal(sim("--write-world open -o %s/no/dir/x.world", dir), 1);
