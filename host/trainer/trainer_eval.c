@@ -1,14 +1,72 @@
 /* trainer_eval.c: `trainer eval`: the full controller (selector on) in the
  * simulator, per world and overall. */
+#include <errno.h>
 #include <getopt.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/simulator/world_gen.h"
 #include "host/trainer/eval.h"
 #include "host/trainer/trainer.h"
 
-#define EVAL_MAX_WORLDS 64
+#define EVAL_MAX_WORLDS 10000
+
+/* The worlds to score: names as given, or made from a gen: range. */
+typedef struct {
+    const char **name;
+    char (*made)[WORLD_NAME_MAX]; /* gen-SEED names of gen: ranges */
+    int n, n_made;
+} world_list_t;
+
+static int add_world(world_list_t *l, const char *name)
+{
+    if (l->n == EVAL_MAX_WORLDS) {
+        fprintf(stderr, "trainer eval: more than %d worlds; expected at most %d\n",
+                EVAL_MAX_WORLDS, EVAL_MAX_WORLDS);
+        return -1;
+    }
+    l->name[l->n++] = name;
+    return 0;
+}
+
+static int parse_seed(const char *s, const char *stop, unsigned long long *v)
+{
+    char *end;
+    if (s == stop || *s < '0' || *s > '9') {
+        return -1;
+    }
+    errno = 0;
+    *v = strtoull(s, &end, 10);
+    return end == stop && errno == 0 && *v <= UINT32_MAX ? 0 : -1;
+}
+
+/* "gen:N" (gen-1 .. gen-N) or "gen:A-B" (gen-A .. gen-B). */
+static int add_gen_range(world_list_t *l, const char *spec)
+{
+    const char *r = spec + 4, *dash = strchr(r, '-');
+    unsigned long long a = 1, b = 0;
+    int ok = dash == NULL ? parse_seed(r, r + strlen(r), &b) == 0 && b >= 1
+                          : parse_seed(r, dash, &a) == 0 &&
+                                parse_seed(dash + 1, dash + 1 + strlen(dash + 1), &b) == 0 &&
+                                a <= b;
+    if (!ok) {
+        fprintf(stderr, "trainer eval: --world '%s': expected gen:N (gen-1 .. gen-N, N >= 1) or "
+                        "gen:A-B (gen-A .. gen-B, A <= B), seeds 0..4294967295\n",
+                spec);
+        return -1;
+    }
+    for (unsigned long long k = a; k <= b; k++) {
+        if (l->n == EVAL_MAX_WORLDS) {
+            return add_world(l, NULL);
+        }
+        char *m = l->made[l->n_made++];
+        snprintf(m, WORLD_NAME_MAX, WORLD_GEN_PREFIX "%llu", k);
+        (void)add_world(l, m);
+    }
+    return 0;
+}
 
 static void eval_usage(FILE *f)
 {
@@ -29,8 +87,10 @@ static void eval_usage(FILE *f)
             "{\"robot\": NAME, \"index\": I, \"runs\": ..., the world's other keys}).\n"
             "\n"
             "  --rules FILE.fcl   the controller (default: the built-in expert rules)\n"
-            "  --world W          a world file or built-in name; repeatable (default:\n"
-            "                     every built-in test world)\n"
+            "  --world W          a world file, a built-in name or gen-SEED (a generated\n"
+            "                     world), or gen:N for gen-1 .. gen-N, gen:A-B for gen-A ..\n"
+            "                     gen-B (a held-out benchmark); repeatable, at most %d in\n"
+            "                     all (default: every built-in test world)\n"
             "  --seeds N          simulations per world (5): seeds B+1 .. B+N\n"
             "  --seed-base B      the B above (0), so that runs can be split up\n"
             "  --selector KIND    distance (default) or bearing\n"
@@ -43,10 +103,12 @@ static void eval_usage(FILE *f)
             "  --frame-every N    control steps between frames (10, i.e. 1 s)\n"
             "  --px-per-m P       scale of --png and --frames pictures (40)\n"
             "\n"
-            "Exit codes: 0 done, 1 bad rule file or world, 2 bad command line.\n");
+            "Exit codes: 0 done, 1 bad rule file or world, 2 bad command line.\n",
+            EVAL_MAX_WORLDS);
 }
 
-int trainer_eval(int argc, char **argv)
+/* trainer eval with the world list's memory given (freed by the caller). */
+static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
 {
     static const struct option opts[] = {
         {"rules", required_argument, NULL, 'r'},   {"world", required_argument, NULL, 'w'},
@@ -59,8 +121,6 @@ int trainer_eval(int argc, char **argv)
     };
     eval_opts_t o = eval_default_opts();
     const char *rules_path = NULL;
-    const char *worlds[EVAL_MAX_WORLDS];
-    int n_worlds = 0;
     int json = 0;
     char *end;
     optind = 1;
@@ -69,11 +129,10 @@ int trainer_eval(int argc, char **argv)
         switch (c) {
         case 'r': rules_path = optarg; break;
         case 'w':
-            if (n_worlds == EVAL_MAX_WORLDS) {
-                fprintf(stderr, "trainer eval: more than %d worlds\n", EVAL_MAX_WORLDS);
+            if ((strncmp(optarg, "gen:", 4) == 0 ? add_gen_range(wl, optarg)
+                                                 : add_world(wl, optarg)) != 0) {
                 return TRAINER_EXIT_USAGE;
             }
-            worlds[n_worlds++] = optarg;
             break;
         case 's':
             o.seeds = (int)strtol(optarg, &end, 10);
@@ -138,13 +197,14 @@ int trainer_eval(int argc, char **argv)
         fprintf(stderr, "trainer eval: unexpected argument '%s'\n", argv[optind]);
         return TRAINER_EXIT_USAGE;
     }
-    if (n_worlds == 0) {
-        for (int i = 0; world_builtin_names[i] != NULL && n_worlds < EVAL_MAX_WORLDS; i++) {
+    if (wl->n == 0) {
+        for (int i = 0; world_builtin_names[i] != NULL; i++) {
             if (world_builtin_is_test(world_builtin_names[i])) {
-                worlds[n_worlds++] = world_builtin_names[i];
+                (void)add_world(wl, world_builtin_names[i]);
             }
         }
     }
+    int n_worlds = wl->n;
     char err[RB_ERR_MAX];
     ctl_rules_t rules;
     rb_file_t *file = NULL;
@@ -152,26 +212,41 @@ int trainer_eval(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         return TRAINER_EXIT_INPUT;
     }
-    eval_result_t res[EVAL_MAX_WORLDS];
-    /* Per robot: WORLD_MAX_ROBOTS results per world, on the heap. */
-    eval_result_t *rob = calloc((size_t)n_worlds * WORLD_MAX_ROBOTS, sizeof *rob);
-    int n_rob[EVAL_MAX_WORLDS] = {0};
-    if (rob == NULL) {
-        fprintf(stderr, "trainer eval: out of memory\n");
-        free(file);
-        return TRAINER_EXIT_INPUT;
-    }
+    /* Per world its result; per robot of every world, one after the other
+     * (world i's from rob[rob_at[i]], n_rob[i] of them), grown as scored. */
+    eval_result_t *res = calloc((size_t)n_worlds, sizeof *res);
+    int *n_rob = calloc((size_t)n_worlds, sizeof *n_rob);
+    size_t *rob_at = calloc((size_t)n_worlds, sizeof *rob_at);
+    eval_result_t *scratch = calloc(WORLD_MAX_ROBOTS, sizeof *scratch);
+    eval_result_t *rob = NULL;
+    size_t n_rob_all = 0;
     int rc = TRAINER_EXIT_OK;
+    if (res == NULL || n_rob == NULL || rob_at == NULL || scratch == NULL) {
+        fprintf(stderr, "trainer eval: out of memory\n");
+        rc = TRAINER_EXIT_INPUT;
+    }
     for (int i = 0; i < n_worlds && rc == TRAINER_EXIT_OK; i++) {
         world_t w;
         world_init(&w);
-        if (world_load_arg(&w, worlds[i], err, sizeof err) != 0 ||
-            eval_world_robots(&w, w.name, &rules, &o, &res[i], rob + (size_t)i * WORLD_MAX_ROBOTS,
-                              WORLD_MAX_ROBOTS, &n_rob[i], err, sizeof err) != 0) {
+        if (world_load_arg(&w, wl->name[i], err, sizeof err) != 0 ||
+            eval_world_robots(&w, w.name, &rules, &o, &res[i], scratch, WORLD_MAX_ROBOTS,
+                              &n_rob[i], err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             rc = TRAINER_EXIT_INPUT;
-        } else if (!json) {
-            fprintf(stderr, "\r%d/%d worlds scored ", i + 1, n_worlds);
+        } else {
+            eval_result_t *more = realloc(rob, (n_rob_all + (size_t)n_rob[i] + 1) * sizeof *rob);
+            if (more == NULL) {
+                fprintf(stderr, "trainer eval: out of memory\n");
+                rc = TRAINER_EXIT_INPUT;
+            } else {
+                rob = more;
+                memcpy(rob + n_rob_all, scratch, (size_t)n_rob[i] * sizeof *rob);
+                rob_at[i] = n_rob_all;
+                n_rob_all += (size_t)n_rob[i];
+                if (!json) {
+                    fprintf(stderr, "\r%d/%d worlds scored ", i + 1, n_worlds);
+                }
+            }
         }
         world_free(&w);
     }
@@ -181,8 +256,7 @@ int trainer_eval(int argc, char **argv)
             printf("{\"worlds\": [");
             for (int i = 0; i < n_worlds; i++) {
                 printf("%s", i ? ", " : "");
-                eval_print_json_robots(stdout, &res[i], rob + (size_t)i * WORLD_MAX_ROBOTS,
-                                       n_rob[i]);
+                eval_print_json_robots(stdout, &res[i], rob + rob_at[i], n_rob[i]);
             }
             printf("], \"overall\": ");
             eval_print_json(stdout, &all, 1);
@@ -193,13 +267,33 @@ int trainer_eval(int argc, char **argv)
             for (int i = 0; i < n_worlds; i++) {
                 eval_print_row(stdout, &res[i], 0);
                 for (int k = 0; n_rob[i] > 1 && k < n_rob[i]; k++) {
-                    eval_print_row(stdout, &rob[(size_t)i * WORLD_MAX_ROBOTS + k], 1);
+                    eval_print_row(stdout, &rob[rob_at[i] + (size_t)k], 1);
                 }
             }
             eval_print_row(stdout, &all, 0);
         }
     }
+    free(res);
+    free(n_rob);
+    free(rob_at);
+    free(scratch);
     free(rob);
     free(file);
+    return rc;
+}
+
+int trainer_eval(int argc, char **argv)
+{
+    world_list_t wl = {calloc(EVAL_MAX_WORLDS, sizeof(const char *)),
+                       calloc(EVAL_MAX_WORLDS, WORLD_NAME_MAX), 0, 0};
+    if (wl.name == NULL || wl.made == NULL) {
+        fprintf(stderr, "trainer eval: out of memory\n");
+        free(wl.name);
+        free(wl.made);
+        return TRAINER_EXIT_INPUT;
+    }
+    int rc = trainer_eval_worlds(argc, argv, &wl);
+    free(wl.name);
+    free(wl.made);
     return rc;
 }

@@ -91,6 +91,39 @@ printf 'world bad\nbounds 5 5\nbox 1 1 0 1\n' >"$tmp/bad.world"
 check "bad world exits 1" "$([ $rc -eq 1 ]; echo $?)"
 grep -q "^$tmp/bad.world:3: " "$tmp/err"; check "bad world message names file:line" $?
 ./trainer eval --seeds x >/dev/null 2>&1; check "bad option exits 2" "$([ $? -eq 2 ]; echo $?)"
+
+# generated worlds: gen:N and gen:A-B name gen-SEED worlds; one is a name too
+./trainer eval --world gen:3 --world gen:7-8 --world gen-3 --seeds 1 --json >"$tmp/gen.json" 2>"$tmp/err"
+check "eval --world gen:3 --world gen:7-8 --world gen-3 exits 0" $?
+python3 - "$tmp/gen.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+names = [w["world"] for w in d["worlds"]]
+assert names == ["gen-1", "gen-2", "gen-3", "gen-7", "gen-8", "gen-3"], names
+assert d["worlds"][2] == d["worlds"][5], "the same seed, the same world, the same run"
+assert d["overall"]["runs"] == 6
+assert all(w["shortest_m"] > 7 for w in d["worlds"] if w["successes"] > 0)
+PY
+check "generated worlds: named by seed, in order, the same seed the same result" $?
+./sim --write-world gen-7 -o "$tmp/g7.world" && ./trainer eval --world "$tmp/g7.world" --seeds 1 --json 2>/dev/null |
+    python3 -c "import json,sys; w=json.load(sys.stdin)['worlds'][0]; g=json.load(open('$tmp/gen.json'))['worlds'][3]; sys.exit(0 if w==g else 1)"
+check "sim --write-world gen-7 writes the world eval generates" $?
+n=$(./trainer eval --world gen:100-169 --seeds 1 --json 2>/dev/null | python3 -c "import json,sys; print(len(json.load(sys.stdin)['worlds']))")
+[ "$n" = 70 ]; check "more than 64 worlds in one eval ($n)" $?
+for bad in gen:0 gen:5-2 gen:x gen: gen:1- gen:-3 gen:4294967296 gen:1-4294967296; do
+    ./trainer eval --world "$bad" --seeds 1 >/dev/null 2>"$tmp/err"; rc=$?
+    [ $rc -eq 2 ] && grep -q "trainer eval: --world '$bad': expected gen:N" "$tmp/err"
+    check "--world $bad: exit 2 and the expected forms" $?
+done
+./trainer eval --world gen:0-10000 --seeds 1 >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "more than 10000 worlds" "$tmp/err"; check "more than 10000 worlds: exit 2" $?
+./trainer --world gen-5 --episodes 3 --check-every 0 --eval-seeds 0 --quiet -o "$tmp/g5.fcl" >"$tmp/out" 2>&1 &&
+    grep -q '^world gen-5$' "$tmp/g5.pop" && grep -q 'learned BG in gen-5' "$tmp/out"
+check "trainer learns in a generated world, and the population names it" $?
+./trainer --population "$tmp/g5.pop" --episodes 5 --eval-seeds 0 --quiet -o "$tmp/g5b.fcl" >/dev/null 2>&1
+check "and resumes there" $?
+./trainer eval --world gen-01 --seeds 1 >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -q "gen-01" "$tmp/err"; check "gen-01 is no generated name (a missing file): exit 1" $?
 ./trainer --help | grep -q 'Exit codes'; check "help" $?
 
 echo "trainer-cli: $pass passed, $fail failed"
