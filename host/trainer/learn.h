@@ -45,8 +45,12 @@
 
 /* What a run learns from: shared, read-only while runs use it. */
 typedef struct {
-    const world_t *world;             /* the training world */
-    char world_spec[LEARN_SPEC_MAX];  /* a built-in name or a file path */
+    const world_t *world;             /* the training world; with gen, its first */
+    char world_spec[LEARN_SPEC_MAX];  /* a built-in name, a file path, or gen:A-B */
+    int gen;                          /* 1: every episode its own generated world,
+                                         gen-K, K drawn from gen_first..gen_last
+                                         (learn_episode_world) */
+    uint32_t gen_first, gen_last;
     uint64_t world_hash;              /* learn_hash of world_to_string(world) */
     int robot;                        /* the robot that learns (0: the first) */
     const rb_file_t *rules;           /* BG, BL, BR: the variables, the bases not learned, the seed */
@@ -310,8 +314,10 @@ typedef struct {
 
 /* Start an episode (ending one still running): a fresh simulation seeded
  * sim_seed, the robot at learn_start_pose(env, def, seed, index), the
- * controller set up from nav with the world's goal. 0, or -1 with err (the
- * episode ended). */
+ * controller set up from nav with the world's goal. With env->gen the world
+ * is gen-learn_episode_world(env, seed, index), made in e->scratch (which
+ * it replaces), its start and goal those of the generated world. 0, or -1
+ * with err (the episode ended). */
 int learn_episode_begin(learn_episode_t *e, uint32_t seed, uint32_t index, uint64_t sim_seed,
                         char *err, size_t errlen);
 /* One control step with the rules nav points at now: 0 when it ran (*x is
@@ -321,6 +327,11 @@ int learn_episode_step(learn_episode_t *e, learn_outcome_t *x, nav_status_t *hal
                        size_t errlen);
 /* Free the episode's simulation (safe when none runs). */
 void learn_episode_end(learn_episode_t *e);
+
+/* With env->gen: the seed of the episode's generated world, drawn from
+ * gen_first..gen_last by (seed, index) alone, so that a run, its checks and
+ * a resumed run see the same worlds. */
+uint32_t learn_episode_world(const learn_env_t *env, uint32_t seed, uint32_t index);
 
 /* A whole episode with fixed rules, no learning. */
 typedef struct {

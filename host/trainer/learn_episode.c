@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "host/simulator/sim.h"
+#include "host/simulator/world_gen.h"
 #include "host/trainer/learn.h"
 
 uint64_t learn_mix64(uint64_t *x)
@@ -22,7 +23,7 @@ static double unit01(uint64_t *x)
     return (double)(learn_mix64(x) >> 11) / 9007199254740992.0;
 }
 
-enum { SALT_POSE = 0x51, SALT_SIM = 0x5e };
+enum { SALT_POSE = 0x51, SALT_SIM = 0x5e, SALT_WORLD = 0x57 };
 
 static uint64_t episode_key(uint32_t seed, uint32_t e, uint32_t salt)
 {
@@ -149,24 +150,43 @@ static double goal_dist(const learn_episode_t *e, fx_q16_t *bearing_deg)
     return hypot(e->goal_x - p.x, e->goal_y - p.y);
 }
 
+uint32_t learn_episode_world(const learn_env_t *env, uint32_t seed, uint32_t index)
+{
+    uint64_t span = (uint64_t)env->gen_last - env->gen_first + 1u;
+    return (uint32_t)(env->gen_first + episode_key(seed, index, SALT_WORLD) % span);
+}
+
 int learn_episode_begin(learn_episode_t *e, uint32_t seed, uint32_t index, uint64_t sim_seed,
                         char *err, size_t errlen)
 {
     learn_episode_end(e);
-    const world_robot *wr = &e->env->world->robot[e->env->robot];
+    learn_env_t genv; /* with gen: env with this episode's world */
+    const learn_env_t *env = e->env;
+    if (env->gen) {
+        world_gen_def gd = world_gen_default_def();
+        world_free(e->scratch);
+        if (world_gen(e->scratch, &gd, learn_episode_world(env, seed, index), err, errlen) != 0) {
+            return -1;
+        }
+        genv = *env;
+        genv.world = e->scratch;
+        genv.robot = 0;
+        env = &genv;
+    }
+    const world_robot *wr = &env->world->robot[env->robot];
     sim_def sd = sim_default_def();
     sd.control_dt = e->def->control_dt;
     e->step = 0;
     e->max_steps = learn_max_steps(e->def);
     e->goal_x = wr->goal_x;
     e->goal_y = wr->goal_y;
-    e->sim = sim_create(e->env->world, sim_seed, &sd);
+    sim_pose p;
+    learn_start_pose(env, e->def, seed, index, e->scratch, &p.x, &p.y, &p.theta);
+    e->sim = sim_create(env->world, sim_seed, &sd);
     if (e->sim == NULL) {
         return fail(err, errlen, "the simulation could not be made");
     }
-    sim_pose p;
-    learn_start_pose(e->env, e->def, seed, index, e->scratch, &p.x, &p.y, &p.theta);
-    if (sim_reset_robot(e->sim, e->env->robot, &p) != HAL_OK) {
+    if (sim_reset_robot(e->sim, env->robot, &p) != HAL_OK) {
         learn_episode_end(e);
         return fail(err, errlen, "the robot could not be put at its start");
     }

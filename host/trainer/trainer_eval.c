@@ -1,6 +1,5 @@
 /* trainer_eval.c: `trainer eval`: the full controller (selector on) in the
  * simulator, per world and overall. */
-#include <errno.h>
 #include <getopt.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -31,38 +30,20 @@ static int add_world(world_list_t *l, const char *name)
     return 0;
 }
 
-static int parse_seed(const char *s, const char *stop, unsigned long long *v)
-{
-    char *end;
-    if (s == stop || *s < '0' || *s > '9') {
-        return -1;
-    }
-    errno = 0;
-    *v = strtoull(s, &end, 10);
-    return end == stop && errno == 0 && *v <= UINT32_MAX ? 0 : -1;
-}
-
 /* "gen:N" (gen-1 .. gen-N) or "gen:A-B" (gen-A .. gen-B). */
 static int add_gen_range(world_list_t *l, const char *spec)
 {
-    const char *r = spec + 4, *dash = strchr(r, '-');
-    unsigned long long a = 1, b = 0;
-    int ok = dash == NULL ? parse_seed(r, r + strlen(r), &b) == 0 && b >= 1
-                          : parse_seed(r, dash, &a) == 0 &&
-                                parse_seed(dash + 1, dash + 1 + strlen(dash + 1), &b) == 0 &&
-                                a <= b;
-    if (!ok) {
-        fprintf(stderr, "trainer eval: --world '%s': expected gen:N (gen-1 .. gen-N, N >= 1) or "
-                        "gen:A-B (gen-A .. gen-B, A <= B), seeds 0..4294967295\n",
-                spec);
+    uint32_t a, b;
+    if (world_gen_parse_range(spec, &a, &b) != 1) {
+        fprintf(stderr, "trainer eval: --world '%s': " WORLD_GEN_RANGE_EXPECTED "\n", spec);
         return -1;
     }
-    for (unsigned long long k = a; k <= b; k++) {
+    for (uint64_t k = a; k <= b; k++) {
         if (l->n == EVAL_MAX_WORLDS) {
             return add_world(l, NULL);
         }
         char *m = l->made[l->n_made++];
-        snprintf(m, WORLD_NAME_MAX, WORLD_GEN_PREFIX "%llu", k);
+        snprintf(m, WORLD_NAME_MAX, WORLD_GEN_PREFIX "%llu", (unsigned long long)k);
         (void)add_world(l, m);
     }
     return 0;

@@ -43,6 +43,8 @@ static void learn_usage(FILE *f)
         "What to learn:\n"
         "  --base BG|BL|BR        the rule base (BG); it picks the training world\n"
         "  --world FILE|NAME      training world (train-bg, train-bl, train-br by base)\n"
+        "                         gen:A-B: every episode its own generated world gen-K,\n"
+        "                         K drawn from A..B (docs/world-format.md)\n"
         "  --robot NAME           the world's robot that learns (the first)\n"
         "  --init FILE.fcl        start from this file's block of the base; its other\n"
         "                         blocks go into the output (default: random messages,\n"

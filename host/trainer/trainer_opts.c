@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "host/rules/rb_util.h"
+#include "host/simulator/world_gen.h"
 #include "host/trainer/trainer_opts.h"
 
 /* The default rule file as text (build/gen/default_fcl.c, tools/embed-text). */
@@ -70,7 +71,16 @@ int trainer_opt_common(const char *prog, int c, const char *arg, trainer_common_
     case TRAINER_OPT_BASE:
         o->base = learn_base_of(arg);
         return o->base < 0 ? trainer_opt_bad(prog, "--base", arg, "BG, BL or BR") : 1;
-    case TRAINER_OPT_WORLD: o->world = arg; return 1;
+    case TRAINER_OPT_WORLD: {
+        uint32_t a, b;
+        if (world_gen_parse_range(arg, &a, &b) < 0) {
+            return trainer_opt_bad(prog, "--world", arg,
+                                   "a world file, a built-in name, gen-SEED, or a range gen:N "
+                                   "(gen-1 .. gen-N) or gen:A-B (gen-A .. gen-B, A <= B)");
+        }
+        o->world = arg;
+        return 1;
+    }
     case TRAINER_OPT_SEED:
         return trainer_opt_count(prog, "--seed", arg, 0, UINT32_MAX, &o->seed) != 0 ? -1 : 1;
     case TRAINER_OPT_INIT: o->init = arg; return 1;
@@ -195,7 +205,24 @@ out:
 int trainer_load_world(const char *spec, const char *robot, trainer_inputs_t *in, char *err,
                        size_t errlen)
 {
-    if (world_load_arg(&in->world, spec, err, errlen) != 0) {
+    /* gen:A-B: a generated world per episode; the first stands for them all
+     * (the robot, the hash, the checks' shape) */
+    uint32_t first = 0, last = 0;
+    int range = world_gen_parse_range(spec, &first, &last);
+    in->env.gen = range == 1;
+    in->env.gen_first = first;
+    in->env.gen_last = last;
+    if (range < 0) {
+        snprintf(err, errlen, "%s:0: not a range of generated worlds; " WORLD_GEN_RANGE_EXPECTED,
+                 spec);
+        return -1;
+    }
+    if (range == 1) {
+        world_gen_def gd = world_gen_default_def();
+        if (world_gen(&in->world, &gd, first, err, errlen) != 0) {
+            return -1;
+        }
+    } else if (world_load_arg(&in->world, spec, err, errlen) != 0) {
         return -1;
     }
     if (in->world.n_robots == 0) {

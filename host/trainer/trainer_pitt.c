@@ -48,6 +48,8 @@ static void pitt_usage(FILE *f)
         "\n"
         "  --base BG|BL|BR          the rule base (BG); it picks the training world\n"
         "  --world FILE|NAME        training world (train-bg, train-bl, train-br by base)\n"
+        "                           gen:A-B: every episode its own generated world gen-K,\n"
+        "                           K drawn from A..B (docs/world-format.md)\n"
         "  --init FILE.fcl          the variables and the other bases from this file\n"
         "                           (default: the built-in expert rules); the population\n"
         "                           starts random whatever the file's block of the base\n"

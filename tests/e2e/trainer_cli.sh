@@ -122,6 +122,26 @@ done
 check "trainer learns in a generated world, and the population names it" $?
 ./trainer --population "$tmp/g5.pop" --episodes 5 --eval-seeds 0 --quiet -o "$tmp/g5b.fcl" >/dev/null 2>&1
 check "and resumes there" $?
+# a range: every episode its own generated world, the same run after a resume
+L="--learner td --check-every 0 --eval-seeds 0 --quiet"
+./trainer --world gen:100000-199999 --episodes 60 $L -o "$tmp/gr.fcl" >/dev/null 2>&1 &&
+    grep -q '^world gen:100000-199999$' "$tmp/gr.pop"
+check "trainer --world gen:A-B learns, and the population names the range" $?
+./trainer --world gen:100000-199999 --episodes 30 $L -o "$tmp/gr1.fcl" >/dev/null 2>&1 &&
+    ./trainer --population "$tmp/gr1.pop" --episodes 60 --eval-seeds 0 --quiet -o "$tmp/gr2.fcl" >/dev/null 2>&1 &&
+    cmp -s "$tmp/gr.fcl" "$tmp/gr2.fcl" && cmp -s "$tmp/gr.pop" "$tmp/gr2.pop"
+check "a resumed gen:A-B run is the uninterrupted one, byte for byte" $?
+./trainer --world gen-100000 --episodes 60 $L -o "$tmp/g1.fcl" >/dev/null 2>&1 &&
+    ! cmp -s "$tmp/gr.fcl" "$tmp/g1.fcl"
+check "a range is not its first world alone" $?
+./trainer pitt --world gen:100-199 --steps 30000 --quiet -o "$tmp/gp.fcl" >"$tmp/out" 2>&1 &&
+    grep -q 'pitt BG in gen:100-199' "$tmp/out"
+check "trainer pitt takes a range too" $?
+for bad in gen:5-2 gen:0 gen:x; do
+    ./trainer --world "$bad" --episodes 3 -o "$tmp/x.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+    [ $rc -eq 2 ] && grep -q "trainer: --world '$bad': expected a world file, a built-in name, gen-SEED, or a range" "$tmp/err"
+    check "trainer --world $bad: exit 2, the forms expected" $?
+done
 ./trainer eval --world gen-01 --seeds 1 >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] && grep -q "gen-01" "$tmp/err"; check "gen-01 is no generated name (a missing file): exit 1" $?
 ./trainer --help | grep -q 'Exit codes'; check "help" $?

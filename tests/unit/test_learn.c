@@ -11,6 +11,7 @@
 
 #include "test_learn_util.h"
 
+#include "host/simulator/world_gen.h"
 #include "host/trainer/eval.h"
 
 #define Q(x) ((fx_q16_t)lround((x) * 65536.0))
@@ -134,6 +135,64 @@ static void test_start_pose(void **state)
     learn_start_pose(&t->env, &d, 7, 3, &scratch, &x, &y, &th);
     assert_true(x == wr->x && y == wr->y);
     assert_near(th, wr->deg * M_PI / 180, 1e-12);
+    world_free(&scratch);
+    test_env_free(t);
+}
+
+/* With env.gen every episode gets its own generated world, gen-K with K
+ * drawn from the range by (seed, index) alone; the episode's goal and world
+ * are that world's. */
+static void test_generated_worlds(void **state)
+{
+    (void)state;
+    test_env_t *t = test_env_new("gen-100");
+    t->env.gen = 1;
+    t->env.gen_first = 100;
+    t->env.gen_last = 199;
+    snprintf(t->env.world_spec, sizeof t->env.world_spec, "gen:100-199");
+    int seen[100] = {0}, distinct = 0;
+    for (uint32_t i = 0; i < 400; i++) {
+        uint32_t k = learn_episode_world(&t->env, 5, i);
+        assert_true(k >= 100 && k <= 199);
+        assert_int_equal(k, learn_episode_world(&t->env, 5, i));
+        distinct += !seen[k - 100];
+        seen[k - 100] = 1;
+    }
+    assert_true(distinct >= 90); /* 400 draws of 100: all but ~2 expected */
+    assert_int_not_equal(learn_episode_world(&t->env, 5, 0) * 1000u + learn_episode_world(&t->env, 5, 1),
+                         learn_episode_world(&t->env, 6, 0) * 1000u + learn_episode_world(&t->env, 6, 1));
+    learn_env_t one = t->env;
+    one.gen_first = one.gen_last = 4294967295u;
+    assert_int_equal(learn_episode_world(&one, 5, 3), 4294967295u);
+    one.gen_first = 0; /* the whole range: its span 2^32 does not wrap */
+    assert_int_not_equal(learn_episode_world(&one, 5, 3), learn_episode_world(&one, 5, 4));
+
+    learn_def_t d = test_def(NAV_BG, 1);
+    char err[RB_ERR_MAX];
+    const rb_block_t *bg = rb_find_block_const(&t->rules, "BG");
+    nav_def_t nav;
+    assert_int_equal(learn_nav_def(&t->env, NAV_BG, &bg->engine, &nav, err, sizeof err), 0);
+    world_t scratch, want;
+    world_init(&scratch);
+    assert_int_equal(world_copy(&scratch, &t->world), 0);
+    learn_episode_t e = {.env = &t->env, .def = &d, .nav = &nav, .scratch = &scratch};
+    world_gen_def gd = world_gen_default_def();
+    for (uint32_t i = 0; i < 5; i++) {
+        uint32_t k = learn_episode_world(&t->env, 5, i);
+        assert_int_equal(learn_episode_begin(&e, 5, i, learn_sim_seed(5, i), err, sizeof err), 0);
+        assert_int_equal(world_gen(&want, &gd, k, err, sizeof err), 0);
+        char name[WORLD_NAME_MAX];
+        snprintf(name, sizeof name, "gen-%u", k);
+        assert_string_equal(scratch.name, name);
+        assert_true(e.goal_x == want.robot[0].goal_x && e.goal_y == want.robot[0].goal_y);
+        world_free(&want);
+        learn_episode_end(&e);
+        /* the same episode twice: the same result */
+        learn_episode_result_t a, b;
+        assert_int_equal(learn_episode_run(&e, 5, i, learn_sim_seed(5, i), NULL, &a, err, sizeof err), 0);
+        assert_int_equal(learn_episode_run(&e, 5, i, learn_sim_seed(5, i), NULL, &b, err, sizeof err), 0);
+        assert_true(a.reward == b.reward && a.steps == b.steps && a.success == b.success);
+    }
     world_free(&scratch);
     test_env_free(t);
 }
@@ -492,6 +551,7 @@ int main(void)
         cmocka_unit_test(test_reward_shaping_wall),
         cmocka_unit_test(test_start_pose),
         cmocka_unit_test(test_episode_runner),
+        cmocka_unit_test(test_generated_worlds),
         cmocka_unit_test(test_same_seed_same_run),
         cmocka_unit_test(test_resume_mid_episode),
         cmocka_unit_test(test_rules_file),
