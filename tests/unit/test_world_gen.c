@@ -3,7 +3,7 @@
  * same world and other seeds other worlds; every world of the first
  * thousand seeds is valid, survives a write and a parse, and has a way
  * through for a disc just narrower than the narrowest gap; all four
- * directions and all three barrier kinds occur; names; refusals.
+ * directions and all three barrier kinds occur; names and ranges; refusals.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -148,6 +148,31 @@ static void test_names(void **state)
         assert_int_equal(s, 7);
     }
     assert_false(world_gen_parse_name(NULL, &s));
+
+    /* ranges */
+    uint32_t lo = 9, hi = 9;
+    assert_int_equal(world_gen_parse_range("gen:1", &lo, &hi), 1);
+    assert_true(lo == 1 && hi == 1);
+    assert_int_equal(world_gen_parse_range("gen:100", &lo, &hi), 1);
+    assert_true(lo == 1 && hi == 100);
+    assert_int_equal(world_gen_parse_range("gen:7-8", &lo, &hi), 1);
+    assert_true(lo == 7 && hi == 8);
+    assert_int_equal(world_gen_parse_range("gen:0-4294967295", &lo, &hi), 1);
+    assert_true(lo == 0 && hi == UINT32_MAX);
+    static const char *const bad_ranges[] = {
+        "gen:0", "gen:5-2", "gen:", "gen:1-", "gen:-3", "gen:4294967296", "gen:1-4294967296",
+        "gen:x", "gen:1-2-3", "gen:1 ", "gen:+1",
+    };
+    for (size_t i = 0; i < sizeof bad_ranges / sizeof bad_ranges[0]; i++) {
+        lo = hi = 9;
+        if (world_gen_parse_range(bad_ranges[i], &lo, &hi) != -1) {
+            fail_msg("range '%s' accepted", bad_ranges[i]);
+        }
+        assert_true(lo == 9 && hi == 9);
+    }
+    assert_int_equal(world_gen_parse_range("gen-1", &lo, &hi), 0);
+    assert_int_equal(world_gen_parse_range("open", &lo, &hi), 0);
+    assert_int_equal(world_gen_parse_range(NULL, &lo, &hi), 0);
 
     /* the names work wherever a built-in world's name does */
     world_t a, b;
