@@ -41,10 +41,13 @@ uint64_t learn_sim_seed(uint32_t seed, uint32_t index)
 void learn_start_pose(const learn_env_t *env, const learn_def_t *def, uint32_t seed, uint32_t e,
                       world_t *scratch, double *x, double *y, double *theta)
 {
+    /* The nominal pose by value: scratch may be env->world itself (a
+     * generated world per episode), and the tries below move its robot. */
     const world_robot *wr = &env->world->robot[env->robot];
-    *x = wr->x;
-    *y = wr->y;
-    double deg = wr->deg;
+    const double x0 = wr->x, y0 = wr->y, deg0 = wr->deg;
+    *x = x0;
+    *y = y0;
+    double deg = deg0;
     if (def->jitter_m > 0 || def->jitter_deg > 0) {
         uint64_t k = episode_key(seed, e, SALT_POSE);
         world_robot *sr = &scratch->robot[env->robot];
@@ -52,9 +55,9 @@ void learn_start_pose(const learn_env_t *env, const learn_def_t *def, uint32_t s
             double r = def->jitter_m * sqrt(unit01(&k));
             double a = 2.0 * M_PI * unit01(&k);
             double dd = def->jitter_deg * (2.0 * unit01(&k) - 1.0);
-            sr->x = wr->x + r * cos(a);
-            sr->y = wr->y + r * sin(a);
-            sr->deg = wr->deg + dd;
+            sr->x = x0 + r * cos(a);
+            sr->y = y0 + r * sin(a);
+            sr->deg = deg0 + dd;
             if (world_validate(scratch, NULL, NULL, 0) == 0) {
                 *x = sr->x;
                 *y = sr->y;
@@ -62,9 +65,9 @@ void learn_start_pose(const learn_env_t *env, const learn_def_t *def, uint32_t s
                 break;
             }
         }
-        sr->x = wr->x;
-        sr->y = wr->y;
-        sr->deg = wr->deg;
+        sr->x = x0;
+        sr->y = y0;
+        sr->deg = deg0;
     }
     double th = fmod(deg, 360.0);
     if (th > 180.0) {

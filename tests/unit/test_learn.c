@@ -11,6 +11,7 @@
 
 #include "test_learn_util.h"
 
+#include "host/simulator/sim.h"
 #include "host/simulator/world_gen.h"
 #include "host/trainer/eval.h"
 
@@ -168,6 +169,8 @@ static void test_generated_worlds(void **state)
     assert_int_not_equal(learn_episode_world(&one, 5, 3), learn_episode_world(&one, 5, 4));
 
     learn_def_t d = test_def(NAV_BG, 1);
+    d.jitter_m = 0.5;
+    d.jitter_deg = 90;
     char err[RB_ERR_MAX];
     const rb_block_t *bg = rb_find_block_const(&t->rules, "BG");
     nav_def_t nav;
@@ -185,6 +188,12 @@ static void test_generated_worlds(void **state)
         snprintf(name, sizeof name, "gen-%u", k);
         assert_string_equal(scratch.name, name);
         assert_true(e.goal_x == want.robot[0].goal_x && e.goal_y == want.robot[0].goal_y);
+        /* the jittered start is within the jitter of the world's, which is
+         * left as generated (the start poses tried move the same robot) */
+        const world_robot *sr = &scratch.robot[0], *wr = &want.robot[0];
+        assert_true(sr->x == wr->x && sr->y == wr->y && sr->deg == wr->deg);
+        sim_pose at = sim_truth_pose(e.sim, 0);
+        assert_true(hypot(at.x - wr->x, at.y - wr->y) <= d.jitter_m + 1e-9);
         world_free(&want);
         learn_episode_end(&e);
         /* the same episode twice: the same result */
