@@ -13,18 +13,22 @@
 static void vote_usage(FILE *f)
 {
     fprintf(f,
-            "usage: trainer vote [--base NAME ...] -o OUT.fcl FILE.fcl FILE.fcl ...\n"
+            "usage: trainer vote [--base NAME ...] [--into BASE.fcl] -o OUT.fcl FILE.fcl ...\n"
             "\n"
             "Combines controllers learned by independent runs (trainer --runs N --keep-runs,\n"
             "or one run per machine of a cluster) into one: for every antecedent of each\n"
             "voted block, the message the runs chose that lies nearest all of theirs (the\n"
             "medoid: the smallest sum of term-rank distances; ties to the message more runs\n"
             "chose, then to the earliest file's). The blocks not voted, the variables and\n"
-            "the rule weights come from the first file. `trainer --runs N --combine vote`\n"
-            "does the same inside one command. See docs/trainer.md, \"Voting over runs\".\n"
+            "the rule weights come from the first file, or from --into's. `trainer --runs N\n"
+            "--combine vote` does the same inside one command. See docs/trainer.md,\n"
+            "\"Voting over runs\".\n"
             "\n"
             "  --base NAME   a block to vote (BG, BL, BR, ...); repeatable (default: every\n"
             "                block of the first file)\n"
+            "  --into F      the blocks not voted come from F instead (which does not\n"
+            "                vote), e.g. BL and BR voted into a file with a BG learned\n"
+            "                elsewhere; F must have every voted block (of any shape)\n"
             "  -o, --out F   the combined controller, written atomically (required)\n"
             "  --quiet       no summary line\n"
             "\n"
@@ -37,13 +41,14 @@ int trainer_vote(int argc, char **argv)
     static const struct option opts[] = {
         {"base", required_argument, NULL, 'b'},
         {"out", required_argument, NULL, 'o'},
+        {"into", required_argument, NULL, 'i'},
         {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
     const char *blocks[VOTE_MAX_BLOCKS];
     int n_blocks = 0, quiet = 0;
-    const char *out_path = NULL;
+    const char *out_path = NULL, *into_path = NULL;
     optind = 1;
     int c;
     while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
@@ -64,6 +69,7 @@ int trainer_vote(int argc, char **argv)
             blocks[n_blocks++] = optarg;
             break;
         case 'o': out_path = optarg; break;
+        case 'i': into_path = optarg; break;
         case 'q': quiet = 1; break;
         case 'h': vote_usage(stdout); return TRAINER_EXIT_OK;
         default: vote_usage(stderr); return TRAINER_EXIT_USAGE;
@@ -85,7 +91,8 @@ int trainer_vote(int argc, char **argv)
     const char *const *names = (const char *const *)&argv[optind];
     rb_file_t **files = calloc((size_t)n, sizeof *files);
     rb_file_t *out = calloc(1, sizeof *out);
-    if (files == NULL || out == NULL) {
+    rb_file_t *into = into_path != NULL ? calloc(1, sizeof *into) : NULL;
+    if (files == NULL || out == NULL || (into_path != NULL && into == NULL)) {
         fprintf(stderr, "trainer vote: out of memory\n");
         goto done;
     }
@@ -100,13 +107,33 @@ int trainer_vote(int argc, char **argv)
             goto done;
         }
     }
+    if (into != NULL && rb_read_fcl_file(into_path, into, err, sizeof err) != 0) {
+        fprintf(stderr, "trainer vote: --into: %s\n", err);
+        goto done;
+    }
     if (n_blocks == 0) {
         for (int k = 0; k < files[0]->n_blocks && k < VOTE_MAX_BLOCKS; k++) {
             blocks[n_blocks++] = files[0]->block[k].name;
         }
     }
-    /* The first file with the voted blocks in place. */
-    rb_file_copy(out, files[0]);
+    /* The first file (or --into's) with the voted blocks in place. Into
+     * --into's file each voted block goes whole (the first file's, then
+     * voted), so its old block may have another shape (the expert's BL has
+     * no Heading in its rules, a learned one does). */
+    rb_file_copy(out, into != NULL ? into : files[0]);
+    for (int k = 0; into != NULL && k < n_blocks; k++) {
+        rb_block_t *dst = rb_find_block(out, blocks[k]);
+        const rb_block_t *src = rb_find_block_const(files[0], blocks[k]);
+        if (dst == NULL && src != NULL) {
+            fprintf(stderr, "trainer vote: --into %s: no function block %s; expected every "
+                            "voted block\n", into_path, blocks[k]);
+            goto done;
+        }
+        if (src != NULL) {
+            *dst = *src;
+            rb_block_link(dst);
+        }
+    }
     for (int k = 0; k < n_blocks; k++) {
         if (learn_vote_block((const rb_file_t *const *)files, names, n, blocks[k], out, err,
                              sizeof err) != 0) {
@@ -136,5 +163,6 @@ done:
     }
     free(files);
     free(out);
+    free(into);
     return rc;
 }

@@ -259,6 +259,22 @@ check "trainer vote of blocks with other terms: exit 1" "$(is $? 1)"
 grep -q "expert-2term.fcl: block BG has" "$tmp/err"; check "trainer vote: the message says which file differs" $?
 $T vote -o "$tmp/nodir/x.fcl" "$tmp/cv-s4.fcl" >/dev/null 2>&1; check "trainer vote: a write failure exits 3" "$(is $? 3)"
 $T vote --help | grep -q '^usage: trainer vote'; check "trainer vote --help" $?
+# --into: the voted blocks go whole into another file, whatever the shape of its own
+$T vote --base BL --quiet -o "$tmp/e2.fcl" rules/expert-2term.fcl   # that file, as the writer writes it
+$T vote --base BG --into rules/expert-2term.fcl --quiet -o "$tmp/into.fcl" \
+   "$tmp/cv-s4.fcl" "$tmp/cv-s5.fcl" "$tmp/cv-s6.fcl"
+check "trainer vote --into exits 0" $?
+[ "$(block BG "$tmp/into.fcl")" = "$(block BG "$tmp/cv.fcl")" ] &&
+  [ "$(block BL "$tmp/into.fcl")" = "$(block BL "$tmp/e2.fcl")" ] &&
+  [ "$(block BR "$tmp/into.fcl")" = "$(block BR "$tmp/e2.fcl")" ]
+check "--into: the voted BG (81 rules, into a 24-rule BG), BL and BR from --into's file" $?
+$T vote --base BG --into "$tmp/missing.fcl" -o "$tmp/x.fcl" "$tmp/cv-s4.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -q "trainer vote: --into: .*missing.fcl" "$tmp/err"
+check "--into a missing file: exit 1, the file named" $?
+awk '$1=="FUNCTION_BLOCK"{on=($2!="BR")} on' "$tmp/e2.fcl" >"$tmp/nobr.fcl"
+$T vote --base BR --into "$tmp/nobr.fcl" -o "$tmp/x.fcl" "$tmp/cv-s4.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -q "no function block BR; expected every voted block" "$tmp/err" && [ ! -e "$tmp/x.fcl" ]
+check "--into a file without a voted block: exit 1, nothing written" $?
 
 # ---- --init: start from a file's block, keep its other blocks ----
 # An abbreviated --base (getopt_long takes it) sets the base's defaults too.
