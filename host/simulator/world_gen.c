@@ -249,27 +249,6 @@ int world_gen(world_t *w, const world_gen_def *def, uint32_t seed, char *err, si
     return 0;
 }
 
-int world_gen_parse_name(const char *name, uint32_t *seed)
-{
-    size_t np = sizeof WORLD_GEN_PREFIX - 1;
-    if (name == NULL || strncmp(name, WORLD_GEN_PREFIX, np) != 0) {
-        return 0;
-    }
-    const char *d = name + np;
-    size_t n = strlen(d);
-    if (n == 0 || n > 10 || (d[0] == '0' && n > 1) || strspn(d, "0123456789") != n) {
-        return 0;
-    }
-    unsigned long long v = strtoull(d, NULL, 10);
-    if (v > UINT32_MAX) {
-        return 0;
-    }
-    if (seed != NULL) {
-        *seed = (uint32_t)v;
-    }
-    return 1;
-}
-
 /* A decimal seed filling [s, stop): digits only, at most UINT32_MAX. */
 static int parse_seed(const char *s, const char *stop, uint32_t *v)
 {
@@ -286,6 +265,24 @@ static int parse_seed(const char *s, const char *stop, uint32_t *v)
     }
     *v = (uint32_t)x;
     return 0;
+}
+
+int world_gen_parse_name(const char *name, uint32_t *seed)
+{
+    size_t np = sizeof WORLD_GEN_PREFIX - 1;
+    if (name == NULL || strncmp(name, WORLD_GEN_PREFIX, np) != 0) {
+        return 0;
+    }
+    const char *d = name + np;
+    uint32_t v;
+    /* no leading zeros: one world, one name */
+    if ((d[0] == '0' && d[1] != '\0') || parse_seed(d, d + strlen(d), &v) != 0) {
+        return 0;
+    }
+    if (seed != NULL) {
+        *seed = v;
+    }
+    return 1;
 }
 
 int world_gen_parse_range(const char *spec, uint32_t *first, uint32_t *last)

@@ -30,11 +30,16 @@ static int add_world(world_list_t *l, const char *name)
     return 0;
 }
 
-/* "gen:N" (gen-1 .. gen-N) or "gen:A-B" (gen-A .. gen-B). */
-static int add_gen_range(world_list_t *l, const char *spec)
+/* A world name or file, or "gen:N" (gen-1 .. gen-N) or "gen:A-B" (gen-A ..
+ * gen-B). */
+static int add_world_arg(world_list_t *l, const char *spec)
 {
     uint32_t a, b;
-    if (world_gen_parse_range(spec, &a, &b) != 1) {
+    int range = world_gen_parse_range(spec, &a, &b);
+    if (range == 0) {
+        return add_world(l, spec);
+    }
+    if (range < 0) {
         fprintf(stderr, "trainer eval: --world '%s': " WORLD_GEN_RANGE_EXPECTED "\n", spec);
         return -1;
     }
@@ -110,8 +115,7 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
         switch (c) {
         case 'r': rules_path = optarg; break;
         case 'w':
-            if ((strncmp(optarg, "gen:", 4) == 0 ? add_gen_range(wl, optarg)
-                                                 : add_world(wl, optarg)) != 0) {
+            if (add_world_arg(wl, optarg) != 0) {
                 return TRAINER_EXIT_USAGE;
             }
             break;
