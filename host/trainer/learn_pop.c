@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "host/rules/rb_util.h"
+#include "host/simulator/world_gen.h"
 #include "host/trainer/learn_pop.h"
 
 uint8_t learn_pop_width(uint8_t n_terms)
@@ -756,8 +757,15 @@ static int rd_all(rd_t *r, learn_pop_t *p)
 
     learn_def_t *e = &p->def;
     uint64_t h;
-    if (rd_u32(r, "trainer", 1, 1, &v) != 0 || rd_rest(r, "world", p->world, sizeof p->world) != 0 ||
-        rd_hex(r, "world_hash", &p->world_hash) != 0 ||
+    if (rd_u32(r, "trainer", 1, 1, &v) != 0 || rd_rest(r, "world", p->world, sizeof p->world) != 0) {
+        return -1;
+    }
+    uint32_t gen_first, gen_last;
+    if (world_gen_parse_range(p->world, &gen_first, &gen_last) < 0) {
+        return rd_fail(r, "world '%s': not a range of generated worlds; " WORLD_GEN_RANGE_EXPECTED,
+                       p->world);
+    }
+    if (rd_hex(r, "world_hash", &p->world_hash) != 0 ||
         rd_u32(r, "robot", 1, WORLD_MAX_ROBOTS, &v) != 0) {
         return -1;
     }

@@ -142,6 +142,12 @@ for bad in gen:5-2 gen:0 gen:x; do
     [ $rc -eq 2 ] && grep -q "trainer: --world '$bad': expected a world file, a built-in name, gen-SEED, or a range" "$tmp/err"
     check "trainer --world $bad: exit 2, the forms expected" $?
 done
+# a population file whose world line is a malformed range: its own line is named
+ln=$(grep -n '^world gen:100000-199999$' "$tmp/gr1.pop" | cut -d: -f1)
+sed 's/^world gen:100000-199999$/world gen:9-3/' "$tmp/gr1.pop" >"$tmp/badrange.pop"
+./trainer --population "$tmp/badrange.pop" --eval-seeds 0 --quiet -o "$tmp/x.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && [ -n "$ln" ] && grep -q "^$tmp/badrange.pop:$ln: world 'gen:9-3': not a range of generated worlds; expected gen:N" "$tmp/err"
+check "a population file's malformed range: exit 1, the file's line named" $?
 ./trainer eval --world gen-01 --seeds 1 >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] && grep -q "gen-01" "$tmp/err"; check "gen-01 is no generated name (a missing file): exit 1" $?
 ./trainer --help | grep -q 'Exit codes'; check "help" $?
