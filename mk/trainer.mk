@@ -29,7 +29,7 @@ trainer: $(BUILD)/bin/trainer
 	cp $< $@.tmp && mv -f $@.tmp $@   # atomic: works while an old ./trainer runs
 BINS += trainer
 
-TESTS += tests/e2e/trainer_cli.sh
+TESTS += tests/e2e/trainer_cli.sh tests/e2e/learned_rules.sh
 
 # ---- learning (host/trainer/learn*.c, docs/trainer.md) ----
 # Unit tests (cmocka, sanitizers): the reward, start poses, determinism,
@@ -58,6 +58,13 @@ $(LEARN_BENCH): $(BUILD)/host/bench/bench_learn.o $(TRAINER_LINK_HOST)
 BENCHES += $(LEARN_BENCH)
 # Issue 4's figures: the pipeline's wall time per base and its success (about 4 min).
 BENCHES += bench/bench_pipeline.sh
+# Issue 4's criterion: the controller learned from scratch as rules/learned.fcl
+# was, the wall time per base and its success (about 40 min; BENCH_LEARNED=0
+# skips it). `make learned` makes it as learned.fcl.
+BENCHES += bench/bench_learned.sh
+.PHONY: learned
+learned: trainer
+	tools/learn-controller -o learned.fcl
 
 .PHONY: learn-test
 learn-test: $(LEARN_TESTS) trainer
