@@ -138,13 +138,14 @@ if "## 6. Learned rules" not in md:
 i = md.find("### 6a.")
 if md[i:].find("| world | path m |") < 0:
     errors.append("6a: no path/time/clearance table")
-# 6a's held-out table: generated worlds, expert / BG only / learned.
+# 6a's held-out table: generated worlds, expert / BG only / learned / the shipped file.
 j = md[i:].find("**Held out: 10 generated worlds**")
 if j < 0:
     errors.append("6a: no held-out table of generated worlds")
 else:
     g = [l for l in md[i + j:].split("\n\n")[1].split("\n") if l.startswith("|")]
-    if [l.split("|")[1].strip() for l in g[2:]] != ["expert", "BG only", "learned"]:
+    if [l.split("|")[1].strip() for l in g[2:]] != ["expert", "BG only", "learned",
+                                                      "rules/learned.fcl"]:
         errors.append("6a held out: rows %r" % g)
     if "--world gen:1-10 --seeds 1" not in md[i:]:
         errors.append("6a held out: no command")
