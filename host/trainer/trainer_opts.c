@@ -213,8 +213,8 @@ int trainer_load_world(const char *spec, const char *robot, trainer_inputs_t *in
     in->env.gen_first = first;
     in->env.gen_last = last;
     if (range < 0) {
-        snprintf(err, errlen, "%s:0: not a range of generated worlds; " WORLD_GEN_RANGE_EXPECTED,
-                 spec);
+        snprintf(err, errlen, "world '%s': not a range of generated worlds; "
+                 WORLD_GEN_RANGE_EXPECTED, spec); /* callers check first; a last guard */
         return -1;
     }
     if (range == 1) {
