@@ -71,16 +71,17 @@ $(FW_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(FW_SRCS))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
-include $(sort $(wildcard mk/*.mk))
-
-# `make sim` and `make test` install what the build needs first, before any
-# rule runs (so that nothing compiles against a missing header).
+# `make sim` and `make test` install what the build needs first: here,
+# before the fragments are read, because they ask pkg-config for the flags
+# of installed packages (mk/render.mk, mk/labmate.mk) as they are read.
 ifneq ($(filter sim test,$(MAKECMDGOALS)),)
 DEPS_FAILED := $(shell tools/deps install >&2 || echo failed)
 ifneq ($(DEPS_FAILED),)
 $(error make deps failed: see the message above)
 endif
 endif
+
+include $(sort $(wildcard mk/*.mk))
 
 .PHONY: all sim test unit-test firmware target-test bench fuzz deps deps-check clean experiments
 all: deps-check $(BINS)
