@@ -3,7 +3,7 @@
 #   build/host/librender.a  build/san/librender.a
 #       host/simulator/render.c  drawing worlds and runs, the ./sim run hook
 #       host/simulator/path.c    shortest paths of a disc robot
-#   tests: test_render, test_path, test_world_gen (cmocka, sanitizers)
+#   tests: test_render, test_path, test_world_gen, test_suite (cmocka, sanitizers)
 #
 # Programs using it link $(RENDER_HOST_LIB) before libsim.a and libhal.a
 # and add $(RENDER_LDLIBS). ./sim does (mk/sim.mk), with its png subcommand
@@ -48,4 +48,9 @@ $(BUILD)/tests/test_render: $(BUILD)/san/tests/unit/test_render.o \
 $(BUILD)/tests/test_world_gen: $(BUILD)/san/tests/unit/test_world_gen.o $(RENDER_TEST_LIBS)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(RENDER_LDLIBS) $(SIM_LDLIBS)
-TESTS += $(BUILD)/tests/test_render $(BUILD)/tests/test_path $(BUILD)/tests/test_world_gen
+# test_suite checks the benchmark suite's worlds the same way.
+$(BUILD)/tests/test_suite: $(BUILD)/san/tests/unit/test_suite.o $(RENDER_TEST_LIBS)
+	@mkdir -p $(@D)
+	$(CXX) $(SAN) -o $@ $^ -lcmocka $(RENDER_LDLIBS) $(SIM_LDLIBS)
+TESTS += $(BUILD)/tests/test_render $(BUILD)/tests/test_path $(BUILD)/tests/test_world_gen \
+         $(BUILD)/tests/test_suite

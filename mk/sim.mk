@@ -25,7 +25,13 @@ SIM_LIB_SRCS := \
 	host/simulator/world_check.c \
 	host/simulator/world_write.c \
 	host/simulator/worlds_builtin.c \
+	host/simulator/gen_util.c \
 	host/simulator/world_gen.c \
+	host/simulator/suite.c \
+	host/simulator/suite_def.c \
+	host/simulator/suite_rooms.c \
+	host/simulator/suite_fields.c \
+	host/simulator/suite_multi.c \
 	host/simulator/sim_physics.cpp \
 	host/simulator/sensors.c \
 	host/simulator/sim_pose.c \

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "host/simulator/sim_cmds.h"
+#include "host/simulator/suite.h"
 
 int sim_cmd_list_worlds(int argc, char **argv)
 {
@@ -14,6 +15,12 @@ int sim_cmd_list_worlds(int argc, char **argv)
         printf("%-10s %s\n", world_builtin_names[i], world_builtin_summary(world_builtin_names[i]));
     }
     printf("%-10s %s\n", "gen-SEED", WORLD_GEN_SUMMARY);
+    /* the benchmark suite's families (suite.h): world FAMILY-SEED */
+    for (int f = 0; f < suite_n_families(); f++) {
+        char name[WORLD_NAME_MAX];
+        snprintf(name, sizeof name, "%s-SEED", suite_family_name(f));
+        printf("%-10s %s\n", name, suite_family_summary(f));
+    }
     return SIM_EXIT_OK;
 }
 

@@ -2,6 +2,8 @@
  * travel along +x, then turned to one of four directions. */
 #include "host/simulator/world_gen.h"
 
+#include "host/simulator/gen_util.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,7 +14,7 @@
 #define MAX_BARRIERS 2
 
 typedef struct {
-    uint64_t state; /* splitmix64 */
+    gen_rng rng;
     const world_gen_def *def;
     double s;        /* size */
     int transpose;   /* swap x and y when writing */
@@ -24,29 +26,14 @@ typedef struct {
     world_t *w;
 } gen_t;
 
-static uint64_t next(gen_t *g)
-{
-    uint64_t z = (g->state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
-
-/* Uniform on [a, b), 53 bits. */
 static double uni(gen_t *g, double a, double b)
 {
-    return a + (b - a) * ((double)(next(g) >> 11) * (1.0 / 9007199254740992.0));
+    return gen_uni(&g->rng, a, b);
 }
 
 static double clamp(double v, double lo, double hi)
 {
     return v < lo ? lo : v > hi ? hi : v;
-}
-
-/* Round to a millimetre, so that the written world is the world built. */
-static double mm(double v)
-{
-    return round(v * 1000.0) / 1000.0;
 }
 
 static geom_vec place(const gen_t *g, double x, double y)
@@ -55,8 +42,8 @@ static geom_vec place(const gen_t *g, double x, double y)
         x = g->s - x;
     }
     geom_vec v = {g->transpose ? y : x, g->transpose ? x : y};
-    v.x = mm(v.x);
-    v.y = mm(v.y);
+    v.x = gen_mm(v.x);
+    v.y = gen_mm(v.y);
     return v;
 }
 
@@ -66,8 +53,8 @@ static int add_box(gen_t *g, double cx, double cy, double w, double h)
     memset(&o, 0, sizeof o);
     o.kind = WORLD_BOX;
     o.c = place(g, cx, cy);
-    o.w = mm(g->transpose ? h : w);
-    o.h = mm(g->transpose ? w : h);
+    o.w = gen_mm(g->transpose ? h : w);
+    o.h = gen_mm(g->transpose ? w : h);
     return world_add_obj(g->w, &o);
 }
 
@@ -77,7 +64,7 @@ static int add_circle(gen_t *g, double cx, double cy, double r)
     memset(&o, 0, sizeof o);
     o.kind = WORLD_CIRCLE;
     o.c = place(g, cx, cy);
-    o.r = mm(r);
+    o.r = gen_mm(r);
     return world_add_obj(g->w, &o);
 }
 
@@ -211,7 +198,7 @@ int world_gen(world_t *w, const world_gen_def *def, uint32_t seed, char *err, si
     }
     gen_t g;
     memset(&g, 0, sizeof g);
-    g.state = 0x67656e2d776f726cull ^ ((uint64_t)seed * 0xd1342543de82ef95ull);
+    g.rng.state = 0x67656e2d776f726cull ^ ((uint64_t)seed * 0xd1342543de82ef95ull);
     g.def = def;
     g.s = def->size_m;
     g.w = w;
@@ -233,7 +220,7 @@ int world_gen(world_t *w, const world_gen_def *def, uint32_t seed, char *err, si
     rc |= scatter_posts(&g);
     geom_vec st = place(&g, g.sx, g.sy), go = place(&g, g.gx, g.gy);
     double deg = atan2(go.y - st.y, go.x - st.x) * (180.0 / M_PI) + uni(&g, -90.0, 90.0);
-    deg = mm(deg < -180.0 ? deg + 360.0 : deg > 180.0 ? deg - 360.0 : deg);
+    deg = gen_mm(deg < -180.0 ? deg + 360.0 : deg > 180.0 ? deg - 360.0 : deg);
     if (rc != 0 || world_add_robot(w, "r1", def->model, st.x, st.y, deg, go.x, go.y) < 0) {
         return fail(w, err, err_len, seed, "out of memory, or an unknown robot model; expected "
                                            "pioneer2dx or labmate");

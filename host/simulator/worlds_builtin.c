@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "host/simulator/world.h"
+#include "host/simulator/suite.h"
 #include "host/simulator/world_gen.h"
 
 typedef struct {
@@ -235,8 +236,12 @@ static const builtin_t *find(const char *name)
 const char *world_builtin_summary(const char *name)
 {
     const builtin_t *b = find(name);
+    int family;
     if (b == NULL && world_gen_parse_name(name, NULL)) {
         return WORLD_GEN_SUMMARY;
+    }
+    if (b == NULL && suite_parse_world_name(name, &family, NULL)) {
+        return suite_family_summary(family);
     }
     return b ? b->summary : NULL;
 }
@@ -251,15 +256,19 @@ int world_builtin(world_t *w, const char *name, char *err, size_t err_len)
 {
     const builtin_t *b = find(name);
     uint32_t seed;
+    int family;
     if (!b && world_gen_parse_name(name, &seed)) {
         world_gen_def def = world_gen_default_def();
         return world_gen(w, &def, seed, err, err_len);
+    }
+    if (!b && suite_parse_world_name(name, &family, &seed)) {
+        return suite_world(w, family, seed, err, err_len);
     }
     if (!b) {
         world_init(w);
         if (err && err_len) {
             snprintf(err, err_len, "builtin:%s:0: no such built-in world; expected one of "
-                                   "./sim --list-worlds or gen-SEED",
+                                   "./sim --list-worlds, gen-SEED or FAMILY-SEED",
                      name ? name : "(null)");
         }
         return -1;
@@ -272,7 +281,8 @@ int world_builtin(world_t *w, const char *name, char *err, size_t err_len)
 int world_load_arg(world_t *w, const char *arg, char *err, size_t err_len)
 {
     if (strchr(arg, '/') == NULL &&
-        (world_builtin_text(arg) != NULL || world_gen_parse_name(arg, NULL))) {
+        (world_builtin_text(arg) != NULL || world_gen_parse_name(arg, NULL) ||
+         suite_parse_world_name(arg, NULL, NULL))) {
         return world_builtin(w, arg, err, err_len);
     }
     return world_load(w, arg, err, err_len);

@@ -80,7 +80,9 @@ static void test_list_write_check(void **state)
     for (char *p = out; (p = strchr(p, '\n')); p++) {
         lines++;
     }
-    assert_int_equal(lines, 18); /* 6 training, 4 validation, 7 test worlds, gen-SEED */
+    /* 6 training, 4 validation, 7 test worlds, gen-SEED, 11 suite families */
+    assert_int_equal(lines, 29);
+    assert_non_null(strstr(out, "\nclutter-lm-SEED "));
     assert_non_null(strstr(out, "\ngen-SEED "));
     assert_non_null(strstr(out, "train-bl2"));
     assert_non_null(strstr(out, "u-trap"));
@@ -93,6 +95,10 @@ static void test_list_write_check(void **state)
     assert_int_equal(sim("--write-world gen-42 -o %s/g.world", dir), 0);
     assert_int_equal(sim("--check-world %s/g.world", dir), 0);
     assert_non_null(strstr(out, "ok: world gen-42, 10 x 10 m, "));
+    assert_int_equal(sim("--write-world junction-2000001 -o %s/j.world", dir), 0);
+    assert_int_equal(sim("--check-world %s/j.world", dir), 0);
+    assert_non_null(strstr(out, "ok: world junction-2000001, "));
+    assert_int_equal(sim("--write-world junction-02000001"), 1); /* one world, one name */
     assert_non_null(strstr(out, " obstacles, 1 robots"));
     assert_int_equal(sim("--write-world gen-042"), 1);
     assert_non_null(strstr(out, "builtin:gen-042:0: no such built-in world"));
