@@ -48,9 +48,12 @@ $(BUILD)/tests/test_render: $(BUILD)/san/tests/unit/test_render.o \
 $(BUILD)/tests/test_world_gen: $(BUILD)/san/tests/unit/test_world_gen.o $(RENDER_TEST_LIBS)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(RENDER_LDLIBS) $(SIM_LDLIBS)
+$(BUILD)/tests/test_clearance: $(BUILD)/san/tests/unit/test_clearance.o $(RENDER_TEST_LIBS)
+	@mkdir -p $(@D)
+	$(CXX) $(SAN) -o $@ $^ -lcmocka $(RENDER_LDLIBS) $(SIM_LDLIBS)
 # test_suite checks the benchmark suite's worlds the same way.
 $(BUILD)/tests/test_suite: $(BUILD)/san/tests/unit/test_suite.o $(RENDER_TEST_LIBS)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(RENDER_LDLIBS) $(SIM_LDLIBS)
 TESTS += $(BUILD)/tests/test_render $(BUILD)/tests/test_path $(BUILD)/tests/test_world_gen \
-         $(BUILD)/tests/test_suite
+         $(BUILD)/tests/test_suite $(BUILD)/tests/test_clearance

@@ -289,6 +289,11 @@ uint32_t sim_collisions(const sim_t *s, int robot)
     return bad(s, robot) ? 0 : sim_physics_contact_begins(s->phys, robot);
 }
 
+uint32_t sim_robot_collisions(const sim_t *s, int robot)
+{
+    return bad(s, robot) ? 0 : sim_physics_robot_contact_begins(s->phys, robot);
+}
+
 int sim_touching(const sim_t *s, int robot)
 {
     double a[1];

@@ -109,6 +109,8 @@ void sim_wheel_speeds(const sim_t *s, int robot, double *left, double *right);
 /* Contacts that began touching the robot since creation (walls, obstacles
  * and other robots; a robot-robot contact counts for both). */
 uint32_t sim_collisions(const sim_t *s, int robot);
+/* Of those, the contacts with another robot. */
+uint32_t sim_robot_collisions(const sim_t *s, int robot);
 /* The robot touches something now. */
 int sim_touching(const sim_t *s, int robot);
 /* Metres travelled by the body since creation (or the last reset). */

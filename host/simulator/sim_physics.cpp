@@ -22,6 +22,7 @@ inline int robot_of(b2Fixture *f)
 class Listener : public b2ContactListener {
 public:
     std::vector<uint32_t> *begins = nullptr;
+    std::vector<uint32_t> *robot_begins = nullptr; // those with another robot
     void BeginContact(b2Contact *c) override
     {
         int a = robot_of(c->GetFixtureA()), b = robot_of(c->GetFixtureB());
@@ -30,6 +31,10 @@ public:
         }
         if (b >= 0) {
             (*begins)[static_cast<size_t>(b)]++;
+        }
+        if (a >= 0 && b >= 0) {
+            (*robot_begins)[static_cast<size_t>(a)]++;
+            (*robot_begins)[static_cast<size_t>(b)]++;
         }
     }
 };
@@ -411,6 +416,7 @@ struct sim_physics {
     b2Body *ground = nullptr;
     std::vector<b2Body *> robots;
     std::vector<uint32_t> begins;
+    std::vector<uint32_t> robot_begins;
     Listener listener;
     RayGrid grid;
 };
@@ -478,6 +484,7 @@ sim_physics *sim_physics_create(const world_t *w)
     }
     p->world.SetAllowSleeping(false);
     p->listener.begins = &p->begins;
+    p->listener.robot_begins = &p->robot_begins;
     p->world.SetContactListener(&p->listener);
     b2BodyDef bd;
     bd.type = b2_staticBody;
@@ -545,6 +552,7 @@ int sim_physics_add_robot(sim_physics *p, const hal_robot_desc *d, double x, dou
     try {
         p->robots.reserve(p->robots.size() + 1);
         p->begins.reserve(p->begins.size() + 1);
+        p->robot_begins.reserve(p->robot_begins.size() + 1);
         grid_reserve_robot(p->grid, r);
     } catch (const std::bad_alloc &) {
         p->world.DestroyBody(b);
@@ -552,6 +560,7 @@ int sim_physics_add_robot(sim_physics *p, const hal_robot_desc *d, double x, dou
     }
     p->robots.push_back(b);
     p->begins.push_back(0);
+    p->robot_begins.push_back(0);
     grid_bin_robots(p->grid, p->robots);
     return index;
 }
@@ -639,6 +648,11 @@ int sim_physics_contacts(const sim_physics *p, int robot, double *angles, int ma
 uint32_t sim_physics_contact_begins(const sim_physics *p, int robot)
 {
     return p->begins[static_cast<size_t>(robot)];
+}
+
+uint32_t sim_physics_robot_contact_begins(const sim_physics *p, int robot)
+{
+    return p->robot_begins[static_cast<size_t>(robot)];
 }
 
 int sim_raycast(const sim_physics *p, double x, double y, double angle, double max, int exclude,

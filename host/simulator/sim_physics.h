@@ -79,6 +79,8 @@ int sim_physics_contacts(const sim_physics *p, int robot, double *angles, int ma
 /* How many contacts have begun touching this robot since it was created
  * (robot-robot contacts count for both). */
 uint32_t sim_physics_contact_begins(const sim_physics *p, int robot);
+/* Of those, the contacts with another robot. */
+uint32_t sim_physics_robot_contact_begins(const sim_physics *p, int robot);
 
 /* Cast a ray from (x, y) at angle (world, rad) up to max metres, ignoring
  * the body of robot exclude (-1: none). 1 and *hit filled when something

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "host/simulator/clearance.h"
 #include "host/simulator/path.h"
 #include "host/simulator/render.h"
 #include "host/simulator/sim.h"
@@ -30,6 +31,7 @@ typedef struct {
     int done;          /* reached the goal */
     double t_goal;     /* when */
     double clearance;  /* the smallest range reading seen */
+    double clear;      /* the smallest true clearance while driving */
     double shortest;   /* m, or NAN when no path */
     double *trail;     /* the truth path as x, y pairs, for a picture */
     int n_trail, cap_trail;
@@ -127,29 +129,47 @@ static int eval_frame(render_t *pic, const world_t *w, sim_t *s, const eval_robo
     return render_save_frame(pic, dir, index, err, errlen);
 }
 
-static void eval_add(eval_result_t *a, int collided, double clearance, int success, double path,
-                     double t, double shortest)
+/* How one robot's run ended. */
+typedef struct {
+    int collided, wall, robot; /* any contact; with an obstacle; with a robot */
+    int success;
+    double clearance, clear;   /* smallest range reading; smallest true clearance */
+    double path, t, shortest;  /* of a successful run */
+} eval_run_t;
+
+static void eval_add(eval_result_t *a, const eval_run_t *x)
 {
     a->runs++;
-    a->collisions += collided;
-    if (isfinite(clearance)) {
-        a->clearance_m += clearance;
+    a->collisions += x->collided;
+    a->wall_collisions += x->wall;
+    a->robot_collisions += x->robot;
+    if (isfinite(x->clearance)) {
+        a->clearance_m += x->clearance;
     }
-    if (success) {
+    double clear = isfinite(x->clear) ? x->clear : 0.0;
+    a->clear_mean_m += clear;
+    a->clear_min_m = (a->runs == 1 || clear < a->clear_min_m) ? clear : a->clear_min_m;
+    if (x->success) {
         a->successes++;
-        a->path_m += path;
-        a->time_s += t;
-        if (isfinite(shortest) && shortest > 0) {
-            a->shortest_m += shortest;
-            a->path_ratio += path / shortest;
+        a->path_m += x->path;
+        a->time_s += x->t;
+        if (isfinite(x->shortest) && x->shortest > 0) {
+            a->shortest_m += x->shortest;
+            a->path_ratio += x->path / x->shortest;
         }
     }
+}
+
+int eval_timeouts(const eval_result_t *r)
+{
+    return r->runs - r->successes - r->collisions;
 }
 
 static void eval_finish(eval_result_t *out)
 {
     if (out->runs > 0) {
         out->clearance_m /= out->runs;
+        out->clear_mean_m /= out->runs;
     }
     if (out->successes > 0) {
         out->path_m /= out->successes;
@@ -159,11 +179,61 @@ static void eval_finish(eval_result_t *out)
     }
 }
 
+/* Robot i's true clearance now: from the circle holding its footprint to
+ * the nearest obstacle (ci) or other robot. */
+static double eval_clearance(sim_t *s, const clear_index *ci, int i)
+{
+    sim_pose p = sim_truth_pose(s, i);
+    double ri = sim_robot_desc(s, i)->radius;
+    double d = clear_dist(ci, p.x, p.y) - ri;
+    for (int j = 0; j < sim_n_robots(s); j++) {
+        if (j != i) {
+            sim_pose q = sim_truth_pose(s, j);
+            d = fmin(d, hypot(p.x - q.x, p.y - q.y) - ri - sim_robot_desc(s, j)->radius);
+        }
+    }
+    return fmax(d, 0.0);
+}
+
+/* How robot i's run ended. */
+static eval_run_t eval_run_of(sim_t *s, const eval_robot_t *r, int i)
+{
+    eval_run_t x;
+    memset(&x, 0, sizeof x);
+    uint32_t all = sim_collisions(s, i), robots = sim_robot_collisions(s, i);
+    x.collided = all > 0;
+    x.robot = robots > 0;
+    x.wall = all > robots;
+    x.success = r->done && !x.collided;
+    x.clearance = r->clearance;
+    x.clear = r->clear;
+    x.t = r->t_goal;
+    x.shortest = r->shortest;
+    if (x.success) {
+        /* The run stops within the goal tolerance; the last straight bit
+         * to the goal counts, so that paths compare with the shortest. */
+        const world_robot *wr = sim_robot(s, i);
+        sim_pose end = sim_truth_pose(s, i);
+        x.path = sim_distance(s, i) + hypot(wr->goal_x - end.x, wr->goal_y - end.y);
+    }
+    return x;
+}
+
+static int eval_any_failed(sim_t *s, const eval_robot_t *r, int n)
+{
+    for (int i = 0; i < n; i++) {
+        if (!r[i].done || sim_collisions(s, i) > 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* One simulation: all robots until each is at its goal or time runs out. */
-static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_t *o,
-                    uint64_t seed, const char *png_dir, const char *frames_dir,
-                    eval_result_t *acc, eval_result_t *racc, int max_robots, char *err,
-                    size_t errlen)
+static int eval_one(const world_t *w, const clear_index *ci, const ctl_rules_t *rules,
+                    const eval_opts_t *o, uint64_t seed, const char *png_dir,
+                    const char *frames_dir, eval_result_t *acc, eval_result_t *racc,
+                    int max_robots, char *err, size_t errlen)
 {
     sim_def sd = sim_default_def();
     sd.control_dt = o->control_dt;
@@ -191,6 +261,7 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
         (void)nav_init(&r[i].ctrl, &def);
         nav_set_goal(&r[i].ctrl, hal_to_q16(wr->goal_x), hal_to_q16(wr->goal_y));
         r[i].clearance = INFINITY;
+        r[i].clear = INFINITY;
         double len = NAN;
         if (path_shortest(w, wr->desc.radius, wr->x, wr->y, wr->goal_x, wr->goal_y, &len, NULL,
                           NULL, 0) != PATH_OK) {
@@ -247,6 +318,7 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
                         r[i].clearance = r[i].frame.range[k];
                     }
                 }
+                r[i].clear = fmin(r[i].clear, eval_clearance(s, ci, i));
                 nav_step(&r[i].ctrl, &r[i].sensors, &nc);
                 if (nc.status == NAV_AT_GOAL) {
                     r[i].done = 1;
@@ -292,6 +364,9 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
         }
     }
     render_end(pic);
+    if (png_dir != NULL && o->png_failures_only && !eval_any_failed(s, r, n)) {
+        png_dir = NULL;
+    }
     if (png_dir != NULL && rc == 0) {
         rc = eval_mkdir(png_dir, err, errlen);
     }
@@ -300,20 +375,10 @@ static int eval_one(const world_t *w, const ctl_rules_t *rules, const eval_opts_
     }
     for (int i = 0; i < n; i++) {
         free(r[i].trail);
-        int collided = sim_collisions(s, i) > 0;
-        int success = r[i].done && !collided;
-        double path = 0.0;
-        if (success) {
-            /* The run stops within the goal tolerance; the last straight bit
-             * to the goal counts, so that paths compare with the shortest. */
-            const world_robot *wr = sim_robot(s, i);
-            sim_pose end = sim_truth_pose(s, i);
-            path = sim_distance(s, i) + hypot(wr->goal_x - end.x, wr->goal_y - end.y);
-        }
-        eval_add(acc, collided, r[i].clearance, success, path, r[i].t_goal, r[i].shortest);
+        eval_run_t x = eval_run_of(s, &r[i], i);
+        eval_add(acc, &x);
         if (racc != NULL && i < max_robots) {
-            eval_add(&racc[i], collided, r[i].clearance, success, path, r[i].t_goal,
-                     r[i].shortest);
+            eval_add(&racc[i], &x);
         }
     }
     free(r);
@@ -336,14 +401,21 @@ int eval_world_robots(const world_t *w, const char *name, const ctl_rules_t *rul
     if (n_robots != NULL) {
         *n_robots = nr;
     }
+    clear_index *ci = clear_build(w);
+    if (ci == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
     for (int k = 1; k <= o->seeds; k++) {
         const char *png = (k == 1) ? o->png_dir : NULL;
         const char *frames = (k == 1) ? o->frames_dir : NULL;
-        if (eval_one(w, rules, o, o->seed_base + (uint64_t)k, png, frames, out,
+        if (eval_one(w, ci, rules, o, o->seed_base + (uint64_t)k, png, frames, out,
                      m > 0 ? robots : NULL, m, err, errlen) != 0) {
+            clear_free(ci);
             return -1;
         }
     }
+    clear_free(ci);
     eval_finish(out);
     for (int i = 0; i < m; i++) {
         eval_finish(&robots[i]);
@@ -366,7 +438,13 @@ eval_result_t eval_overall(const eval_result_t *r, int n)
         o.runs += r[i].runs;
         o.successes += r[i].successes;
         o.collisions += r[i].collisions;
+        o.wall_collisions += r[i].wall_collisions;
+        o.robot_collisions += r[i].robot_collisions;
         o.clearance_m += r[i].clearance_m * r[i].runs;
+        o.clear_mean_m += r[i].clear_mean_m * r[i].runs;
+        if (r[i].runs > 0 && (o.runs == r[i].runs || r[i].clear_min_m < o.clear_min_m)) {
+            o.clear_min_m = r[i].clear_min_m;
+        }
         o.path_m += r[i].path_m * r[i].successes;
         o.shortest_m += r[i].shortest_m * r[i].successes;
         o.path_ratio += r[i].path_ratio * r[i].successes;
@@ -374,6 +452,7 @@ eval_result_t eval_overall(const eval_result_t *r, int n)
     }
     if (o.runs > 0) {
         o.clearance_m /= o.runs;
+        o.clear_mean_m /= o.runs;
     }
     if (o.successes > 0) {
         o.path_m /= o.successes;
@@ -384,36 +463,39 @@ eval_result_t eval_overall(const eval_result_t *r, int n)
     return o;
 }
 
+/* The figures of a result as JSON members, without braces. */
+static void eval_json_fields(FILE *f, const eval_result_t *r)
+{
+    fprintf(f,
+            "\"runs\": %d, \"successes\": %d, \"collisions\": %d, \"path_m\": %.3f, "
+            "\"shortest_m\": %.3f, \"path_ratio\": %.4f, \"time_s\": %.2f, \"clearance_m\": %.3f, "
+            "\"wall_collisions\": %d, \"robot_collisions\": %d, \"timeouts\": %d, "
+            "\"clear_mean_m\": %.3f, \"clear_min_m\": %.3f",
+            r->runs, r->successes, r->collisions, r->path_m, r->shortest_m, r->path_ratio, r->time_s,
+            r->clearance_m, r->wall_collisions, r->robot_collisions, eval_timeouts(r),
+            r->clear_mean_m, r->clear_min_m);
+}
+
 void eval_print_json(FILE *f, const eval_result_t *r, int overall)
 {
     fprintf(f, "{");
     if (!overall) {
         fprintf(f, "\"world\": \"%s\", ", r->world);
     }
-    fprintf(f,
-            "\"runs\": %d, \"successes\": %d, \"collisions\": %d, \"path_m\": %.3f, "
-            "\"shortest_m\": %.3f, \"path_ratio\": %.4f, \"time_s\": %.2f, \"clearance_m\": %.3f}",
-            r->runs, r->successes, r->collisions, r->path_m, r->shortest_m, r->path_ratio, r->time_s,
-            r->clearance_m);
+    eval_json_fields(f, r);
+    fprintf(f, "}");
 }
 
 void eval_print_json_robots(FILE *f, const eval_result_t *r, const eval_result_t *robots,
                             int n_robots)
 {
-    fprintf(f,
-            "{\"world\": \"%s\", \"runs\": %d, \"successes\": %d, \"collisions\": %d, "
-            "\"path_m\": %.3f, \"shortest_m\": %.3f, \"path_ratio\": %.4f, \"time_s\": %.2f, "
-            "\"clearance_m\": %.3f, \"robots\": [",
-            r->world, r->runs, r->successes, r->collisions, r->path_m, r->shortest_m, r->path_ratio,
-            r->time_s, r->clearance_m);
+    fprintf(f, "{\"world\": \"%s\", ", r->world);
+    eval_json_fields(f, r);
+    fprintf(f, ", \"robots\": [");
     for (int i = 0; robots != NULL && i < n_robots; i++) {
-        const eval_result_t *x = &robots[i];
-        fprintf(f,
-                "%s{\"robot\": \"%s\", \"index\": %d, \"runs\": %d, \"successes\": %d, "
-                "\"collisions\": %d, \"path_m\": %.3f, \"shortest_m\": %.3f, "
-                "\"path_ratio\": %.4f, \"time_s\": %.2f, \"clearance_m\": %.3f}",
-                i ? ", " : "", x->world, i, x->runs, x->successes, x->collisions, x->path_m,
-                x->shortest_m, x->path_ratio, x->time_s, x->clearance_m);
+        fprintf(f, "%s{\"robot\": \"%s\", \"index\": %d, ", i ? ", " : "", robots[i].world, i);
+        eval_json_fields(f, &robots[i]);
+        fprintf(f, "}");
     }
     fprintf(f, "]}");
 }

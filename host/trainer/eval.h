@@ -23,6 +23,7 @@ typedef struct {
     const char *frames_dir; /* frames of each world's first run, DIR/WORLD/frame-NNNNN.png */
     int frame_every;     /* control steps between frames (10; 0 means 10) */
     double px_per_m;     /* picture scale (40; 0 means 40) */
+    int png_failures_only; /* png_dir: only a simulation in which a robot failed */
 } eval_opts_t;
 
 eval_opts_t eval_default_opts(void);
@@ -32,12 +33,21 @@ typedef struct {
     int runs;
     int successes;
     int collisions;     /* runs with at least one collision */
+    int wall_collisions;  /* of those, runs with a contact with an obstacle or wall */
+    int robot_collisions; /* of those, runs with a contact with another robot */
     double path_m;      /* mean path length of successful runs */
     double shortest_m;  /* mean shortest collision-free path of those runs */
     double path_ratio;  /* mean of path / shortest over those runs */
     double time_s;      /* mean time to the goal of those runs */
     double clearance_m; /* mean over runs of the smallest range reading seen */
+    /* The true clearance (clearance.h: from the circle holding the footprint
+     * to the nearest obstacle or robot) while a robot drives: */
+    double clear_mean_m; /* mean over runs of a run's smallest */
+    double clear_min_m;  /* the smallest of any run (0 in contact) */
 } eval_result_t;
+
+/* Runs that neither reached the goal nor collided: they ran out of time. */
+int eval_timeouts(const eval_result_t *r);
 
 /* Score rules on one world; name labels the result. 0, or -1 with err. */
 int eval_world(const world_t *w, const char *name, const ctl_rules_t *rules,

@@ -8,7 +8,9 @@
 
 #include "host/simulator/world_gen.h"
 #include "host/trainer/eval.h"
+#include "host/trainer/eval_suite.h"
 #include "host/trainer/trainer.h"
+#include "host/trainer/trainer_suite.h"
 
 #define EVAL_MAX_WORLDS 10000
 
@@ -61,6 +63,9 @@ static void eval_usage(FILE *f)
             "                    [--seed-base B] [--selector distance|bearing]\n"
             "                    [--time-limit S] [--json] [--png DIR] [--frames DIR]\n"
             "                    [--frame-every N] [--px-per-m P]\n"
+            "       trainer eval --suite NAME|FILE [--split train|validation|test]\n"
+            "                    [--family F ...] [--worlds N] [--jobs J]\n"
+            "                    [--png-failures DIR] [--rules ...] [--seeds N] [--json] ...\n"
             "\n"
             "Runs the controller with its behaviour selector on every robot of each world\n"
             "(all robots of a world at once, each to its own goal), over N seeds, and\n"
@@ -89,8 +94,38 @@ static void eval_usage(FILE *f)
             "  --frame-every N    control steps between frames (10, i.e. 1 s)\n"
             "  --px-per-m P       scale of --png and --frames pictures (40)\n"
             "\n"
-            "Exit codes: 0 done, 1 bad rule file or world, 2 bad command line.\n",
-            EVAL_MAX_WORLDS);
+            "The benchmark suite (docs/suite.md): families of generated worlds, each\n"
+            "with disjoint train, validation and test seeds. Learn on train, choose on\n"
+            "validation, and score test once, to report it. Figures per family and\n"
+            "overall: worlds, runs, success %%, runs with a collision (with an obstacle,\n"
+            "with a robot), timeouts, path ratio, time, the mean and the smallest true\n"
+            "clearance of a run.\n"
+            "  --suite S          nav (every family), single, multi, or a suite file\n"
+            "  --split SPLIT      train, validation (default) or test\n"
+            "  --family F         only this family (repeatable)\n"
+            "  --worlds N         the first N worlds of each family in the split\n"
+            "  --jobs J           worlds scored at once, one thread each (1)\n"
+            "  --png-failures DIR pictures of each family's first %d failing worlds\n"
+            "  --seeds N          simulations per world (1 with --suite)\n"
+            "\n"
+            "Exit codes: 0 done, 1 bad rule file, world or suite file, 2 bad command line\n"
+            "(an unknown suite, family or split among them).\n",
+            EVAL_MAX_WORLDS, EVAL_SUITE_PNG_PER_FAMILY);
+}
+
+static int trainer_eval_on_suite(const char *rules_path, const trainer_suite_args_t *a,
+                                 eval_opts_t *o, int json)
+{
+    char err[RB_ERR_MAX];
+    ctl_rules_t rules;
+    rb_file_t *file = NULL;
+    if (trainer_load_rules(rules_path, &rules, &file, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return TRAINER_EXIT_INPUT;
+    }
+    int rc = trainer_suite_run(a, o, &rules, json);
+    free(file);
+    return rc;
 }
 
 /* trainer eval with the world list's memory given (freed by the caller). */
@@ -103,10 +138,12 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
         {"png", required_argument, NULL, 'p'},     {"seed-base", required_argument, NULL, 'B'},
         {"frames", required_argument, NULL, 'f'}, {"frame-every", required_argument, NULL, 'F'},
         {"px-per-m", required_argument, NULL, 'P'}, {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0},
+        TRAINER_SUITE_OPTIONS,                      {NULL, 0, NULL, 0},
     };
     eval_opts_t o = eval_default_opts();
     const char *rules_path = NULL;
+    trainer_suite_args_t suite_args;
+    memset(&suite_args, 0, sizeof suite_args);
     int json = 0;
     char *end;
     optind = 1;
@@ -120,6 +157,7 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
             }
             break;
         case 's':
+            suite_args.seeds_given = 1;
             o.seeds = (int)strtol(optarg, &end, 10);
             if (*end != '\0' || o.seeds < 1 || o.seeds > 100000) {
                 fprintf(stderr, "trainer eval: --seeds '%s': expected a count from 1\n", optarg);
@@ -175,12 +213,31 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
             }
             break;
         case 'h': eval_usage(stdout); return TRAINER_EXIT_OK;
+        case 1001: case 1002: case 1003: case 1004: case 1005: case 1006:
+            if (trainer_suite_arg(&suite_args, c, optarg) != 0) {
+                return TRAINER_EXIT_USAGE;
+            }
+            break;
         default: eval_usage(stderr); return TRAINER_EXIT_USAGE;
         }
     }
     if (optind != argc) {
         fprintf(stderr, "trainer eval: unexpected argument '%s'\n", argv[optind]);
         return TRAINER_EXIT_USAGE;
+    }
+    if (suite_args.suite == NULL && (suite_args.split || suite_args.n_family ||
+                                     suite_args.worlds || suite_args.jobs ||
+                                     suite_args.png_failures)) {
+        fprintf(stderr, "trainer eval: --split, --family, --worlds, --jobs and --png-failures "
+                "go with --suite; expected --suite NAME|FILE too\n");
+        return TRAINER_EXIT_USAGE;
+    }
+    if (suite_args.suite != NULL && wl->n > 0) {
+        fprintf(stderr, "trainer eval: --suite and --world: expected one of them\n");
+        return TRAINER_EXIT_USAGE;
+    }
+    if (suite_args.suite != NULL) {
+        return trainer_eval_on_suite(rules_path, &suite_args, &o, json);
     }
     if (wl->n == 0) {
         for (int i = 0; world_builtin_names[i] != NULL; i++) {

@@ -95,11 +95,11 @@ static void test_list_write_check(void **state)
     assert_int_equal(sim("--write-world gen-42 -o %s/g.world", dir), 0);
     assert_int_equal(sim("--check-world %s/g.world", dir), 0);
     assert_non_null(strstr(out, "ok: world gen-42, 10 x 10 m, "));
+    assert_non_null(strstr(out, " obstacles, 1 robots"));
     assert_int_equal(sim("--write-world junction-2000001 -o %s/j.world", dir), 0);
     assert_int_equal(sim("--check-world %s/j.world", dir), 0);
     assert_non_null(strstr(out, "ok: world junction-2000001, "));
     assert_int_equal(sim("--write-world junction-02000001"), 1); /* one world, one name */
-    assert_non_null(strstr(out, " obstacles, 1 robots"));
     assert_int_equal(sim("--write-world gen-042"), 1);
     assert_non_null(strstr(out, "builtin:gen-042:0: no such built-in world"));
     assert_int_equal(sim("--write-world nowhere -o %s/n.world", dir), 1);
