@@ -205,7 +205,7 @@ int main(int argc, char **argv)
     }
     sim_def d = sim_default_def();
     printf("bench_sim: 10 Hz control (0.1 s per step), physics sub-step %g s, every sensor on, "
-           "default sonar rays, %s\n",
+           "exact sonar beams (the default), %s\n",
            d.physics_dt,
            packed ? "every robot in one 40 x 40 m world"
                   : "40 x 40 m of world per 4 robots (constant density)");

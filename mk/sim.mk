@@ -28,6 +28,7 @@ SIM_LIB_SRCS := \
 	host/simulator/gen_util.c \
 	host/simulator/world_gen.c \
 	host/simulator/clearance.c \
+	host/simulator/cone_geom.c \
 	host/simulator/suite.c \
 	host/simulator/suite_def.c \
 	host/simulator/suite_rooms.c \

@@ -36,6 +36,21 @@ double sensor_cone(const sim_physics *p, int exclude, double sx, double sy, doub
     return best;
 }
 
+double sensor_beam(const sim_physics *p, int exclude, double sx, double sy, double axis,
+                   const hal_sensor_desc *d, double max_incidence_deg, int *n_specular)
+{
+    double cos_min = max_incidence_deg >= 90.0 ? -1.0 : cos(max_incidence_deg * M_PI / 180.0);
+    double half = fmin(0.5 * d->beam, 0.5 * M_PI - 1e-6), r = HAL_NO_ECHO;
+    int lost = 0;
+    if (!sim_cone(p, sx, sy, axis, half, d->range_max, exclude, cos_min, &r, &lost)) {
+        r = HAL_NO_ECHO;
+    }
+    if (n_specular) {
+        *n_specular = lost;
+    }
+    return !hal_no_echo(r) && r < d->range_min ? d->range_min : r;
+}
+
 double sensor_corrupt(double r, const hal_sensor_desc *d, double noise, double spurious,
                       sim_rng *rng)
 {
@@ -125,8 +140,10 @@ void sensors_read(const sensors_in *in, hal_frame *out)
         switch (sd->kind) {
         case HAL_SONAR:
             if (p->enabled) {
-                r = sensor_cone(in->phys, in->robot, sx, sy, axis, sd, p->sonar.rays,
-                                p->sonar.specular_deg, NULL);
+                r = p->sonar.exact ? sensor_beam(in->phys, in->robot, sx, sy, axis, sd,
+                                                 p->sonar.specular_deg, NULL)
+                                   : sensor_cone(in->phys, in->robot, sx, sy, axis, sd,
+                                                 p->sonar.rays, p->sonar.specular_deg, NULL);
                 r = sensor_corrupt(r, sd, p->sonar.noise, p->sonar.spurious, in->rng);
             }
             break;

@@ -2,10 +2,11 @@
  * sensors.h: the simulated sensors. Geometry from raycasts (sim_raycast),
  * errors from the per-sensor models of sim_params.h:
  *
- *   sonar   a cone of `rays` rays over the beam width; a ray whose incidence
- *           on the surface (angle between the ray and the surface normal)
- *           exceeds specular_deg is reflected away (no echo from that ray);
- *           the reading is the nearest ray that echoes; Gaussian noise; a
+ *   sonar   the nearest surface inside the beam (sensor_beam), lost when
+ *           its incidence exceeds specular_deg; or (exact 0) a cone of
+ *           `rays` rays over the beam width, a ray whose incidence on the
+ *           surface (angle between the ray and the surface normal) exceeds
+ *           specular_deg reflected away, the nearest echoing ray; Gaussian noise; a
  *           rare spurious short reading; nearer than range_min reads
  *           range_min, beyond range_max (after noise) is HAL_NO_ECHO;
  *   IR      the same cone model without specular loss (diffuse), short range;
@@ -47,6 +48,14 @@ typedef struct {
 double sensor_cone(const sim_physics *p, int exclude, double sx, double sy, double axis,
                    const hal_sensor_desc *d, int rays, double max_incidence_deg,
                    int *n_specular);
+
+/* The noiseless reading of the exact beam (sim_cone): the nearest point of
+ * anything inside the wedge of half width beam/2 (at most just under 90
+ * degrees) within range_max whose incidence is at most max_incidence_deg,
+ * clamped up to range_min; HAL_NO_ECHO when nothing echoes. *n_specular
+ * (may be NULL) counts nearer points lost to specular reflection. */
+double sensor_beam(const sim_physics *p, int exclude, double sx, double sy, double axis,
+                   const hal_sensor_desc *d, double max_incidence_deg, int *n_specular);
 
 /* A noiseless reading with the error model applied: + N(0, noise^2),
  * spurious replacement with probability spurious, clamped to

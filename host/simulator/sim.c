@@ -62,6 +62,18 @@ static void place(sim_t *s, int i, double x, double y, double theta)
     hal_frame_clear(&r->frame, &s->world.robot[i].desc);
 }
 
+static void set_sonar_model(world_t *w, int exact)
+{
+    for (int i = 0; i < w->n_robots; i++) {
+        world_robot *r = &w->robot[i];
+        for (int k = 0; k < r->desc.n_sensors; k++) {
+            if (r->desc.sensor[k].kind == HAL_SONAR) {
+                r->sensor[k].sonar.exact = exact;
+            }
+        }
+    }
+}
+
 sim_t *sim_create(const world_t *w, uint64_t seed, const sim_def *def)
 {
     if (!w || world_validate(w, NULL, NULL, 0) != 0) {
@@ -73,13 +85,17 @@ sim_t *sim_create(const world_t *w, uint64_t seed, const sim_def *def)
     }
     s->def = def ? *def : sim_default_def();
     if (!(s->def.physics_dt > 0.0) || !(s->def.control_dt > 0.0) ||
-        s->def.velocity_iterations < 1 || s->def.position_iterations < 1) {
+        s->def.velocity_iterations < 1 || s->def.position_iterations < 1 ||
+        s->def.sonar_model < SIM_SONAR_WORLD || s->def.sonar_model > SIM_SONAR_RAYS) {
         free(s);
         return NULL;
     }
     if (world_copy(&s->world, w) != 0) {
         free(s);
         return NULL;
+    }
+    if (s->def.sonar_model != SIM_SONAR_WORLD) {
+        set_sonar_model(&s->world, s->def.sonar_model == SIM_SONAR_EXACT);
     }
     int n = s->world.n_robots;
     s->rs = calloc((size_t)(n > 0 ? n : 1), sizeof *s->rs);

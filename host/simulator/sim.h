@@ -66,7 +66,12 @@ typedef struct {
     int velocity_iterations; /* Box2D solver (6) */
     int position_iterations; /* Box2D solver (2) */
     double control_dt;       /* s, the period the in-process HAL steps by (0.1) */
+    int sonar_model;         /* SIM_SONAR_WORLD: each sonar as its world says
+                                (the exact beam unless `exact 0`); SIM_SONAR_EXACT
+                                or SIM_SONAR_RAYS: every sonar so (SIM_SONAR_WORLD) */
 } sim_def;
+
+enum { SIM_SONAR_WORLD = 0, SIM_SONAR_EXACT = 1, SIM_SONAR_RAYS = 2 };
 
 typedef struct {
     double x, y;   /* m */

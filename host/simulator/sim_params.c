@@ -15,6 +15,7 @@ sim_sensor_params sim_sensor_defaults(hal_sensor_kind kind)
         p.sonar.spurious = 0.01;
         p.sonar.specular_deg = 55.0;
         p.sonar.rays = 3;
+        p.sonar.exact = 1;
         break;
     case HAL_IR:
         p.ir.noise = 0.01;
@@ -55,7 +56,8 @@ int sim_sensor_params_ok(const sim_sensor_params *p)
     case HAL_SONAR:
         return p->sonar.noise >= 0.0 && prob_ok(p->sonar.spurious) &&
                p->sonar.specular_deg >= 0.0 && p->sonar.specular_deg <= 90.0 &&
-               p->sonar.rays >= 1 && p->sonar.rays <= SIM_MAX_RAYS;
+               p->sonar.rays >= 1 && p->sonar.rays <= SIM_MAX_RAYS &&
+               (p->sonar.exact == 0 || p->sonar.exact == 1);
     case HAL_IR:
         return p->ir.noise >= 0.0 && prob_ok(p->ir.spurious) && p->ir.rays >= 1 &&
                p->ir.rays <= SIM_MAX_RAYS;

@@ -16,10 +16,14 @@
 
 #define SIM_MAX_RAYS 16 /* rays per sonar or IR cone */
 
-/* Sonar: a cone of `rays` rays spread evenly over the beam (one ray: the
- * axis); each ray hitting a surface at an incidence (angle between the ray
- * and the surface normal) above specular_deg is reflected away and gives no
- * echo; the reading is the nearest echoing ray, plus N(0, noise^2), clamped
+/* Sonar: by default the exact beam: the echo comes from the nearest point
+ * of anything inside the beam's wedge, lost when the incidence there (the
+ * angle between the line from the transducer and the surface normal)
+ * exceeds specular_deg (a corner or an edge's end always echoes;
+ * cone_geom.h). Or, with exact 0, a cone of `rays` rays spread evenly over
+ * the beam (one ray: the axis); each ray hitting a surface at an incidence
+ * above specular_deg is reflected away and gives no echo; the reading is
+ * the nearest echoing ray. Then plus N(0, noise^2), clamped
  * to [range_min, range_max] (beyond range_max: no echo). With probability
  * `spurious` per reading it is replaced by a uniform value between
  * range_min and the true reading (or range_max): a crosstalk/ghost echo. */
@@ -27,7 +31,9 @@ typedef struct {
     double noise;        /* m, 1 sigma (0.03) */
     double spurious;     /* probability per reading (0.01) */
     double specular_deg; /* incidence above which a ray gives no echo (55) */
-    int rays;            /* 1..SIM_MAX_RAYS (3) */
+    int rays;            /* 1..SIM_MAX_RAYS (3), when not exact */
+    int exact;           /* 1: the exact beam, the nearest surface inside it
+                            (cone_geom.h); 0: `rays` rays (the paper's) (1) */
 } sim_sonar_params;
 
 /* IR proximity: a narrow cone (rays over the beam), diffuse (no specular

@@ -4,6 +4,8 @@
 
 #include "host/simulator/sim_physics.h"
 
+#include "host/simulator/cone_geom.h"
+
 #include <box2d/box2d.h>
 
 #include <algorithm>
@@ -409,6 +411,106 @@ void grid_raycast(const RayGrid &g, RayQuery &q)
     }
 }
 
+// ---- the exact sonar cone ----
+
+// The nearest point of an item within the wedge (cone_geom.h): its distance
+// (INFINITY: none) and the cosine of the incidence there.
+double item_in_wedge(const RayItem &it, const cone_wedge &w, double *cos_inc)
+{
+    const b2Shape *sh = it.fixture->GetShape();
+    const b2Transform &xf = it.fixture->GetBody()->GetTransform();
+    switch (sh->GetType()) {
+    case b2Shape::e_circle: {
+        const b2CircleShape *c = static_cast<const b2CircleShape *>(sh);
+        b2Vec2 p = b2Mul(xf, c->m_p);
+        return cone_circle(&w, p.x, p.y, c->m_radius, cos_inc);
+    }
+    case b2Shape::e_polygon: {
+        const b2PolygonShape *g = static_cast<const b2PolygonShape *>(sh);
+        double best = INFINITY;
+        for (int k = 0; k < g->m_count; k++) {
+            b2Vec2 a = b2Mul(xf, g->m_vertices[k]), b = b2Mul(xf, g->m_vertices[(k + 1) % g->m_count]);
+            double c, d = cone_segment(&w, a.x, a.y, b.x, b.y, &c);
+            if (d < best) {
+                best = d;
+                *cos_inc = c;
+            }
+        }
+        return best;
+    }
+    default: {
+        b2Vec2 a, b;
+        double r;
+        if (!item_edge(it, &a, &b, &r)) {
+            return INFINITY;
+        }
+        return cone_segment(&w, a.x, a.y, b.x, b.y, cos_inc);
+    }
+    }
+}
+
+// The nearest echo within the wedge so far, and its test of one item.
+struct ConeQuery {
+    cone_wedge w;
+    int exclude = -1;
+    double cos_min = -1.0;
+    double best = INFINITY; // the nearest echo
+    double limit = 0.0;     // nothing beyond this counts
+    int lost = 0;           // nearer points lost to specular reflection
+    b2AABB box;             // the wedge's bounds within limit
+
+    void test(const RayItem &it)
+    {
+        if ((it.robot >= 0 && it.robot == exclude) || !b2TestOverlap(it.box, box)) {
+            return;
+        }
+        double c = 1.0, d = item_in_wedge(it, w, &c);
+        if (!(d <= limit) || d >= best) {
+            return;
+        }
+        if (c < cos_min) {
+            lost++;
+            return;
+        }
+        best = d;
+    }
+};
+
+void grid_cone(const RayGrid &g, ConeQuery &q)
+{
+    double x0, y0, x1, y1;
+    cone_wedge_bounds(&q.w, q.limit, &x0, &y0, &x1, &y1);
+    q.box.lowerBound.Set(static_cast<float>(x0 - kBinSlack), static_cast<float>(y0 - kBinSlack));
+    q.box.upperBound.Set(static_cast<float>(x1 + kBinSlack), static_cast<float>(y1 + kBinSlack));
+    if (!g.inside(q.box)) {
+        for (int k : g.static_outside) {
+            q.test(g.statics[static_cast<size_t>(k)]);
+        }
+        for (int k : g.robot_outside) {
+            q.test(g.robots[static_cast<size_t>(k)]);
+        }
+    }
+    int i0, j0, i1, j1;
+    if (!g.cells_of(q.box, &i0, &j0, &i1, &j1)) {
+        return;
+    }
+    // an item in several cells is tested in each: the test is cheap, and
+    // its result the same
+    for (int j = j0; j <= j1; j++) {
+        for (int i = i0; i <= i1; i++) {
+            size_t c = static_cast<size_t>(j) * static_cast<size_t>(g.nx) + static_cast<size_t>(i);
+            for (int k = g.static_start[c]; k < g.static_start[c + 1]; k++) {
+                q.test(g.statics[static_cast<size_t>(g.static_items[static_cast<size_t>(k)])]);
+            }
+            if (g.robot_stamp[c] == g.epoch) {
+                for (int e = g.robot_head[c]; e >= 0; e = g.entry_next[static_cast<size_t>(e)]) {
+                    q.test(g.robots[static_cast<size_t>(g.entry_robot[static_cast<size_t>(e)])]);
+                }
+            }
+        }
+    }
+}
+
 } // namespace
 
 struct sim_physics {
@@ -678,6 +780,33 @@ int sim_raycast(const sim_physics *p, double x, double y, double angle, double m
     hit->dx = c;
     hit->dy = s;
     hit->robot = q.hit->robot;
+    return 1;
+}
+
+int sim_cone(const sim_physics *p, double x, double y, double axis, double half, double max,
+             int exclude, double cos_min, double *dist, int *lost)
+{
+    ConeQuery q;
+    q.w = cone_wedge_make(x, y, axis, half);
+    q.exclude = exclude;
+    q.cos_min = cos_min;
+    q.limit = max;
+    // The axis first: a face it meets and that echoes there has its nearest
+    // point in the beam no farther, and no worse an incidence, so the rest
+    // of the beam need be searched only that far.
+    sim_ray_hit h;
+    if (sim_raycast(p, x, y, axis, max, exclude, &h) &&
+        -(h.dx * h.nx + h.dy * h.ny) >= cos_min) {
+        q.limit = h.dist + 2.0 * kBinSlack;
+    }
+    grid_cone(p->grid, q);
+    if (lost != nullptr) {
+        *lost = q.lost;
+    }
+    if (!(q.best <= max)) {
+        return 0;
+    }
+    *dist = q.best;
     return 1;
 }
 

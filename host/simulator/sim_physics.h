@@ -89,6 +89,15 @@ uint32_t sim_physics_robot_contact_begins(const sim_physics *p, int robot);
 int sim_raycast(const sim_physics *p, double x, double y, double angle, double max, int exclude,
                 sim_ray_hit *hit);
 
+/* A sonar's beam from (x, y) along axis, half beam width half (0..pi/2),
+ * exact (cone_geom.h): the nearest point of anything within the wedge and
+ * within max (robot exclude's own body aside) whose incidence has a cosine
+ * of at least cos_min (-1: no specular loss) gives the echo. 1 with *dist,
+ * or 0 when nothing echoes. *lost (may be NULL) counts the nearer points
+ * lost to specular reflection. */
+int sim_cone(const sim_physics *p, double x, double y, double axis, double half, double max,
+             int exclude, double cos_min, double *dist, int *lost);
+
 #ifdef __cplusplus
 }
 #endif

@@ -75,6 +75,7 @@ static const skey keys[] = {
     {"spurious", K_RANGED, 0, 1, 0, 0, "spurious in 0..1 (probability per reading)"},
     {"specular", K_SONAR, 0, 90, 0, 0, "specular in 0..90 (degrees of incidence)"},
     {"rays", K_SONAR | K_IR, 1, SIM_MAX_RAYS, 0, 1, "rays an integer in 1..16"},
+    {"exact", K_SONAR, 0, 1, 0, 1, "exact 0 (rays) or 1 (the exact beam)"},
     {"beam", K_ALL, 0, 360, 1, 0, "beam in (0, 360] degrees"},
     {"min", K_RANGED, 0, 1000, 0, 0, "min in 0..1000 metres"},
     {"max", K_RANGED, 0, 1000, 1, 0, "max in (0, 1000] metres"},
@@ -111,6 +112,8 @@ static void apply(world_robot *r, int i, const skey *k, double v)
     } else if (strcmp(key, "rays") == 0) {
         if (d->kind == HAL_SONAR) p->sonar.rays = (int)v;
         if (d->kind == HAL_IR) p->ir.rays = (int)v;
+    } else if (strcmp(key, "exact") == 0) {
+        p->sonar.exact = (int)v;
     } else if (strcmp(key, "beam") == 0) {
         d->beam = v * M_PI / 180.0;
     } else if (strcmp(key, "min") == 0) {

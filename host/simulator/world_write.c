@@ -38,9 +38,10 @@ static const char *num_deg(char *buf, double deg)
     return buf;
 }
 
-enum { K_NOISE, K_SPURIOUS, K_SPECULAR, K_RAYS, K_BEAM, K_MIN, K_MAX, K_BEAMS, K_ENABLED, K_N };
-static const char *const key_name[K_N] = {"noise", "spurious", "specular", "rays", "beam",
-                                          "min",   "max",      "beams",    "enabled"};
+enum { K_NOISE, K_SPURIOUS, K_SPECULAR, K_RAYS, K_EXACT, K_BEAM, K_MIN, K_MAX, K_BEAMS, K_ENABLED,
+       K_N };
+static const char *const key_name[K_N] = {"noise", "spurious", "specular", "rays",   "exact",
+                                          "beam",  "min",      "max",      "beams", "enabled"};
 
 /* The value of key k for a sensor, or NAN when k does not apply to it. */
 static double key_val(const hal_sensor_desc *d, const sim_sensor_params *p, int k)
@@ -61,6 +62,8 @@ static double key_val(const hal_sensor_desc *d, const sim_sensor_params *p, int 
         return d->kind == HAL_SONAR ? p->sonar.specular_deg : NAN;
     case K_RAYS:
         return d->kind == HAL_SONAR ? p->sonar.rays : d->kind == HAL_IR ? p->ir.rays : NAN;
+    case K_EXACT:
+        return d->kind == HAL_SONAR ? p->sonar.exact : NAN;
     case K_BEAM:
         return d->beam * 180.0 / M_PI;
     case K_MIN:

@@ -237,6 +237,7 @@ static int eval_one(const world_t *w, const clear_index *ci, const ctl_rules_t *
 {
     sim_def sd = sim_default_def();
     sd.control_dt = o->control_dt;
+    sd.sonar_model = o->sonar_model;
     sim_t *s = sim_create(w, seed, &sd);
     if (s == NULL) {
         snprintf(err, errlen, "%s: the simulation could not be made", w->name);

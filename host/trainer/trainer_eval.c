@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/simulator/sim.h"
 #include "host/simulator/world_gen.h"
 #include "host/trainer/eval.h"
 #include "host/trainer/eval_suite.h"
@@ -62,7 +63,7 @@ static void eval_usage(FILE *f)
             "usage: trainer eval [--rules FILE.fcl] [--world FILE|NAME ...] [--seeds N]\n"
             "                    [--seed-base B] [--selector distance|bearing]\n"
             "                    [--time-limit S] [--json] [--png DIR] [--frames DIR]\n"
-            "                    [--frame-every N] [--px-per-m P]\n"
+            "                    [--frame-every N] [--px-per-m P] [--sonar exact|rays]\n"
             "       trainer eval --suite NAME|FILE [--split train|validation|test]\n"
             "                    [--family F ...] [--worlds N] [--jobs J]\n"
             "                    [--png-failures DIR] [--rules ...] [--seeds N] [--json] ...\n"
@@ -93,6 +94,9 @@ static void eval_usage(FILE *f)
             "                     at the end (directories made when missing)\n"
             "  --frame-every N    control steps between frames (10, i.e. 1 s)\n"
             "  --px-per-m P       scale of --png and --frames pictures (40)\n"
+            "  --sonar MODEL      every sonar the exact beam (exact: the nearest surface\n"
+            "                     inside it) or the paper's 3 rays (rays); default: as\n"
+            "                     each world says (exact unless `sensor R sonar exact 0`)\n"
             "\n"
             "The benchmark suite (docs/suite.md): families of generated worlds, each\n"
             "with disjoint train, validation and test seeds. Learn on train, choose on\n"
@@ -138,7 +142,8 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
         {"png", required_argument, NULL, 'p'},     {"seed-base", required_argument, NULL, 'B'},
         {"frames", required_argument, NULL, 'f'}, {"frame-every", required_argument, NULL, 'F'},
         {"px-per-m", required_argument, NULL, 'P'}, {"help", no_argument, NULL, 'h'},
-        TRAINER_SUITE_OPTIONS,                      {NULL, 0, NULL, 0},
+        {"sonar", required_argument, NULL, 'M'},   TRAINER_SUITE_OPTIONS,
+        {NULL, 0, NULL, 0},
     };
     eval_opts_t o = eval_default_opts();
     const char *rules_path = NULL;
@@ -193,6 +198,14 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
             break;
         }
         case 'j': json = 1; break;
+        case 'M':
+            if (strcmp(optarg, "exact") == 0 || strcmp(optarg, "rays") == 0) {
+                o.sonar_model = optarg[0] == 'e' ? SIM_SONAR_EXACT : SIM_SONAR_RAYS;
+            } else {
+                fprintf(stderr, "trainer eval: --sonar '%s': expected exact or rays\n", optarg);
+                return TRAINER_EXIT_USAGE;
+            }
+            break;
         case 'p': o.png_dir = optarg; break;
         case 'f': o.frames_dir = optarg; break;
         case 'F': {

@@ -79,6 +79,14 @@ printf 'suite bad\nfamily posts valdation 2\n' >"$tmp/bad.suite"
 [ $rc -eq 1 ] && grep -q "$tmp/bad.suite:2: expected train, validation or test, not 'valdation'" "$tmp/err"
 check "a bad suite file: exit 1, file:line and what was expected" $?
 
+# Thin posts: the paper's three rays miss what the exact beam sees (20
+# validation worlds: 13 and 18 successes when the beam landed).
+succ() { ./trainer eval --sonar "$1" --suite nav --family posts --worlds 20 --json 2>/dev/null |
+         python3 -c "import json,sys; print(json.load(sys.stdin)['overall']['successes'])"; }
+rays=$(succ rays); exact=$(succ exact)
+[ -n "$rays" ] && [ -n "$exact" ] && [ "$exact" -ge $((rays + 3)) ]
+check "--sonar: the exact beam passes thin posts more often than 3 rays ($exact vs $rays of 20)" $?
+
 refuse() { # ARGS... : exit 2 with a message naming what was expected
   ./trainer eval "$@" >/dev/null 2>"$tmp/err"; local rc=$?
   [ $rc -eq 2 ] && grep -q 'expected' "$tmp/err"
@@ -94,6 +102,7 @@ refuse --split test
 refuse --suite nav --world open
 refuse --suite nav --png "$tmp/x"
 refuse --suite "$tmp/no-such.suite"
+refuse --sonar beam
 
 ./sim --write-world traps-2000001 -o "$tmp/t.world" && ./sim --check-world "$tmp/t.world" | grep -q 'ok: world traps-2000001'
 check "a suite world by name in ./sim" $?

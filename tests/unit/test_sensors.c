@@ -11,10 +11,12 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
 
+#include "host/simulator/cone_geom.h"
 #include "host/simulator/sensors.h"
 #include "host/simulator/sim.h"
 
@@ -76,6 +78,109 @@ static void test_cone_geometry(void **state)
     sim_destroy(s);
 }
 
+/* The exact beam's geometry (cone_geom.h), by hand: a 25-degree wedge at
+ * the origin along +x. */
+static void test_beam_geometry(void **state)
+{
+    (void)state;
+    cone_wedge w = cone_wedge_make(0, 0, 0.0, 12.5 * DEG);
+    double c = -1;
+    /* a face across the axis: the foot of the perpendicular, normal incidence */
+    near(cone_segment(&w, 2, -1, 2, 1, &c), 2.0, 1e-12);
+    near(c, 1.0, 1e-12);
+    /* a wall end inside the beam, off the axis: the end echoes */
+    near(cone_segment(&w, 3, 0.3, 3, 5, &c), hypot(3, 0.3), 1e-12);
+    near(c, 1.0, 1e-12);
+    /* a face whose foot lies outside the beam: met at the beam's edge, at
+     * the incidence of the edge on it (a wall along y = 1: 77.5 degrees) */
+    near(cone_segment(&w, 0, 1, 20, 1, &c), 1.0 / sin(12.5 * DEG), 1e-9);
+    near(c, sin(12.5 * DEG), 1e-9);
+    /* beside the beam, or behind the apex: nothing */
+    assert_true(isinf(cone_segment(&w, 1, 1, 2, 2, &c)));
+    assert_true(isinf(cone_segment(&w, -2, -1, -2, 1, &c)));
+    /* a post on the axis, and one whose centre is outside the beam but
+     * whose rim reaches into it (met on the beam's edge) */
+    near(cone_circle(&w, 2, 0, 0.005, &c), 1.995, 1e-12);
+    near(c, 1.0, 1e-12);
+    double y = 2 * tan(12.5 * DEG) + 0.05;
+    double d = cone_circle(&w, 2, y, 0.1, &c);
+    assert_true(isfinite(d) && d > 1.9 && d < 2.1 && c < 1.0);
+    assert_true(isinf(cone_circle(&w, 2, 2 * tan(12.5 * DEG) + 0.11, 0.1, &c)));
+    /* the bounds of the part within 5 m hold its corners */
+    double x0, y0, x1, y1;
+    cone_wedge_bounds(&w, 5, &x0, &y0, &x1, &y1);
+    near(x0, 0, 1e-12);
+    near(x1, 5, 1e-12);
+    near(y1, 5 * sin(12.5 * DEG), 1e-12);
+    near(y0, -5 * sin(12.5 * DEG), 1e-12);
+}
+
+/* A 5 mm post 2 m away, swept across a 25-degree sonar beam a degree at a
+ * time: the exact beam sees it wherever it is inside the beam and nowhere
+ * else; three rays 12.5 degrees apart see it only near a ray. */
+static void test_beam_sweeps_a_thin_post(void **state)
+{
+    (void)state;
+    hal_sensor_desc d = {.kind = HAL_SONAR, .range_min = 0.1, .range_max = 5.0,
+                         .beam = 25 * DEG};
+    int seen_exact = 0, seen_rays = 0, inside = 0;
+    for (int deg = -20; deg <= 20; deg++) {
+        char text[256];
+        double a = deg * DEG;
+        snprintf(text, sizeof text, "world p\nbounds 20 20\ncircle %.6f %.6f 0.005\n",
+                 5 + 2 * cos(a), 10 + 2 * sin(a));
+        sim_t *s = make(text);
+        assert_non_null(s);
+        const sim_physics *p = sim_get_physics(s);
+        double exact = sensor_beam(p, -1, 5, 10, 0.0, &d, 55, NULL);
+        double rays = sensor_cone(p, -1, 5, 10, 0.0, &d, 3, 55, NULL);
+        int in = abs(deg) <= 12;
+        inside += in;
+        if (in) {
+            near(exact, 1.995, TOL);
+            seen_exact++;
+        } else {
+            assert_true(hal_no_echo(exact) || exact > 4.9); /* past the post: the far wall */
+        }
+        seen_rays += in && !hal_no_echo(rays) && rays < 2.1;
+        sim_destroy(s);
+    }
+    assert_int_equal(seen_exact, inside);
+    assert_true(seen_rays <= 3); /* only where a ray passes: 0 and +-12.5 degrees */
+}
+
+/* The free end of a wall inside the beam echoes; a long wall met at a
+ * grazing angle on the beam's edge is lost to specular reflection, and
+ * found again with the ray model only if a ray meets it steeply enough. */
+static void test_beam_wall_ends_and_specular(void **state)
+{
+    (void)state;
+    hal_sensor_desc d = {.kind = HAL_SONAR, .range_min = 0.1, .range_max = 5.0,
+                         .beam = 25 * DEG};
+    sim_t *s = make("world e\nbounds 20 20\nwall 8 10.35 15 10.35\n");
+    assert_non_null(s);
+    const sim_physics *p = sim_get_physics(s);
+    /* a wall pointing its end at the robot, 6.7 degrees off the axis, 3.02 m
+     * away: it runs between the rays of the ray model */
+    near(sensor_beam(p, -1, 5, 10, 0.0, &d, 55, NULL), hypot(3, 0.35), TOL);
+    assert_true(hal_no_echo(sensor_cone(p, -1, 5, 10, 0.0, &d, 3, 55, NULL)) ||
+                sensor_cone(p, -1, 5, 10, 0.0, &d, 3, 55, NULL) > 4.9);
+    sim_destroy(s);
+    s = make("world g\nbounds 20 20\nwall 0 11 20 11\n");
+    assert_non_null(s);
+    p = sim_get_physics(s);
+    int lost = 0;
+    /* along the wall, 1 m off: it enters the beam at 77.5 degrees of incidence */
+    assert_true(hal_no_echo(sensor_beam(p, -1, 5, 10, 0.0, &d, 55, &lost)) ||
+                sensor_beam(p, -1, 5, 10, 0.0, &d, 55, NULL) > 4.9);
+    assert_true(lost >= 1);
+    /* without specular loss it echoes where the beam's edge meets it */
+    near(sensor_beam(p, -1, 5, 10, 0.0, &d, 90, NULL), 1.0 / sin(12.5 * DEG), TOL);
+    /* turned to face it, the foot of the perpendicular echoes */
+    near(sensor_beam(p, -1, 5, 10, 80 * DEG, &d, 55, NULL), 1.0, TOL);
+    sim_destroy(s);
+}
+
 static void test_corrupt(void **state)
 {
     (void)state;
@@ -102,12 +207,14 @@ static void test_pioneer_sonars(void **state)
     hal_frame f;
     assert_int_equal(sim_frame(s, 0, &f), HAL_OK);
     assert_int_equal(f.n_ranges, 10);
-    /* sonar 3 at (166, 27) mm, 10 deg, rays at -2.5, 10, 22.5: the -2.5 ray */
-    near(f.range[3], (4 - 2.166) / cos(2.5 * DEG), TOL);
-    near(f.range[4], (4 - 2.166) / cos(2.5 * DEG), TOL);
-    /* sonar 2 at (148, 78), 30 deg: rays 17.5, 30, 42.5: the 17.5 ray */
+    /* sonar 3 at (166, 27) mm, 10 deg, its beam -2.5 .. 22.5 holds the
+     * perpendicular to the wall (the ray model's nearest ray, -2.5, would
+     * read 1 / cos(2.5 deg) longer) */
+    near(f.range[3], 4 - 2.166, TOL);
+    near(f.range[4], 4 - 2.166, TOL);
+    /* sonar 2 at (148, 78), 30 deg: the beam's edge at 17.5 meets it first */
     near(f.range[2], (4 - 2.148) / cos(17.5 * DEG), TOL);
-    /* sonar 1 at (114, 119), 50 deg: 62.5 is lost, 37.5 is nearest */
+    /* sonar 1 at (114, 119), 50 deg: its edge at 37.5 */
     near(f.range[1], (4 - 2.114) / cos(37.5 * DEG), TOL);
     /* sonar 0 at (69, 136), 90 deg: the bounds' north wall */
     near(f.range[0], 10 - 5.136, TOL);
@@ -144,7 +251,7 @@ static void test_robot_sees_robot(void **state)
              "robot q pioneer2dx 4 5 180 goal 1 1\nsensor q all noise 0 spurious 0\n"
              "pose q truth\n");
     assert_non_null(s);
-    double want = (4 - 0.185 - 2.166) / cos(2.5 * DEG); /* q's front face is at x = 3.815 */
+    double want = 4 - 0.185 - 2.166; /* q's front face is at x = 3.815, square to the beams */
     sim_frame(s, 0, &f);
     near(f.range[3], want, TOL);
     near(f.range[4], want, TOL);
@@ -299,7 +406,7 @@ static void test_noise_statistics(void **state)
     sim_t *s = make("world p\nbounds 10 10\nwall 4 0 4 10\n"
                     "robot r pioneer2dx 2 5 0 goal 1 1\n" QUIET "sensor r sonar noise 0.05\n");
     assert_non_null(s);
-    double want = (4 - 2.166) / cos(2.5 * DEG), sum = 0, sum2 = 0;
+    double want = 4 - 2.166, sum = 0, sum2 = 0;
     const int n = 3000;
     hal_frame f;
     for (int k = 0; k < n; k++) {
@@ -331,6 +438,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cone_geometry),   cmocka_unit_test(test_corrupt),
+        cmocka_unit_test(test_beam_geometry),   cmocka_unit_test(test_beam_sweeps_a_thin_post),
+        cmocka_unit_test(test_beam_wall_ends_and_specular),
         cmocka_unit_test(test_pioneer_sonars),  cmocka_unit_test(test_robot_sees_robot),
         cmocka_unit_test(test_bumpers),         cmocka_unit_test(test_bumper_arcs),
         cmocka_unit_test(test_labmate_ir),      cmocka_unit_test(test_laser),
