@@ -15,7 +15,7 @@
 # spelled out here, not taken from its variables.)
 
 LABMATE_SRCS := hal/labmate/lm_codec.c hal/labmate/lm_slcan.c hal/labmate/lm_link.c \
-                hal/labmate/lm_slcan_port.c hal/labmate/lm_socketcan.c hal/labmate/lm_engine.c \
+                hal/labmate/lm_slcan_port.c hal/labmate/lm_slcan_poll.c hal/labmate/lm_socketcan.c hal/labmate/lm_engine.c \
                 hal/labmate/hal_labmate.c
 LABMATE_HOST_LIB := $(BUILD)/host/liblabmate.a
 LABMATE_SAN_LIB := $(BUILD)/san/liblabmate.a
@@ -40,7 +40,7 @@ LABMATE_SIM_SRCS := host/simulator/sim_labmate.c host/simulator/sim_cmd_labmate.
 # ---- tests (cmocka, sanitizers) ----
 # The pure parts: codec, SLCAN reader, SocketCAN's filters and conversions,
 # the PC's protocol engine on a synthetic clock.
-LABMATE_UNIT := codec slcan socketcan engine
+LABMATE_UNIT := codec slcan poll socketcan engine
 LABMATE_UNIT_BINS := $(patsubst %,$(BUILD)/tests/test_labmate_%,$(LABMATE_UNIT))
 $(LABMATE_UNIT_BINS): $(BUILD)/tests/test_labmate_%: $(BUILD)/san/tests/unit/test_labmate_%.o \
                       $(LABMATE_SAN_LIB) $(BUILD)/san/libhal.a

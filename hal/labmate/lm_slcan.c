@@ -221,52 +221,73 @@ int lm_sl_parse_line(const char *s, size_t len, lm_sl_event *ev)
     }
 }
 
+/* Could this line be the tail of a line split by a CR that line noise made?
+ * A good line's tail holds only hex digits, so the tails that parse are an
+ * empty line and those starting with a hex digit: C, F, Fxx. */
+static int could_be_tail(const lm_sl_reader *r)
+{
+    return r->len == 0 || hexval(r->buf[0]) >= 0;
+}
+
+static void end_line(lm_sl_reader *r)
+{
+    r->len = 0;
+    r->overlong = 0;
+    r->bad_byte = 0;
+}
+
+static int line_done(lm_sl_reader *r, lm_sl_event *ev)
+{
+    r->n_lines++;
+    int rc;
+    int tail = 0;
+    if (r->overlong || r->bad_byte || (r->after_bad && could_be_tail(r))) {
+        memset(ev, 0, sizeof *ev);
+        ev->arg = -1;
+        tail = !r->overlong && !r->bad_byte;
+        rc = bad(ev, r->overlong ? "line longer than 30 characters"
+                     : r->bad_byte ? "control or non-ASCII byte in a line"
+                                   : "a line right after a dropped one that may be its tail");
+    } else {
+        rc = lm_sl_parse_line(r->buf, r->len, ev);
+    }
+    if (rc != 0) {
+        r->n_bad++;
+    }
+    /* Only a line dropped on its own merits casts doubt on the next one:
+     * a chain of suspects would lose good lines for one noise burst. */
+    r->after_bad = rc != 0 && !tail;
+    end_line(r);
+    return 1;
+}
+
 int lm_sl_feed(lm_sl_reader *r, uint8_t c, lm_sl_event *ev)
 {
-    if (c == LM_SL_BEL) {
-        int had = r->len > 0 || r->overlong;
-        r->len = 0;
-        r->overlong = 0;
-        r->bad_byte = 0;
+    int in_line = r->len > 0 || r->overlong || r->bad_byte;
+    if (c == LM_SL_BEL && !in_line) {
+        /* An answer of its own: adapters answer between lines. */
         r->n_lines++;
-        if (had) {
-            r->n_bad++;
-        }
+        r->after_bad = 0;
         memset(ev, 0, sizeof *ev);
         ev->kind = LM_SL_ERROR;
         ev->arg = -1;
         return 1;
     }
-    if (c == '\n' && r->len == 0 && !r->overlong) {
-        return 0; /* the LF of a CR LF */
+    if (c == '\n' && !in_line) {
+        return 0; /* the LF of a CR LF (or a stray one between lines) */
     }
-    if (c == '\r' || c == '\n') {
-        r->n_lines++;
-        int rc;
-        if (r->overlong) {
-            memset(ev, 0, sizeof *ev);
-            ev->arg = -1;
-            rc = bad(ev, "line longer than 30 characters");
-        } else if (r->bad_byte) {
-            memset(ev, 0, sizeof *ev);
-            ev->arg = -1;
-            rc = bad(ev, "control or non-ASCII byte in a line");
-        } else {
-            rc = lm_sl_parse_line(r->buf, r->len, ev);
-        }
-        if (rc != 0) {
-            r->n_bad++;
-        }
-        r->len = 0;
-        r->overlong = 0;
-        r->bad_byte = 0;
-        return 1;
+    if (c == '\r') {
+        return line_done(r, ev);
+    }
+    /* Anything else is part of the line; a control byte (a LF, a BEL, a
+     * NUL inside it) or a non-ASCII one condemns the whole line, up to
+     * and including its CR. */
+    if (c < 0x20 || c > 0x7E) {
+        r->bad_byte = 1;
+        return 0;
     }
     if (r->overlong) {
         return 0;
-    }
-    if (c < 0x20 || c > 0x7E) {
-        r->bad_byte = 1;
     }
     if (r->len >= LM_SL_LINE_MAX) {
         r->overlong = 1;

@@ -75,16 +75,21 @@ typedef struct {
     const char *why;     /* BAD: a static description */
 } lm_sl_event;
 
-/* A line reader: bytes in, events out. Bytes after an overlong line are
- * dropped up to the next CR (reported once as BAD); LF is ignored at the
- * start of a line (CR LF endings); a NUL or other control byte makes the
- * line BAD; a BEL ends the line in progress (dropped as BAD when it held
- * anything) and is reported as ERROR. */
+/* A line reader: bytes in, events out (docs/labmate-can.md, "The line
+ * rule"). A line ends with CR. A line holding any control byte (a LF, a
+ * BEL, a NUL, ...) or non-ASCII byte, or longer than LM_SL_LINE_MAX, is
+ * dropped whole up to and including its CR (one BAD event). LFs before
+ * the first byte of a line are ignored (CR LF endings). A BEL at the start
+ * of a line is an answer of its own (ERROR). The line right after a line
+ * dropped for its own content is dropped too when it could be that line's
+ * tail split off by a noise CR: an empty line or one starting with a hex
+ * digit (C, F, Fxx). */
 typedef struct {
     char buf[LM_SL_LINE_MAX];
     size_t len;
     int overlong;  /* the line in progress is being dropped */
     int bad_byte;  /* the line in progress holds a control or non-ASCII byte */
+    int after_bad; /* the last line was dropped for its content */
     uint32_t n_bad;     /* BAD lines so far */
     uint32_t n_lines;   /* lines (and BELs) so far */
 } lm_sl_reader;

@@ -10,15 +10,15 @@
  *
  * Running: frames go out as tIIILDD.. lines through a 4 KiB output buffer
  * (a frame that does not fit is dropped and counted: the adapter is not
- * reading). F is polled every 0.2 s. The adapter's answers come in command
- * order; they are matched to what was sent:
+ * reading). F is polled every 0.2 s, one at a time (lm_slcan_poll.h: which
+ * status line counts, refusals, the state from the flags). The adapter's
+ * answers come in command order; they are matched to what was sent:
  *   z / Z / CR    the frame (or command) was accepted
- *   Fxx           the flags: 0x20 (error passive) -> LM_BUS_PASSIVE, held
- *                 for 1 s after it was last seen (a Lawicel clears its flags
- *                 when they are read); 0x04 / 0x80 / 0x08 -> LM_BUS_WARNING
+ *   Fxx           the flags, when an F is outstanding; otherwise ignored
+ *                 and counted in n_bad
  *   BEL           refused: three frames refused in a row -> LM_BUS_OFF (the
  *                 adapter cannot send: its controller is bus-off or the
- *                 channel closed); F refused three times -> no flags
+ *                 channel closed); F refused three times in a row -> no flags
  * An adapter that does not acknowledge frames at all (some firmwares) is
  * noticed when the answers do not line up, and frames are no longer
  * matched. Malformed lines are counted (n_bad) and dropped; the reader
@@ -35,13 +35,12 @@
 #include <unistd.h>
 
 #include "hal/labmate/lm_slcan.h"
+#include "hal/labmate/lm_slcan_poll.h"
 #include "hal/labmate/lm_transport.h"
 
 #define RXQ 256
 #define OUTBUF 4096
 #define PEND 64
-#define F_PERIOD 0.2
-#define PASSIVE_HOLD 1.0
 
 typedef struct {
     lm_transport t; /* first: the public part */
@@ -54,14 +53,8 @@ typedef struct {
     char pend[PEND]; /* commands awaiting an answer, oldest first */
     unsigned ph, pn;
     int track_tx;    /* the adapter acknowledges frames (until shown otherwise) */
-    int f_ok;        /* F is answered */
-    int f_refused;
-    double next_f;
+    lm_sl_poll poll; /* the status flags (F) */
     int tx_refused_run;
-    double passive_until;
-    uint8_t flags;   /* the last flags read */
-    int have_flags;
-    int passive_at_open; /* F at open said error passive: held from the first tick */
     double now;      /* the last tick's time (the caller's clock) */
     lm_bus_state state;
 } slport;
@@ -104,38 +97,41 @@ static char pend_pop(slport *p)
     return c;
 }
 
+/* Forget the outstanding F (unanswered): at most one is pending. */
+static void pend_forget_f(slport *p)
+{
+    unsigned kept = 0;
+    for (unsigned i = 0; i < p->pn; i++) {
+        char c = p->pend[(p->ph + i) % PEND];
+        if (c != 'F') {
+            p->pend[(p->ph + kept) % PEND] = c;
+            kept++;
+        }
+    }
+    p->pn = kept;
+}
+
 static void update_state(slport *p)
 {
-    lm_bus_state s;
     if (p->tx_refused_run >= 3) {
-        s = LM_BUS_OFF;
+        p->state = LM_BUS_OFF;
         snprintf(p->t.state_why, sizeof p->t.state_why,
                  "the SLCAN adapter refused %d frames in a row (BEL): bus off or channel closed",
                  p->tx_refused_run);
-    } else if (p->now < p->passive_until) {
-        s = LM_BUS_PASSIVE;
-        snprintf(p->t.state_why, sizeof p->t.state_why,
-                 "SLCAN status flags 0x%02X: error passive", (unsigned)p->flags);
-    } else if (!p->f_ok || !p->have_flags) {
-        s = LM_BUS_UNKNOWN;
-        snprintf(p->t.state_why, sizeof p->t.state_why, "the SLCAN adapter reports no status flags");
-    } else if (p->flags & (LM_SL_FLAG_WARNING | LM_SL_FLAG_BUS_ERROR | LM_SL_FLAG_OVERRUN)) {
-        s = LM_BUS_WARNING;
-        snprintf(p->t.state_why, sizeof p->t.state_why, "SLCAN status flags 0x%02X",
-                 (unsigned)p->flags);
-    } else {
-        s = LM_BUS_ACTIVE;
-        snprintf(p->t.state_why, sizeof p->t.state_why, "SLCAN status flags 0x%02X",
-                 (unsigned)p->flags);
+        return;
     }
-    p->state = s;
+    p->state = lm_slp_state(&p->poll, p->now, p->t.state_why, sizeof p->t.state_why);
 }
 
 /* An answer from the adapter (not a frame). */
 static void on_answer(slport *p, const lm_sl_event *ev)
 {
     if (ev->kind == LM_SL_STATUS) {
-        /* The answer to the oldest F; frames before it went unanswered. */
+        if (!lm_slp_status(&p->poll, ev->status, p->now)) {
+            p->t.n_bad++; /* no F outstanding: nobody asked */
+            return;
+        }
+        /* The answer to the outstanding F; frames before it went unanswered. */
         char c;
         int skipped = 0;
         while ((c = pend_pop(p)) != 0 && c != 'F') {
@@ -143,13 +139,6 @@ static void on_answer(slport *p, const lm_sl_event *ev)
         }
         if (skipped) {
             p->track_tx = 0;
-        }
-        p->f_ok = 1;
-        p->f_refused = 0;
-        p->flags = ev->status;
-        p->have_flags = 1;
-        if (ev->status & LM_SL_FLAG_PASSIVE) {
-            p->passive_until = p->now + PASSIVE_HOLD;
         }
         if (ev->status & LM_SL_FLAG_OVERRUN) {
             p->t.n_dropped++;
@@ -162,9 +151,7 @@ static void on_answer(slport *p, const lm_sl_event *ev)
         if (c == 't' || c == 'T') {
             p->tx_refused_run++;
         } else if (c == 'F') {
-            if (++p->f_refused >= 3) {
-                p->f_ok = 0;
-            }
+            lm_slp_refused(&p->poll);
         } else {
             p->t.n_bad++; /* a BEL nobody asked for */
         }
@@ -295,15 +282,15 @@ static int sl_tick(lm_transport *t, double now)
 {
     slport *p = (slport *)t;
     p->now = now;
-    if (p->passive_at_open) {
-        p->passive_at_open = 0;
-        p->passive_until = now + PASSIVE_HOLD;
+    int expired;
+    int due = lm_slp_tick(&p->poll, now, &expired);
+    if (expired) {
+        pend_forget_f(p);
     }
-    if (p->f_ok && now >= p->next_f) {
-        p->next_f = now + F_PERIOD;
-        if (put(p, "F\r", 2) == 0) {
-            pend_push(p, 'F');
-        }
+    /* An F that does not fit the output (the adapter is not reading) stays
+     * outstanding unsent and expires unanswered. */
+    if (due && put(p, "F\r", 2) == 0) {
+        pend_push(p, 'F');
     }
     update_state(p);
     return flush_out(p);
@@ -435,6 +422,7 @@ lm_transport *lm_slcan_open(const lm_link_spec *spec, char *err, size_t errlen)
     p->t.state = sl_state;
     p->t.close = sl_close;
     p->track_tx = 1;
+    lm_slp_init(&p->poll);
     p->state = LM_BUS_UNKNOWN;
     snprintf(p->path, sizeof p->path, "%s", spec->path);
     lm_sl_reader_init(&p->rd);
@@ -511,18 +499,12 @@ lm_transport *lm_slcan_open(const lm_link_spec *spec, char *err, size_t errlen)
         return NULL;
     }
     rc = command(p, "F", 'F', 0.5, &flags);
-    if (rc == 1) {
-        p->f_ok = 1;
-        p->have_flags = 1;
-        p->flags = flags;
-        p->passive_at_open = (flags & LM_SL_FLAG_PASSIVE) != 0;
-    }
+    lm_slp_open(&p->poll, rc < -1 ? -1 : rc, flags);
     p->pn = 0;
     p->ph = 0;
-    /* The caller's clock starts with its first tick: F is polled then. */
+    /* The caller's clock starts with its first tick; the F just sent is
+     * the first poll, the next is due a period after that tick. */
     p->now = -1e300;
-    p->passive_until = -1e300;
-    p->next_f = -1e300;
     update_state(p);
     return &p->t;
 }

@@ -27,6 +27,7 @@
 #include <cmocka.h>
 
 #include "hal/labmate/hal_labmate.h"
+#include "hal/labmate/lm_transport.h"
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_labmate.h"
 
@@ -342,6 +343,146 @@ static void test_adapter_goes_away(void **state)
     world_free(&e.w);
 }
 
+/* A scripted adapter for lm_slcan_open: every command line is answered
+ * with CR, the F at open with refuse_f ? BEL : F00; it returns after that
+ * F. */
+typedef struct {
+    int master;
+    int refuse_f;
+} fake_adapter;
+
+static void *fake_adapter_open(void *arg)
+{
+    fake_adapter *a = arg;
+    char line[64];
+    size_t n = 0;
+    for (int spins = 0; spins < 3000; spins++) {
+        struct pollfd pfd = {a->master, POLLIN, 0};
+        (void)poll(&pfd, 1, 2);
+        char c;
+        while (read(a->master, &c, 1) == 1) {
+            if (c != '\r') {
+                if (n < sizeof line - 1) {
+                    line[n++] = c;
+                }
+                continue;
+            }
+            int is_f = n == 1 && line[0] == 'F';
+            n = 0;
+            if (!is_f) {
+                (void)!write(a->master, "\r", 1);
+                continue;
+            }
+            (void)!write(a->master, a->refuse_f ? "\a" : "F00\r", a->refuse_f ? 1 : 4);
+            return NULL;
+        }
+    }
+    return NULL;
+}
+
+/* What the port wrote to the adapter since the last call (NUL-terminated). */
+static size_t port_output(int master, char *buf, size_t len)
+{
+    size_t n = 0;
+    for (int i = 0; i < 20 && n + 1 < len; i++) {
+        ssize_t r = read(master, buf + n, len - 1 - n);
+        if (r > 0) {
+            n += (size_t)r;
+            continue;
+        }
+        struct pollfd pfd = {master, POLLIN, 0};
+        if (poll(&pfd, 1, 5) <= 0) {
+            break;
+        }
+    }
+    buf[n] = '\0';
+    return n;
+}
+
+/* The adapter's answer, then a tick at now: the port's bus state after it. */
+static lm_bus_state answer(lm_transport *t, int master, const char *text, double now)
+{
+    (void)!write(master, text, strlen(text));
+    usleep(20000);
+    lm_frame f;
+    while (t->recv(t, &f) > 0) {
+    }
+    assert_int_equal(t->tick(t, now), 0);
+    return t->state(t);
+}
+
+static lm_transport *open_port(fake_adapter *a, int *slave, int refuse_f)
+{
+    struct termios raw;
+    memset(&raw, 0, sizeof raw);
+    cfmakeraw(&raw);
+    char pts[128];
+    assert_int_equal(openpty(&a->master, slave, pts, &raw, NULL), 0);
+    fcntl(a->master, F_SETFL, fcntl(a->master, F_GETFL) | O_NONBLOCK);
+    a->refuse_f = refuse_f;
+    pthread_t th;
+    assert_int_equal(pthread_create(&th, NULL, fake_adapter_open, a), 0);
+    lm_link_spec spec;
+    char err[256];
+    char dev[160];
+    snprintf(dev, sizeof dev, "slcan:%s", pts);
+    assert_int_equal(lm_link_parse(dev, 0, &spec, err, sizeof err), 0);
+    lm_transport *t = lm_transport_open(&spec, err, sizeof err);
+    pthread_join(th, NULL);
+    if (!t) {
+        fail_msg("open: %s", err);
+    }
+    return t;
+}
+
+/* The SLCAN port's status poll on the caller's (fake) clock: the F at
+ * open is the first poll (no second F at the first tick); a second status
+ * line after an answer, or one nobody asked for, is not believed; the
+ * answer to an F is. */
+static void test_port_one_answer_per_f(void **state)
+{
+    (void)state;
+    fake_adapter a;
+    int slave;
+    lm_transport *t = open_port(&a, &slave, 0);
+    char out[256];
+    assert_int_equal(t->tick(t, 100.0), 0);
+    port_output(a.master, out, sizeof out);
+    assert_string_equal(out, ""); /* the F at open was the first poll */
+    assert_int_equal(t->tick(t, 100.25), 0);
+    port_output(a.master, out, sizeof out);
+    assert_string_equal(out, "F\r");
+    assert_int_equal(answer(t, a.master, "F00\rF20\r", 100.26), LM_BUS_ACTIVE);
+    assert_int_equal(answer(t, a.master, "F20\r", 100.30), LM_BUS_ACTIVE); /* unprompted */
+    assert_int_equal(t->tick(t, 100.5), 0);
+    port_output(a.master, out, sizeof out);
+    assert_string_equal(out, "F\r");
+    assert_int_equal(answer(t, a.master, "F20\r", 100.51), LM_BUS_PASSIVE);
+    assert_true(t->n_bad >= 2);
+    t->close(t);
+    close(a.master);
+    close(slave);
+}
+
+/* One refusal of F (at open) does not end the polling: a later error
+ * passive is seen. */
+static void test_port_refused_f_at_open(void **state)
+{
+    (void)state;
+    fake_adapter a;
+    int slave;
+    lm_transport *t = open_port(&a, &slave, 1);
+    char out[256];
+    assert_int_equal(t->tick(t, 100.0), 0);
+    assert_int_equal(t->tick(t, 100.25), 0);
+    port_output(a.master, out, sizeof out);
+    assert_string_equal(out, "F\r");
+    assert_int_equal(answer(t, a.master, "F20\r", 100.26), LM_BUS_PASSIVE);
+    t->close(t);
+    close(a.master);
+    close(slave);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -349,6 +490,8 @@ int main(void)
         cmocka_unit_test(test_faults),
         cmocka_unit_test(test_open_failures),
         cmocka_unit_test(test_adapter_goes_away),
+        cmocka_unit_test(test_port_one_answer_per_f),
+        cmocka_unit_test(test_port_refused_f_at_open),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

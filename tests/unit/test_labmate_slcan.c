@@ -202,15 +202,19 @@ static void test_reader_bel_and_splits(void **state)
     lm_sl_reader r;
     lm_sl_reader_init(&r);
     lm_sl_event ev[8];
-    /* A BEL alone is an error answer; a BEL in the middle of a line ends it. */
+    /* A BEL alone is an error answer; a BEL in the middle of a line is a
+     * control byte like any other: the line is dropped up to its CR and the
+     * BEL is no answer. */
     int k = feed_all(&r, "\a", 1, ev, 8);
     assert_int_equal(k, 1);
     assert_int_equal(ev[0].kind, LM_SL_ERROR);
     k = feed_all(&r, "t70\at7021", 9, ev, 8);
+    assert_int_equal(k, 0);
+    k = feed_all(&r, "05\r", 3, ev, 8);
     assert_int_equal(k, 1);
-    assert_int_equal(ev[0].kind, LM_SL_ERROR);
+    assert_int_equal(ev[0].kind, LM_SL_BAD);
     assert_int_equal(r.n_bad, 1);
-    k = feed_all(&r, "05\rz\rF00\r\r", 10, ev, 8);
+    k = feed_all(&r, "t702105\rz\rF00\r\r", 15, ev, 8);
     assert_int_equal(k, 4);
     assert_int_equal(ev[0].kind, LM_SL_FRAME);
     assert_int_equal(ev[1].kind, LM_SL_TX_OK);
@@ -226,6 +230,73 @@ static void test_reader_bel_and_splits(void **state)
     assert_int_equal(k, 2);
     assert_int_equal(ev[0].kind, LM_SL_BAD);
     assert_int_equal(ev[1].kind, LM_SL_FRAME);
+}
+
+/* The issue's forged heartbeat: a LF in the middle of a line must not end
+ * it. The whole line, t12 LF t70217F, is dropped up to its CR, whichever
+ * control or non-ASCII byte takes the LF's place. */
+static void test_reader_control_byte_drops_whole_line(void **state)
+{
+    (void)state;
+    static const char bytes[] = {'\n', 0x7F, 0x00, 0x1B, (char)0xBE, '\a', '\t'};
+    for (size_t i = 0; i < sizeof bytes; i++) {
+        lm_sl_reader r;
+        lm_sl_reader_init(&r);
+        char line[32];
+        int n = snprintf(line, sizeof line, "t12%ct70217F\rt70517F\r", 'x');
+        line[3] = bytes[i];
+        lm_sl_event ev[4];
+        int k = feed_all(&r, line, (size_t)n, ev, 4);
+        if (k != 2 || ev[0].kind != LM_SL_BAD) {
+            fail_msg("byte 0x%02X: %d events, the first %s", (unsigned)(uint8_t)bytes[i], k,
+                     k ? lm_sl_kind_name(ev[0].kind) : "-");
+        }
+        assert_string_equal(ev[0].why, "control or non-ASCII byte in a line");
+        assert_int_equal(ev[1].kind, LM_SL_FRAME); /* the next line is kept */
+        assert_int_equal(ev[1].frame.id, 0x705);
+        assert_int_equal(r.n_bad, 1);
+    }
+    /* LFs between lines (CR LF, CR LF LF) are no part of a line. */
+    lm_sl_reader r;
+    lm_sl_reader_init(&r);
+    lm_sl_event ev[4];
+    const char *crlf = "\nt70217F\r\n\nt70517F\r\n";
+    assert_int_equal(feed_all(&r, crlf, strlen(crlf), ev, 4), 2);
+    assert_int_equal(ev[0].kind, LM_SL_FRAME);
+    assert_int_equal(ev[1].kind, LM_SL_FRAME);
+    assert_int_equal(r.n_bad, 0);
+}
+
+/* Noise can make a CR too: it splits a line in two. The head is malformed;
+ * the tail of a good line holds only hex digits, so the tails that would
+ * parse (an empty line, C, F, Fxx) are dropped when they follow a dropped
+ * line. A frame after a dropped line is kept, and one suspect does not make
+ * the next line a suspect. */
+static void test_reader_noise_cr_tail(void **state)
+{
+    (void)state;
+    lm_sl_reader r;
+    lm_sl_reader_init(&r);
+    lm_sl_event ev[8];
+    /* t282 6 000000000F20 (drive status) with its 9th data digit turned to CR. */
+    const char *split = "t282600000000\rF20\r";
+    int k = feed_all(&r, split, strlen(split), ev, 8);
+    assert_int_equal(k, 2);
+    assert_int_equal(ev[0].kind, LM_SL_BAD);
+    assert_int_equal(ev[1].kind, LM_SL_BAD);
+    assert_string_equal(ev[1].why, "a line right after a dropped one that may be its tail");
+    const char *more = "t2826\r\r\rt2826\rC\rt28260000\rt70517F\rF20\r";
+    k = feed_all(&r, more, strlen(more), ev, 8);
+    assert_int_equal(k, 8);
+    assert_int_equal(ev[0].kind, LM_SL_BAD); /* too short */
+    assert_int_equal(ev[1].kind, LM_SL_BAD); /* empty: a tail */
+    assert_int_equal(ev[2].kind, LM_SL_OK);  /* empty again: fine */
+    assert_int_equal(ev[3].kind, LM_SL_BAD);
+    assert_int_equal(ev[4].kind, LM_SL_BAD); /* C: a tail */
+    assert_int_equal(ev[5].kind, LM_SL_BAD);
+    assert_int_equal(ev[6].kind, LM_SL_FRAME); /* a frame is never a tail */
+    assert_int_equal(ev[7].kind, LM_SL_STATUS); /* after a good line: an answer */
+    assert_int_equal(ev[7].status, 0x20);
 }
 
 static uint32_t rs = 99;
@@ -326,6 +397,8 @@ int main(void)
         cmocka_unit_test(test_malformed_lines),
         cmocka_unit_test(test_reader_keeps_good_frames),
         cmocka_unit_test(test_reader_bel_and_splits),
+        cmocka_unit_test(test_reader_control_byte_drops_whole_line),
+        cmocka_unit_test(test_reader_noise_cr_tail),
         cmocka_unit_test(test_format_round_trip),
         cmocka_unit_test(test_link_parse),
     };
