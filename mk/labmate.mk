@@ -88,11 +88,13 @@ FUZZERS += $(BUILD)/fuzz/fuzz_slcan
 # End to end (they run ./sim and ./fgctl, which make test builds; SIM= and
 # FGCTL= point them elsewhere): the command lines, a drive to the goal over
 # SLCAN on a pty, and the faults.
-TESTS += tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh
+TESTS += tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh \
+         tests/e2e/labmate_noise.sh
 
 .PHONY: labmate-test
 labmate-test: $(LABMATE_UNIT_BINS) $(BUILD)/tests/test_labmate_groups $(BUILD)/tests/test_labmate_emu \
               $(BUILD)/tests/test_labmate_hal sim fgctl
 	@tools/run-tests $(LABMATE_UNIT_BINS) $(BUILD)/tests/test_labmate_groups \
 	    $(BUILD)/tests/test_labmate_emu $(BUILD)/tests/test_labmate_hal \
-	    tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh
+	    tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh \
+	    tests/e2e/labmate_noise.sh

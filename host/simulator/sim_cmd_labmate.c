@@ -45,7 +45,8 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: sim --world FILE|NAME --labmate ROBOT [--seed S] [--link PATH]\n"
-            "           [--time-limit S] [--goal-tol M] [--quiet]\n"
+            "           [--time-limit S] [--goal-tol M] [--inject NOISE[,NOISE]]\n"
+            "           [--refuse-f N] [--quiet]\n"
             "\n"
             "Emulates the Labmate ROBOT of the world on its CAN bus (docs/labmate-can.md)\n"
             "behind an SLCAN (Lawicel) USB-CAN adapter on a pseudo-terminal, in real time:\n"
@@ -62,6 +63,11 @@ static void usage(FILE *f)
             "  --link PATH        also make PATH a symbolic link to the pty\n"
             "  --time-limit S     exit after S simulated seconds (default: run until a signal)\n"
             "  --goal-tol M       \"at goal\" within M metres of the world's goal (0.3)\n"
+            "  --inject NOISE     line noise the adapter adds, for tests: forged-lf (every\n"
+            "                     0.25 s \"t12 LF t70217F CR\", a forged heartbeat behind a\n"
+            "                     LF), extra-status (an extra F20 after every F answer and\n"
+            "                     one 0.1 s later, unprompted)\n"
+            "  --refuse-f N       refuse (BEL) the first N F commands\n"
             "  --quiet            no event lines on stderr\n"
             "  -h, --help         this text\n"
             "\n"
@@ -87,6 +93,33 @@ static void log_line(void *user, double t, const char *msg)
     fprintf(stderr, "labmate: [%7.2f s] %s\n", t, msg);
 }
 
+/* --inject's comma-separated names -> SIM_LM_* bits; -1 for an unknown name. */
+static int parse_inject(const char *v, unsigned *bits)
+{
+    static const struct {
+        const char *name;
+        unsigned bit;
+    } tab[] = {{"forged-lf", SIM_LM_FORGE_LF}, {"extra-status", SIM_LM_EXTRA_STATUS}};
+    const char *p = v;
+    while (*p) {
+        size_t n = strcspn(p, ",");
+        size_t i = 0;
+        while (i < sizeof tab / sizeof tab[0] &&
+               !(strlen(tab[i].name) == n && strncmp(tab[i].name, p, n) == 0)) {
+            i++;
+        }
+        if (i == sizeof tab / sizeof tab[0]) {
+            return -1;
+        }
+        *bits |= tab[i].bit;
+        p += n;
+        if (*p == ',') {
+            p++;
+        }
+    }
+    return 0;
+}
+
 static int parse_num(const char *s, double lo, double hi, double *out)
 {
     char *end;
@@ -104,6 +137,8 @@ int sim_cmd_labmate(int argc, char **argv)
     uint64_t seed = 1;
     double time_limit = 0, goal_tol = 0.3;
     int quiet = 0;
+    unsigned inject = 0;
+    double refuse_f = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
@@ -147,6 +182,17 @@ int sim_cmd_labmate(int argc, char **argv)
                 return SIM_EXIT_USAGE;
             }
             time_limit = d;
+        } else if (strcmp(a, "--inject") == 0) {
+            if (parse_inject(v, &inject) != 0) {
+                fprintf(stderr, "sim: labmate: --inject '%s': expected forged-lf or extra-status, "
+                                "comma-separated\n", v);
+                return SIM_EXIT_USAGE;
+            }
+        } else if (strcmp(a, "--refuse-f") == 0) {
+            if (parse_num(v, 0, 1e6, &refuse_f) != 0 || refuse_f != floor(refuse_f)) {
+                fprintf(stderr, "sim: labmate: --refuse-f '%s' is not a count >= 0\n", v);
+                return SIM_EXIT_USAGE;
+            }
         } else if (strcmp(a, "--goal-tol") == 0) {
             if (parse_num(v, 0.01, 100, &d) != 0) {
                 fprintf(stderr, "sim: labmate: --goal-tol '%s' is not metres in 0.01..100\n", v);
@@ -194,6 +240,8 @@ int sim_cmd_labmate(int argc, char **argv)
     if (!quiet) {
         sim_labmate_set_log(m, log_line, NULL);
     }
+    sim_labmate_set_faults(m, inject);
+    sim_labmate_refuse_f(m, (unsigned)refuse_f);
 
     int master = -1, slave = -1;
     char pts[256];

@@ -30,6 +30,9 @@ struct sim_labmate {
     uint8_t *out;
     size_t out_len;
     int overrun;
+    unsigned refuse_f;      /* F commands still to refuse */
+    double next_forge;      /* SIM_LM_FORGE_LF: the next forged line */
+    double unprompted_at;   /* SIM_LM_EXTRA_STATUS: an unprompted F20 due (0: none) */
 
     /* the nodes */
     uint8_t state[N_NODES];
@@ -224,6 +227,11 @@ void sim_labmate_set_faults(sim_labmate *m, unsigned f)
     m->faults = f;
 }
 
+void sim_labmate_refuse_f(sim_labmate *m, unsigned n)
+{
+    m->refuse_f = n;
+}
+
 unsigned sim_labmate_faults(const sim_labmate *m)
 {
     return m->faults;
@@ -381,7 +389,10 @@ static void adapter_event(sim_labmate *m, const lm_sl_event *ev)
             }
             return;
         case 'F':
-            if (!m->open) {
+            if (!m->open || m->refuse_f > 0) {
+                if (m->open) {
+                    m->refuse_f--;
+                }
                 out_str(m, "\a");
                 return;
             } else {
@@ -398,6 +409,10 @@ static void adapter_event(sim_labmate *m, const lm_sl_event *ev)
                 }
                 snprintf(buf, sizeof buf, "F%02X\r", fl);
                 out_str(m, buf);
+                if (m->faults & SIM_LM_EXTRA_STATUS) {
+                    out_str(m, "F20\r"); /* a second answer nobody asked for */
+                    m->unprompted_at = sim_time(m->sim) + 0.1;
+                }
             }
             return;
         case 'Z':
@@ -553,6 +568,24 @@ static void send_sensors(sim_labmate *m, int sonar, int ir)
     }
 }
 
+/* The injected line noise that falls due (SIM_LM_FORGE_LF, SIM_LM_EXTRA_STATUS). */
+static void inject_noise(sim_labmate *m, double now)
+{
+    if (!m->open) {
+        return;
+    }
+    if ((m->faults & SIM_LM_FORGE_LF) && now + 1e-9 >= m->next_forge) {
+        m->next_forge = now + 0.25;
+        out_str(m, "t12\nt70217F\r");
+    }
+    if (m->unprompted_at > 0 && now + 1e-9 >= m->unprompted_at) {
+        m->unprompted_at = 0;
+        if (m->faults & SIM_LM_EXTRA_STATUS) {
+            out_str(m, "F20\r");
+        }
+    }
+}
+
 void sim_labmate_step(sim_labmate *m)
 {
     double now = sim_time(m->sim);
@@ -641,6 +674,7 @@ void sim_labmate_step(sim_labmate *m)
     if ((sonar || ir) && !(m->faults & SIM_LM_SENSORS_MUTE)) {
         send_sensors(m, sonar, ir);
     }
+    inject_noise(m, now);
 }
 
 void sim_labmate_get_status(const sim_labmate *m, sim_labmate_status *st)

@@ -69,7 +69,17 @@ enum {
     SIM_LM_BUS_PASSIVE = 2,   /* the adapter's controller is error passive */
     SIM_LM_BUS_OFF = 4,       /* the adapter is bus-off: frames refused (BEL), none received */
     SIM_LM_SENSORS_MUTE = 8,  /* the sonar and IR controllers send no PDOs (heartbeats go on) */
+    /* Line noise an adapter's host must survive (docs/labmate-can.md, the
+     * line rule and the status poll): */
+    SIM_LM_FORGE_LF = 16,      /* every 0.25 s the line "t12 LF t70217F CR": a LF, then a
+                                  forged pre-operational heartbeat of the drive */
+    SIM_LM_EXTRA_STATUS = 32,  /* every F answer is followed by an extra "F20", and another
+                                  "F20" comes 0.1 s later, unprompted */
 };
+
+/* Refuse (BEL) the next n F commands, as an adapter busy or without F
+ * would; answered again after them. */
+void sim_labmate_refuse_f(sim_labmate *m, unsigned n);
 
 /* An emulated Labmate for robot `robot` of s (a labmate: 24 sonars, 12 IR,
  * bumpers). def NULL: the defaults. NULL when the robot is not a labmate,
