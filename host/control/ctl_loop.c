@@ -120,10 +120,13 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
         }
         if (!opts->quiet && opts->progress != NULL && now - last_progress >= 1.0) {
             last_progress = now;
+            /* From the pose, not cmd.goal_dist: a step that a bumper cut
+             * short never measured the goal (it would read 0 at start). */
+            double goal_m = hypot(opts->goal_x - frame.x, opts->goal_y - frame.y);
             fprintf(opts->progress,
                     "\rt %6.1f s  pose (%6.2f, %6.2f, %4.0f deg)  goal %5.2f m  base %s  v %4.2f  w %5.1f   ",
                     now - t0, frame.x, frame.y, frame.theta * 180.0 / M_PI,
-                    (double)cmd.goal_dist / 65536.0, cmd.base == NAV_BG ? "BG" : cmd.base == NAV_BL ? "BL" : "BR",
+                    goal_m, cmd.base == NAV_BG ? "BG" : cmd.base == NAV_BL ? "BL" : "BR",
                     out.v, (double)cmd.w_deg / 65536.0);
             fflush(opts->progress);
         }

@@ -66,7 +66,8 @@ static void usage(FILE *f)
             "  --inject NOISE     line noise the adapter adds, for tests: forged-lf (every\n"
             "                     0.25 s \"t12 LF t70217F CR\", a forged heartbeat behind a\n"
             "                     LF), extra-status (an extra F20 after every F answer and\n"
-            "                     one 0.1 s later, unprompted)\n"
+            "                     one 0.1 s later, unprompted), bumper (the front bumper\n"
+            "                     reads pressed)\n"
             "  --refuse-f N       refuse (BEL) the first N F commands\n"
             "  --quiet            no event lines on stderr\n"
             "  -h, --help         this text\n"
@@ -99,7 +100,9 @@ static int parse_inject(const char *v, unsigned *bits)
     static const struct {
         const char *name;
         unsigned bit;
-    } tab[] = {{"forged-lf", SIM_LM_FORGE_LF}, {"extra-status", SIM_LM_EXTRA_STATUS}};
+    } tab[] = {{"forged-lf", SIM_LM_FORGE_LF},
+               {"extra-status", SIM_LM_EXTRA_STATUS},
+               {"bumper", SIM_LM_BUMPER_HELD}};
     const char *p = v;
     while (*p) {
         size_t n = strcspn(p, ",");
@@ -184,8 +187,8 @@ int sim_cmd_labmate(int argc, char **argv)
             time_limit = d;
         } else if (strcmp(a, "--inject") == 0) {
             if (parse_inject(v, &inject) != 0) {
-                fprintf(stderr, "sim: labmate: --inject '%s': expected forged-lf or extra-status, "
-                                "comma-separated\n", v);
+                fprintf(stderr, "sim: labmate: --inject '%s': expected forged-lf, extra-status "
+                                "or bumper, comma-separated\n", v);
                 return SIM_EXIT_USAGE;
             }
         } else if (strcmp(a, "--refuse-f") == 0) {

@@ -560,6 +560,9 @@ static void send_sensors(sim_labmate *m, int sonar, int ir)
             msg.ir.bank = (uint8_t)b;
             msg.ir.cycle = m->ir_cycle;
             msg.ir.bumpers = (uint8_t)(f.bumpers & 0x03u);
+            if (m->faults & SIM_LM_BUMPER_HELD) {
+                msg.ir.bumpers |= 0x01u;
+            }
             for (int i = 0; i < LM_PER_BANK; i++) {
                 msg.ir.mm[i] = lm_range_to_mm(f.range[m->ir_idx[LM_PER_BANK * b + i]]);
             }

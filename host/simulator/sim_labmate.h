@@ -75,6 +75,7 @@ enum {
                                   forged pre-operational heartbeat of the drive */
     SIM_LM_EXTRA_STATUS = 32,  /* every F answer is followed by an extra "F20", and another
                                   "F20" comes 0.1 s later, unprompted */
+    SIM_LM_BUMPER_HELD = 64,   /* the front bumper reads pressed (bit 0 in every IR bank) */
 };
 
 /* Refuse (BEL) the next n F commands, as an adapter busy or without F

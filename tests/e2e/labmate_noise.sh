@@ -9,6 +9,9 @@
 #      between polls are not believed: no error-passive stop
 #   3. --refuse-f 1: the F at open is refused once; polling goes on, so a
 #      later error passive (SIGUSR2) still stops the robot: exit 4
+#   4. bumper: with the front bumper pressed from the start the robot stays,
+#      and fgctl's progress line gives the goal's true distance (7.60 m),
+#      not 0.00
 set -u
 source "$(dirname "$0")/labmate_lib.sh"
 
@@ -53,8 +56,19 @@ check "refused F at open, later error passive: the drive got the emergency stop"
   "$(grep -q 'drive: emergency stop from the PC' "$tmp/rf.err"; echo $?)"
 stop_sim
 
+# 4. A bumper pressed from the start.
+start_sim bp --inject bumper
+"$FGCTL" --hal labmate "slcan:$PTS" --goal "$GOAL" --time-limit 3 2>"$tmp/bp.fg" &
+FG=$!
+pids+=("$FG")
+wait_exit "$FG" 300
+check "bumper: fgctl stops at its time limit (exit 6)" "$([ "$rc" -eq 6 ]; echo $?)"
+check "bumper: the progress line shows the goal 7.60 m away" \
+  "$(tr '\r' '\n' <"$tmp/bp.fg" | grep -qE 'goal +7\.60 m'; echo $?)"
+stop_sim
+
 if [ "$fail" -ne 0 ]; then
-  for t in lf st rf; do echo "--- $t"; cat "$tmp/$t.fg" "$tmp/$t.out" "$tmp/$t.err"; done
+  for t in lf st rf bp; do echo "--- $t"; cat "$tmp/$t.fg" "$tmp/$t.out" "$tmp/$t.err"; done
 fi
 echo "labmate-noise: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -17,6 +17,69 @@ typedef struct {
     double elapsed, path;
 } outcome_t;
 
+/* A HAL over another that reports the front bumper pressed in every frame. */
+static const hal_ops *inner_ops;
+static int bumped_read(void *ctx, hal_frame *out, double timeout)
+{
+    int rc = inner_ops->read(ctx, out, timeout);
+    out->bumpers |= 1u;
+    return rc;
+}
+
+/* The progress line's goal distance comes from the pose: starting with a
+ * bumper pressed (nav_step halts before it measures the goal) it said
+ * "goal 0.00 m" with the goal metres away. */
+static void test_progress_goal_with_bumper_pressed(void **state)
+{
+    (void)state;
+    world_t w;
+    char err[WORLD_ERR_MAX];
+    world_init(&w);
+    if (world_builtin(&w, "open", err, sizeof err) != 0) {
+        fail_msg("%s", err);
+    }
+    sim_t *s = sim_create(&w, 1, NULL);
+    assert_non_null(s);
+    hal_t h;
+    assert_int_equal(sim_hal_init(&h, s, 0, SIM_HAL_LOCKSTEP), HAL_OK);
+    inner_ops = h.ops;
+    hal_ops bumped = *h.ops;
+    bumped.read = bumped_read;
+    h.ops = &bumped;
+    assert_int_equal(hal_open(&h), HAL_OK);
+    hal_robot_desc robot;
+    assert_int_equal(hal_describe(&h, &robot), HAL_OK);
+    ctl_rules_t rules = ctl_rules_default();
+    nav_def_t def;
+    if (ctl_nav_def(&robot, &rules, &def, err, sizeof err) != 0) {
+        fail_msg("%s", err);
+    }
+    ctl_opts_t o = ctl_default_opts();
+    o.goal_x = 7.0; /* the simulator's pose is the world's */
+    o.goal_y = 0.0;
+    o.time_limit = 2.5;
+    char *text = NULL;
+    size_t len = 0;
+    o.progress = open_memstream(&text, &len);
+    assert_non_null(o.progress);
+    ctl_report_t rep;
+    assert_int_equal(ctl_run(&h, &def, &o, &rep), CTL_TIMED_OUT);
+    fclose(o.progress);
+    sim_pose p = sim_truth_pose(s, 0);
+    const char *g = strstr(text, "goal ");
+    assert_non_null(g);
+    double shown = atof(g + 5);
+    double want = hypot(7.0 - p.x, 0.0 - p.y); /* it never moved */
+    assert_true(want > 1.0);
+    if (!(shown > want - 0.05 && shown < want + 0.05)) {
+        fail_msg("progress says '%.40s', expected the goal %.2f m away", g, want);
+    }
+    free(text);
+    hal_close(&h);
+    sim_destroy(s);
+    world_free(&w);
+}
+
 static outcome_t drive_rules(const char *world_name, uint64_t seed, int selector,
                              const ctl_rules_t *rules_in)
 {
@@ -115,6 +178,7 @@ static void test_report_other_worlds(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_progress_goal_with_bumper_pressed),
         cmocka_unit_test(test_open_world_reaches_goal_without_collision),
         cmocka_unit_test(test_two_term_distance_base),
         cmocka_unit_test(test_report_other_worlds),
