@@ -129,20 +129,46 @@ static void tx_msg(sim_labmate *m, const lm_msg *msg)
     }
 }
 
-static void tx_emcy(sim_labmate *m, uint8_t node, uint16_t code, uint8_t reg, uint8_t info)
+/* The drive's error register (object 0x1001) now: 0x01 whenever anything
+ * is wrong, 0x10 for the PC's heartbeat lost or a missed command deadline,
+ * 0x80 for the emergency-stop latch. */
+static uint8_t drive_err_reg(const sim_labmate *m)
 {
-    lm_frame f = lm_emcy(node, code, reg, info);
+    uint8_t r = 0;
+    if (m->pc_lost || m->cmd_timeout) {
+        r |= LM_ERR_REG_COMM;
+    }
+    if (m->estop) {
+        r |= LM_ERR_REG_MANUFACTURER;
+    }
+    return r ? (uint8_t)(r | LM_ERR_REG_GENERIC) : 0;
+}
+
+/* The drive's EMCY, after the change it reports (the register is the one
+ * after it). CiA 301: none while stopped. */
+static void drive_emcy(sim_labmate *m, uint16_t code, uint8_t info)
+{
+    if (m->state[ND_DRIVE] == LM_NMT_STOPPED) {
+        return;
+    }
+    lm_frame f = lm_emcy(LM_NODE_DRIVE, code, drive_err_reg(m), info);
     bus_tx(m, &f);
 }
 
-static void boot(sim_labmate *m, int k)
+/* Reset node (full) or reset communication: boot-up, then pre-operational.
+ * Reset node also restarts the drive's application: encoder counts to 0,
+ * latches and the command deadline cleared, the PC's heartbeat to be seen
+ * again. Reset communication keeps all of those (CiA 301). */
+static void boot(sim_labmate *m, int k, int full)
 {
     lm_frame f = lm_heartbeat(node_id[k], LM_NMT_BOOTUP);
     bus_tx(m, &f);
     m->state[k] = LM_NMT_PREOP;
-    if (k == ND_DRIVE) {
+    m->next_hb[k] = sim_time(m->sim) + m->def.hb_period;
+    if (k == ND_DRIVE && full) {
         m->travel_l = m->travel_r = 0.0;
         m->estop = m->pc_lost = m->cmd_timeout = m->have_cmd = 0;
+        m->pc_seen = 0;
         m->cmd_l = m->cmd_r = 0.0;
     }
 }
@@ -201,8 +227,7 @@ sim_labmate *sim_labmate_create(sim_t *s, int robot, const sim_labmate_def *def,
     m->bitrate_code = 6;
     double now = sim_time(s);
     for (int k = 0; k < N_NODES; k++) {
-        boot(m, k);
-        m->next_hb[k] = now + m->def.hb_period;
+        boot(m, k, 1); /* power-on: the adapter is closed, nobody sees the boot-up */
     }
     m->next_odom = m->next_status = m->next_sonar = m->next_ir = now;
     return m;
@@ -263,8 +288,8 @@ static void nmt(sim_labmate *m, uint8_t cmd, uint8_t target)
         case LM_NMT_START: m->state[k] = LM_NMT_OPERATIONAL; break;
         case LM_NMT_STOP: m->state[k] = LM_NMT_STOPPED; break;
         case LM_NMT_ENTER_PREOP: m->state[k] = LM_NMT_PREOP; break;
-        case LM_NMT_RESET_NODE:
-        case LM_NMT_RESET_COMM: boot(m, k); break;
+        case LM_NMT_RESET_NODE: boot(m, k, 1); break;
+        case LM_NMT_RESET_COMM: boot(m, k, 0); break;
         default: break;
         }
         if (m->state[k] != before) {
@@ -300,20 +325,22 @@ static void bus_rx(sim_labmate *m, const lm_frame *f)
             return;
         }
         if (msg.emcy.code == LM_EMCY_ESTOP) {
+            /* Latched in any state; reported once, when it latches, with the
+             * PC's reason echoed. A repeat while latched is not answered. */
             if (!m->estop) {
                 logf_(m, "drive: emergency stop from the PC (EMCY 0xFF01, reason %u)",
                       (unsigned)msg.emcy.msef[0]);
                 m->stop_pending = 1;
+                m->estop = 1;
+                drive_emcy(m, LM_EMCY_ESTOP, msg.emcy.msef[0]);
             }
-            m->estop = 1;
-            tx_emcy(m, LM_NODE_DRIVE, LM_EMCY_ESTOP, LM_ERR_REG_MANUFACTURER, 0);
         } else if (msg.emcy.code == LM_EMCY_RESET) {
             if (m->state[ND_DRIVE] == LM_NMT_OPERATIONAL && pc_heartbeat_ok(m) &&
                 (m->estop || m->pc_lost)) {
                 logf_(m, "drive: error reset from the PC");
                 m->estop = 0;
                 m->pc_lost = 0;
-                tx_emcy(m, LM_NODE_DRIVE, LM_EMCY_RESET, 0, 0);
+                drive_emcy(m, LM_EMCY_RESET, 0);
             }
         }
         return;
@@ -326,6 +353,7 @@ static void bus_rx(sim_labmate *m, const lm_frame *f)
         m->last_cmd = now;
         if (m->cmd_timeout) {
             m->cmd_timeout = 0;
+            drive_emcy(m, LM_EMCY_RESET, 0); /* the deadline miss is gone */
         }
         {
             double l = msg.wheel.left / 1000.0, r = msg.wheel.right / 1000.0;
@@ -597,12 +625,12 @@ void sim_labmate_step(sim_labmate *m)
         m->pc_lost = 1;
         m->stop_pending = 1;
         logf_(m, "drive: the PC's heartbeat is lost: stopping");
-        tx_emcy(m, LM_NODE_DRIVE, LM_EMCY_HEARTBEAT, LM_ERR_REG_COMM, LM_NODE_PC);
+        drive_emcy(m, LM_EMCY_HEARTBEAT, LM_NODE_PC);
     }
     if (m->have_cmd && !m->cmd_timeout && now - m->last_cmd > m->def.cmd_timeout) {
         m->cmd_timeout = 1;
         if (m->state[ND_DRIVE] == LM_NMT_OPERATIONAL) {
-            tx_emcy(m, LM_NODE_DRIVE, LM_EMCY_RPDO_TIMEOUT, LM_ERR_REG_COMM, 0);
+            drive_emcy(m, LM_EMCY_RPDO_TIMEOUT, 0);
         }
     }
     int enabled = drive_enabled(m);
@@ -659,9 +687,7 @@ void sim_labmate_step(sim_labmate *m)
             msg.drive.left = lm_speed_to_mm_s(l);
             msg.drive.right = lm_speed_to_mm_s(r);
             msg.drive.status = drive_status(m, drive_enabled(m));
-            msg.drive.err_reg = (uint8_t)((m->estop || m->pc_lost || m->cmd_timeout)
-                                              ? LM_ERR_REG_GENERIC | LM_ERR_REG_COMM
-                                              : 0);
+            msg.drive.err_reg = drive_err_reg(m);
             tx_msg(m, &msg);
         }
     }

@@ -37,6 +37,10 @@ typedef struct {
     int ts_frames;   /* frames with timestamps seen */
     char last[64];   /* the last answer line, for adapter tests */
     int n_answers;
+    lm_frame emcy[64]; /* the drive's EMCYs (0x082), in order */
+    int n_emcy;
+    int32_t odom_l;    /* the last odometry report's left count */
+    int n_bootups;     /* boot-up heartbeats of the drive */
 } rig;
 
 static void rig_init(rig *r)
@@ -78,6 +82,15 @@ static void from_adapter(rig *r)
         }
         if (ev.kind == LM_SL_FRAME) {
             r->ts_frames += ev.has_timestamp;
+            if (ev.frame.id == 0x082 && r->n_emcy < 64) {
+                r->emcy[r->n_emcy++] = ev.frame;
+            } else if (ev.frame.id == 0x182) {
+                r->odom_l = (int32_t)((uint32_t)ev.frame.data[0] | (uint32_t)ev.frame.data[1] << 8 |
+                                      (uint32_t)ev.frame.data[2] << 16 |
+                                      (uint32_t)ev.frame.data[3] << 24);
+            } else if (ev.frame.id == 0x702 && ev.frame.data[0] == LM_NMT_BOOTUP) {
+                r->n_bootups++;
+            }
             if (r->pc_alive) {
                 lm_eng_rx(&r->e, &ev.frame, now);
             }
@@ -356,6 +369,106 @@ static void test_shutdown(void **state)
     rig_free(&r);
 }
 
+static uint16_t emcy_code(const lm_frame *f)
+{
+    return (uint16_t)(f->data[0] | f->data[1] << 8);
+}
+
+static void pc_frame(rig *r, lm_frame f)
+{
+    char line[LM_SL_LINE_MAX + 2];
+    assert_true(lm_sl_format_frame(&f, line, sizeof line) > 0);
+    to_adapter(r, line);
+}
+
+/* The drive's EMCY payloads (docs/labmate-can.md, "EMCY payloads"): the
+ * e-stop answered once, when it latches, echoing the PC's reason, with
+ * the register after the change; a repeated 0xFF01 not answered; 0x8250
+ * on a missed deadline and 0x0000 when the next command clears it; none
+ * while stopped, though the latch is set. */
+static void test_drive_emcy_payloads(void **state)
+{
+    (void)state;
+    rig r;
+    rig_up(&r);
+    hal_cmd go = {0.3, 0.0};
+    rig_run(&r, 1.0, &go);
+    r.n_emcy = 0;
+    pc_frame(&r, lm_emcy(LM_NODE_PC, LM_EMCY_ESTOP, 0x91, 5));
+    rig_step(&r);
+    pc_frame(&r, lm_emcy(LM_NODE_PC, LM_EMCY_ESTOP, 0x91, 5)); /* repeated */
+    rig_step(&r);
+    assert_int_equal(r.n_emcy, 1);
+    assert_int_equal(emcy_code(&r.emcy[0]), LM_EMCY_ESTOP);
+    assert_int_equal(r.emcy[0].data[2], 0x81); /* generic | manufacturer */
+    assert_int_equal(r.emcy[0].data[3], 5);    /* the PC's reason, echoed */
+    rig_run(&r, 1.0, &go); /* the engine clears the latch while all is well */
+    assert_int_equal(emcy_code(&r.emcy[r.n_emcy - 1]), LM_EMCY_RESET);
+    assert_int_equal(r.emcy[r.n_emcy - 1].data[2], 0x00);
+    /* A missed deadline, then a command. */
+    r.n_emcy = 0;
+    rig_run(&r, 0.8, NULL);
+    assert_int_equal(r.n_emcy, 1);
+    assert_int_equal(emcy_code(&r.emcy[0]), LM_EMCY_RPDO_TIMEOUT);
+    assert_int_equal(r.emcy[0].data[2], 0x11); /* generic | communication */
+    rig_run(&r, 0.2, &go);
+    assert_int_equal(r.n_emcy, 2);
+    assert_int_equal(emcy_code(&r.emcy[1]), LM_EMCY_RESET);
+    assert_int_equal(r.emcy[1].data[2], 0x00);
+    /* Stopped: the PC's heartbeat lost is latched but not reported. */
+    pc_frame(&r, lm_nmt(LM_NMT_STOP, LM_NODE_DRIVE));
+    rig_step(&r);
+    r.n_emcy = 0;
+    r.pc_alive = 0;
+    rig_run(&r, 1.0, NULL);
+    assert_int_equal(r.n_emcy, 0);
+    sim_labmate_status st;
+    sim_labmate_get_status(r.m, &st);
+    assert_int_equal(st.drive_state, LM_NMT_STOPPED);
+    assert_true(st.drive_status & LM_DRV_PC_LOST);
+    rig_free(&r);
+}
+
+/* Reset communication keeps the encoder counts and the latches; reset node
+ * restarts them. Both send a boot-up and leave the node pre-operational. */
+static void test_reset_node_and_comm(void **state)
+{
+    (void)state;
+    rig r;
+    rig_up(&r);
+    hal_cmd go = {0.3, 0.0};
+    rig_run(&r, 2.0, &go);
+    pc_frame(&r, lm_emcy(LM_NODE_PC, LM_EMCY_ESTOP, 0x91, 5));
+    rig_step(&r);
+    int32_t before = r.odom_l;
+    assert_true(before > 3000); /* > 0.3 m */
+    pc_frame(&r, lm_nmt(LM_NMT_RESET_COMM, LM_NODE_DRIVE));
+    rig_step(&r);
+    assert_int_equal(r.n_bootups, 1);
+    sim_labmate_status st;
+    sim_labmate_get_status(r.m, &st);
+    assert_int_equal(st.drive_state, LM_NMT_PREOP);
+    assert_true(st.drive_status & LM_DRV_ESTOP); /* kept */
+    rig_run(&r, 1.0, NULL); /* the engine sends NMT start again */
+    sim_labmate_get_status(r.m, &st);
+    assert_int_equal(st.drive_state, LM_NMT_OPERATIONAL);
+    assert_true(r.odom_l >= before); /* counts kept */
+    pc_frame(&r, lm_nmt(LM_NMT_RESET_NODE, LM_NODE_DRIVE));
+    rig_step(&r);
+    assert_int_equal(r.n_bootups, 2);
+    sim_labmate_get_status(r.m, &st);
+    assert_false(st.drive_status & LM_DRV_ESTOP); /* cleared */
+    rig_run(&r, 1.0, NULL);
+    assert_true(r.odom_l < 500); /* restarted at 0 (the robot coasts to rest) */
+    /* NMT to node 4 (the sonar banks' borrowed id) is no one's. */
+    pc_frame(&r, lm_nmt(LM_NMT_STOP, 4));
+    rig_step(&r);
+    rig_run(&r, 0.3, NULL);
+    assert_true(r.e.have_sonar);
+    assert_int_equal(r.e.node[1].state, LM_NMT_OPERATIONAL);
+    rig_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -367,6 +480,8 @@ int main(void)
         cmocka_unit_test(test_estop_on_drive_heartbeat_loss),
         cmocka_unit_test(test_bus_off_and_mute),
         cmocka_unit_test(test_shutdown),
+        cmocka_unit_test(test_drive_emcy_payloads),
+        cmocka_unit_test(test_reset_node_and_comm),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
