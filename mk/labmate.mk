@@ -89,7 +89,7 @@ FUZZERS += $(BUILD)/fuzz/fuzz_slcan
 # FGCTL= point them elsewhere): the command lines, a drive to the goal over
 # SLCAN on a pty, and the faults.
 TESTS += tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh \
-         tests/e2e/labmate_noise.sh
+         tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh
 
 .PHONY: labmate-test
 labmate-test: $(LABMATE_UNIT_BINS) $(BUILD)/tests/test_labmate_groups $(BUILD)/tests/test_labmate_emu \
@@ -97,4 +97,4 @@ labmate-test: $(LABMATE_UNIT_BINS) $(BUILD)/tests/test_labmate_groups $(BUILD)/t
 	@tools/run-tests $(LABMATE_UNIT_BINS) $(BUILD)/tests/test_labmate_groups \
 	    $(BUILD)/tests/test_labmate_emu $(BUILD)/tests/test_labmate_hal \
 	    tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh \
-	    tests/e2e/labmate_noise.sh
+	    tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh
