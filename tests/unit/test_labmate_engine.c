@@ -554,6 +554,69 @@ static void test_stall(void **state)
     assert_true(got);
 }
 
+/* Bumper bits that differ between the banks of one IR cycle: their OR. */
+static void test_bumper_bits_or_across_banks(void **state)
+{
+    (void)state;
+    lm_engine e;
+    feeder fd;
+    up(&e, &fd);
+    fd.drop = DROP_IR;
+    for (int b = 0; b < 4; b++) {
+        lm_msg m = {.kind = LM_MSG_IR, .node = LM_NODE_IO};
+        m.ir.bank = (uint8_t)b;
+        m.ir.cycle = (uint8_t)(fd.ic + 1);
+        m.ir.bumpers = b == 2 ? 0x01 : (b == 3 ? 0x02 : 0x00);
+        lm_frame f = encode(&m);
+        lm_eng_rx(&e, &f, fd.t);
+    }
+    hal_frame hf;
+    int got = 0;
+    for (int i = 0; i < 12 && !got; i++) {
+        step(&e, &fd);
+        got = lm_eng_take_frame(&e, &hf);
+    }
+    assert_true(got);
+    assert_int_equal(hf.bumpers, 0x03);
+}
+
+/* "Emergency stop, then zero speed, repeated": one EMCY per fault, even
+ * when it turns into another; only the zero commands repeat. Which drive
+ * status bits are faults: 0x10 only. */
+static void test_estop_once_zeros_repeat(void **state)
+{
+    (void)state;
+    lm_engine e;
+    feeder fd;
+    up(&e, &fd);
+    fd.drv_status = LM_DRV_ENABLED | LM_DRV_CMD_TIMEOUT | LM_DRV_LIMITED | LM_DRV_MOVING;
+    for (int i = 0; i < 30; i++) {
+        step(&e, &fd);
+    }
+    assert_int_equal(e.fault, LM_FAULT_NONE);
+    lm_frame f[256];
+    drain(&e, f, 256);
+    fd.drop = DROP_SONAR;
+    int n = 0;
+    for (int i = 0; i < 150; i++) { /* 1.5 s without sonar ... */
+        step(&e, &fd);
+        n += drain(&e, f + n, 256 - n);
+        if (i == 99) {
+            assert_int_equal(e.fault, LM_FAULT_SILENT);
+            fd.drv_status = LM_DRV_FAULT; /* ... and then an amplifier fault too */
+        }
+    }
+    assert_int_equal(e.fault, LM_FAULT_DRIVE);
+    int estops = 0, zeros = 0;
+    for (int i = 0; i < n; i++) {
+        estops += f[i].id == 0x081 && f[i].data[1] == 0xFF;
+        zeros += f[i].id == LM_ID_WHEEL_CMD;
+    }
+    assert_int_equal(estops, 1);
+    assert_true(zeros >= 9);
+    check_estop_then_zero(f, n, LM_FAULT_SILENT);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -567,6 +630,8 @@ int main(void)
         cmocka_unit_test(test_commands),
         cmocka_unit_test(test_latched_stop_reset),
         cmocka_unit_test(test_stall),
+        cmocka_unit_test(test_bumper_bits_or_across_banks),
+        cmocka_unit_test(test_estop_once_zeros_repeat),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
