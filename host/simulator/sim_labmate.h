@@ -12,32 +12,42 @@
  *         sim_labmate_step(m);                  // def.step seconds: sim_step
  *         n = sim_labmate_output(m, buf, max);   // bytes for the PC
  *
- * The emulated nodes (CANopen behaviour where it applies):
- *   all       boot-up (0x70n: 00) at creation, then pre-operational; a
- *             heartbeat every hb_period with their state; NMT start /
- *             stop / enter-pre-operational / reset (node or all) obeyed;
- *             PDOs only while operational.
- *   drive     wheel commands (0x202) set the wheels' targets (clamped to
- *             the robot's wheel limit); the targets are zero while it is not
- *             operational, while an emergency stop is latched (EMCY 0xFF01
- *             from the PC; cleared by EMCY 0x0000 from the PC while its
- *             heartbeat is present), when the PC's heartbeat has been
- *             missing for pc_hb_timeout (latched like the e-stop; it sends
- *             EMCY 0x8130), when no wheel command came for cmd_timeout
- *             (EMCY 0x8250, until the next command), and before the PC's
- *             first heartbeat. The simulator's acceleration limit applies.
+ * The emulated nodes (CANopen behaviour where it applies; every choice is
+ * written down in docs/labmate-can.md):
+ *   all       boot-up (0x70n: 00) at creation (the adapter is closed then:
+ *             nobody sees it), then pre-operational; a heartbeat every
+ *             hb_period with their state; NMT start / stop /
+ *             enter-pre-operational / reset node / reset communication (to
+ *             them or to all; NMT to node 4 is no one's) obeyed; PDOs only
+ *             while operational; no EMCY while stopped.
+ *   drive     wheel commands (0x202) set the wheels' targets (each clamped
+ *             to the robot's wheel limit); the targets are zero while it is
+ *             not operational, while an emergency stop is latched (EMCY
+ *             0xFF01 from the PC, answered once with the PC's reason
+ *             echoed; cleared by EMCY 0x0000 from the PC while operational
+ *             and its heartbeat is present), when the PC's heartbeat has
+ *             been missing for pc_hb_timeout (latched like the e-stop; EMCY
+ *             0x8130), when no wheel command came for cmd_timeout (EMCY
+ *             0x8250, then 0x0000 with the next command), and before the
+ *             PC's first heartbeat. EMCY byte 2 is the error register after
+ *             the change. Reset node zeroes the encoders and clears latches
+ *             and the deadline; reset communication keeps them. The
+ *             simulator's acceleration limit applies both ways.
  *             Odometry (0x182) every odom_period: the wheels' travel, with
  *             the world's odometry noise and slip; status (0x282) every
  *             status_period.
  *   sonar     all 8 banks (0x183..0x483, 0x184..0x484) of one cycle every
  *             sonar_period, from the simulator's sonar readings.
- *   IR/bump   all 4 banks (0x185..0x485) every ir_period.
+ *   IR/bump   all 4 banks (0x185..0x485) every ir_period, the same bumper
+ *             bits in each.
  * The adapter: S0..S8, O, L, C, F, V, N, Z0/Z1; frames from the PC are put
  * on the bus while the channel is open (answered z CR), anything else is
- * refused with BEL (a bad line, a frame while closed, S while open). F
- * reports 0x20|0x04 while SIM_LM_BUS_PASSIVE is set, and 0x08 once after
- * output was lost. At most out_max bytes wait for the PC; more are dropped
- * (an adapter whose host does not read).
+ * refused with BEL (a bad line, a frame while closed, S while open); an
+ * empty line is not answered. Its line reader is the PC's (lm_sl_feed: a
+ * line with a control byte is dropped whole). F reports 0x20|0x04 while
+ * SIM_LM_BUS_PASSIVE is set, and 0x08 once after output was lost. At most
+ * out_max bytes wait for the PC; more are dropped (an adapter whose host
+ * does not read).
  */
 #ifndef SIM_LABMATE_H
 #define SIM_LABMATE_H
