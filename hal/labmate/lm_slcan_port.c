@@ -5,8 +5,9 @@
  * Open: the serial line raw at the --baud speed, three CRs to end any
  * half-typed command (their answers are drained), C (close, in case the
  * channel was left open; its answer is ignored), Sn (the bitrate; refused
- * or unanswered is an error), O (open), F (status flags: an adapter that
- * refuses F has no bus state, LM_BUS_UNKNOWN).
+ * or unanswered is an error), O (open), F (the status flags: the first
+ * poll; refused or unanswered, polling goes on, and the state is
+ * LM_BUS_UNKNOWN until an answer comes).
  *
  * Running: frames go out as tIIILDD.. lines through a 4 KiB output buffer
  * (a frame that does not fit is dropped and counted: the adapter is not
