@@ -17,6 +17,9 @@ typedef struct {
     hal_cmd cmd;
     double left, right;      /* wheel speeds, m/s */
     double mean_left, mean_right; /* their means over the last sub-step */
+    double turn_left, turn_right; /* how fast the wheels really turn: m/s at the rim */
+    double turn_mean_left, turn_mean_right; /* ... their means over the last sub-step */
+    double x0, y0, th0;      /* the body's pose before the sub-step */
     sim_odometry odo;
     sim_rng rng_sense, rng_odo;
     uint32_t bumpers_step;   /* bumpers touched during the last step */
@@ -53,6 +56,7 @@ static void place(sim_t *s, int i, double x, double y, double theta)
     sim_physics_set_pose(s->phys, i, x, y, theta);
     r->cmd.v = r->cmd.w = 0.0;
     r->left = r->right = 0.0;
+    r->turn_left = r->turn_right = 0.0;
     sim_odometry_reset(&r->odo, x, y, theta);
     r->bumpers_step = 0;
     r->distance = 0.0;
@@ -174,12 +178,45 @@ static void drive(const hal_robot_desc *d, robot_state *r, double h, double *al,
     *ar = 0.5 * (r0 + r->right);
 }
 
+/* A body that went where it was driven within these per sub-step (Box2D
+ * keeps positions in float: a few micrometres at 20 m) was not held. */
+#define FREE_M 1e-4
+#define FREE_RAD 1e-4
+
+/* How the wheels turned in the sub-step of h seconds just taken, the body
+ * having been at (x0, y0, th0) before it. When the body went where it was
+ * driven, the wheels turned as the motors drove them (exactly, so that
+ * nothing changes for a robot that touches nothing); when something held
+ * or pushed it, the wheels rolled with the body: its travel along the
+ * heading half-way through the step and its turn, so a blocked wheel
+ * stands and a sideways slide turns no wheel. */
+static void wheel_turns(sim_t *s, int i, double x0, double y0, double th0, double h)
+{
+    robot_state *r = &s->rs[i];
+    double x, y, th;
+    sim_physics_pose(s->phys, i, &x, &y, &th);
+    double b = s->world.robot[i].desc.wheel_base;
+    double turn = remainder(th - th0, 2.0 * M_PI), mid = th0 + 0.5 * turn;
+    double along = (x - x0) * cos(mid) + (y - y0) * sin(mid);
+    double v = 0.5 * (r->mean_left + r->mean_right), w = (r->mean_right - r->mean_left) / b;
+    if (fabs(along - v * h) < FREE_M && fabs(turn - w * h) < FREE_RAD) {
+        r->turn_left = r->left;
+        r->turn_right = r->right;
+        r->turn_mean_left = r->mean_left;
+        r->turn_mean_right = r->mean_right;
+        return;
+    }
+    r->turn_left = r->turn_mean_left = (along - 0.5 * turn * b) / h;
+    r->turn_right = r->turn_mean_right = (along + 0.5 * turn * b) / h;
+}
+
 static void substep(sim_t *s, double h)
 {
     int n = s->world.n_robots;
     for (int i = 0; i < n; i++) {
         const hal_robot_desc *d = &s->world.robot[i].desc;
         robot_state *r = &s->rs[i];
+        sim_physics_pose(s->phys, i, &r->x0, &r->y0, &r->th0);
         drive(d, r, h, &r->mean_left, &r->mean_right);
         sim_physics_set_velocity(s->phys, i, 0.5 * (r->mean_left + r->mean_right),
                                  (r->mean_right - r->mean_left) / d->wheel_base, h);
@@ -196,9 +233,10 @@ static void substep(sim_t *s, double h)
             r->bumpers_step |= sensor_bumpers(&wr->desc, wr->sensor, th, ang,
                                               k < MAX_CONTACTS ? k : MAX_CONTACTS);
         }
+        wheel_turns(s, i, r->x0, r->y0, r->th0, h);
         if (wr->pose.mode == SIM_POSE_ODOMETRY) {
-            sim_odometry_update(&r->odo, &wr->pose, r->mean_left * h, r->mean_right * h,
-                                wr->desc.wheel_base, &r->rng_odo);
+            sim_odometry_update(&r->odo, &wr->pose, r->turn_mean_left * h,
+                                r->turn_mean_right * h, wr->desc.wheel_base, &r->rng_odo);
         }
     }
 }
@@ -282,6 +320,12 @@ void sim_wheel_speeds(const sim_t *s, int robot, double *left, double *right)
 {
     *left = bad(s, robot) ? 0.0 : s->rs[robot].left;
     *right = bad(s, robot) ? 0.0 : s->rs[robot].right;
+}
+
+void sim_wheel_motion(const sim_t *s, int robot, double *left, double *right)
+{
+    *left = bad(s, robot) ? 0.0 : s->rs[robot].turn_left;
+    *right = bad(s, robot) ? 0.0 : s->rs[robot].turn_right;
 }
 
 uint32_t sim_collisions(const sim_t *s, int robot)

@@ -16,8 +16,10 @@
  * towards its target by at most accel_max * h, the body gets the resulting
  * velocity (sim_physics.h: a kinematic drive on a dynamic body), Box2D
  * steps, contacts are collected (bumpers, collision counts) and the
- * odometry integrates the wheel travel. The wheels keep turning when the
- * body is blocked (the odometry sees the wheels, not the ground).
+ * odometry integrates the wheels' travel. The travel is the wheels' real
+ * motion (sim_wheel_motion): while the robot touches something, the body's
+ * velocity at each wheel, so a wheel against a wall stands still and the
+ * odometry with it, as the encoders of a stalled motor do.
  *
  * Frames: sim_frame returns robot i's readings at the current time: the
  * sensors see the bodies where they are now; bumpers are those touched at
@@ -104,8 +106,14 @@ int sim_frame(sim_t *s, int robot, hal_frame *out);
 sim_pose sim_truth_pose(const sim_t *s, int robot);
 /* Body-frame speeds of the body now: v along the heading, w (rad/s). */
 void sim_truth_speed(const sim_t *s, int robot, double *v, double *w);
-/* Current wheel speeds (m/s) after the acceleration limit. */
+/* Current wheel speeds (m/s) the motors drive at, after the acceleration
+ * limit (what they would turn at if nothing held the robot). */
 void sim_wheel_speeds(const sim_t *s, int robot, double *left, double *right);
+/* How fast the wheels really turn (m/s at the rim) in the last physics
+ * sub-step: the motors' speeds while nothing touches the robot, else the
+ * body's motion at each wheel (a robot pushing a wall: 0; sliding along
+ * it: the rolling part only). The encoders and the odometry see this. */
+void sim_wheel_motion(const sim_t *s, int robot, double *left, double *right);
 /* Contacts that began touching the robot since creation (walls, obstacles
  * and other robots; a robot-robot contact counts for both). */
 uint32_t sim_collisions(const sim_t *s, int robot);

@@ -2,7 +2,8 @@
  * test_sim.c: the simulation core: determinism (same seed: bit-identical
  * trajectories and frames; another seed: other noise), the pose models
  * (GLOBAL noise statistics against the configured sigmas, ODOMETRY exact
- * without noise, drifting with slip and in collisions), the drive
+ * without noise, drifting with slip, standing with the wheels when a wall
+ * holds the robot), the drive
  * (acceleration and speed limits, turning in place), resets, bad input.
  */
 #include <math.h>
@@ -243,8 +244,16 @@ static void test_odometry_in_collision(void **state)
     sim_frame(s, 0, &f);
     sim_pose t = sim_truth_pose(s, 0);
     near(t.x, 2.0 - 0.185, 0.02);
-    assert_true(f.x > t.x + 0.8); /* 6 s at 0.3 m/s, less the 0.63 m it really went */
+    /* 6 s at 0.3 m/s, but the wheels stood once the box held the robot:
+     * the encoders saw the 0.81 m it really went, not 1.8 m */
+    near(f.x, t.x, 0.005);
     assert_true(sim_touching(s, 0));
+    double l, r, ml, mr;
+    sim_wheel_motion(s, 0, &l, &r);
+    sim_wheel_speeds(s, 0, &ml, &mr);
+    near(l, 0.0, 0.01);
+    near(r, 0.0, 0.01);
+    near(ml, 0.3, 1e-9); /* the motors still drive */
     sim_destroy(s);
 }
 
