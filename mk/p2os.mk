@@ -39,7 +39,8 @@ $(BUILD)/bin/fgctl: $(P2OS_HOST_LIB) $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
 
 # ./sim --p2os: the emulator and the packet code it shares with the backend,
 # compiled into the sim binary.
-SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_cmd_p2os.c $(P2OS_CORE_SRCS)
+SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_p2os_motion.c \
+                 host/simulator/sim_p2os_cmdtab.c host/simulator/sim_cmd_p2os.c $(P2OS_CORE_SRCS)
 
 # ---- tests (cmocka, sanitizers) ----
 # test_p2os_packet: the codec against packets built by hand from the
@@ -48,7 +49,8 @@ SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_cmd_p2os.c $(P2OS_
 #                   against the emulator over a pty and TCP (a thread runs the
 #                   emulator in real time), failures, the control loop;
 #                   test_p2os_log: the LCM run log and the external pose.
-P2OS_EMU_SAN_OBJS := $(BUILD)/san/host/simulator/sim_p2os.o
+P2OS_EMU_SAN_OBJS := $(BUILD)/san/host/simulator/sim_p2os.o \
+    $(BUILD)/san/host/simulator/sim_p2os_motion.o $(BUILD)/san/host/simulator/sim_p2os_cmdtab.o
 P2OS_TEST_NAMES := test_p2os_packet test_p2os_sip test_p2os_conn test_p2os_log
 P2OS_TESTS := $(patsubst %,$(BUILD)/tests/%,$(P2OS_TEST_NAMES))
 
@@ -67,6 +69,17 @@ $(BUILD)/tests/test_p2os_log: $(BUILD)/san/tests/unit/test_p2os_log.o $(P2OS_SAN
     $(BUILD)/san/libhalsim.a $(BUILD)/san/liblcmtypes.a $(BUILD)/san/libhal.a $(FW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka $(LCM_LDLIBS) -lm
+
+# test_p2os_motion: the emulator's motion controller on the simulation's
+#                   clock (MOVE, HEAD, limits, motors off), the command
+#                   table, the wheels' real motion against a wall.
+P2OS_MOTION_TEST := $(BUILD)/tests/test_p2os_motion
+$(P2OS_MOTION_TEST): $(BUILD)/san/tests/unit/test_p2os_motion.o \
+    $(BUILD)/san/host/simulator/sim_p2os_motion.o $(BUILD)/san/host/simulator/sim_p2os_cmdtab.o \
+    $(P2OS_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(FW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lm
+P2OS_TESTS += $(P2OS_MOTION_TEST)
 
 TESTS += $(P2OS_TESTS)
 

@@ -20,8 +20,8 @@
 #include "hal/p2os/p2os_io.h"
 #include "hal/p2os/p2os_packet.h"
 #include "hal/p2os/p2os_sip.h"
-
-#define DEG (M_PI / 180.0)
+#include "host/simulator/sim_p2os_cmdtab.h"
+#include "host/simulator/sim_p2os_motion.h"
 
 enum { E_UNSYNC = 0, E_SYNC0 = 1, E_SYNC1 = 2, E_READY = 3, E_OPEN = 4 };
 
@@ -40,10 +40,8 @@ struct sim_p2os {
 
     int st;
     int motors, sonars;
-    double v, w;         /* the targets in force: m/s, rad/s */
-    int head_mode;       /* HEAD: w follows the heading target */
-    double head;         /* rad, in the OPEN frame */
-    double vmax, wmax;   /* SETV, SETRV */
+    sim_p2os_motion mo;  /* the motion controller: modes, setpoints, limits */
+    double last_tick;    /* sim time of the last tick: the period the output holds for */
     double ox, oy, oth;  /* the pose the counters are measured from */
     uint16_t rx0, ry0;   /* the counters there */
     int16_t rth0;
@@ -265,32 +263,33 @@ static void set_origin(sim_p2os *e, uint16_t rx0, uint16_t ry0, int16_t rth0)
     e->rth0 = rth0;
 }
 
-/* The command to the simulated robot from the targets. */
-static void apply(sim_p2os *e)
+/* The pose in the robot's own counters' frame (the SIP's X, Y, Th
+ * without their offsets): m, m, rad. Motion commands work in it. */
+static sim_pose pose_ctr(sim_p2os *e)
+{
+    double fx, fy, fth;
+    pose_rel(e, &fx, &fy, &fth);
+    double a0 = e->rth0 * e->pr->angle_conv;
+    sim_pose p = {fx * cos(a0) - fy * sin(a0), fx * sin(a0) + fy * cos(a0),
+                  p2os_norm_angle(a0 + fth)};
+    return p;
+}
+
+/* The command to the simulated robot from the motion controller, for the
+ * next dt seconds (0: between steps, a command has just come). */
+static void apply(sim_p2os *e, double dt)
 {
     hal_cmd c = {0.0, 0.0};
-    if (e->st == E_OPEN && e->motors && e->powered) {
-        c.v = fmax(-e->vmax, fmin(e->vmax, e->v));
-        if (e->head_mode) {
-            double fx, fy, fth;
-            pose_rel(e, &fx, &fy, &fth);
-            double err = p2os_norm_angle(e->head - fth);
-            c.w = fmax(-e->wmax, fmin(e->wmax, 2.0 * err));
-            if (fabs(err) < 0.5 * DEG) {
-                c.w = 0.0;
-            }
-        } else {
-            c.w = fmax(-e->wmax, fmin(e->wmax, e->w));
-        }
+    if (e->st == E_OPEN && e->powered) {
+        sim_p2os_motion_output(&e->mo, pose_ctr(e), dt, &c);
     }
     sim_set_cmd(e->sim, e->robot, &c);
 }
 
 static void halt(sim_p2os *e)
 {
-    e->v = e->w = 0.0;
-    e->head_mode = 0;
-    apply(e);
+    sim_p2os_motion_halt(&e->mo);
+    apply(e, 0.0);
 }
 
 /* The connection ends (CLOSE, hang-up, power off); with `line` the line
@@ -303,6 +302,7 @@ static void disconnect(sim_p2os *e, int line)
         pthread_mutex_unlock(&e->mu);
     }
     e->motors = 0;
+    sim_p2os_motion_enable(&e->mo, 0);
     set_state(e, E_UNSYNC);
     halt(e);
     if (line) {
@@ -360,17 +360,29 @@ static void reply_sync(sim_p2os *e, uint8_t type)
     send_packet(e, &p, 0);
 }
 
-static void note_cmd(sim_p2os *e, const p2os_command *c)
+static void note_cmd(sim_p2os *e, const p2os_command *c, const char *what)
 {
     if (!e->o.verbose) {
         return;
     }
-    const char *nm = p2os_cmd_name(c->cmd);
+    const char *nm = sim_p2os_cmd_info(c->cmd).name;
     if (c->kind == P2OS_ARGS_INT) {
-        fprintf(logf_(e), "p2os: %s: %s %d\n", e->name, nm ? nm : "?", (int)c->ival);
+        fprintf(logf_(e), "p2os: %s: %s %d%s\n", e->name, nm ? nm : "?", (int)c->ival, what);
     } else {
-        fprintf(logf_(e), "p2os: %s: %s (command %u)\n", e->name, nm ? nm : "?", c->cmd);
+        fprintf(logf_(e), "p2os: %s: %s (command %u)%s\n", e->name, nm ? nm : "?", c->cmd, what);
     }
+}
+
+/* What the log adds to a command the robot did not carry out. */
+static const char *not_done(const p2os_command *c, int took)
+{
+    if (took == P2M_DISABLED) {
+        return ": discarded, the motors are off";
+    }
+    if (took == P2M_NOT_MINE && c->cmd != P2OS_SONAR && c->cmd != P2OS_SETO && c->cmd > 2) {
+        return sim_p2os_cmd_info(c->cmd).how == P2C_UNKNOWN ? ": unknown, ignored" : ": ignored";
+    }
+    return "";
 }
 
 static void take_command(sim_p2os *e, const p2os_packet *p, double now)
@@ -385,86 +397,31 @@ static void take_command(sim_p2os *e, const p2os_packet *p, double now)
     pthread_mutex_lock(&e->mu);
     e->stats.cmds[c.cmd]++;
     pthread_mutex_unlock(&e->mu);
-    note_cmd(e, &c);
     e->last_rx = now;
     e->dog = 0;
-    const hal_robot_desc *d = sim_robot_desc(e->sim, e->robot);
     int has = c.kind == P2OS_ARGS_INT;
-    switch (c.cmd) {
-    case P2OS_PULSE:
-    case P2OS_OPEN:
-        break;
-    case P2OS_CLOSE:
+    if (c.cmd == P2OS_CLOSE) {
+        note_cmd(e, &c, "");
         disconnect(e, 0);
         return;
-    case P2OS_ENABLE:
-        e->motors = has && c.ival != 0;
-        if (!e->motors) {
-            e->v = e->w = 0.0;
-            e->head_mode = 0;
-        }
-        set_state(e, e->st);
-        break;
-    case P2OS_SONAR:
-        e->sonars = has && c.ival != 0;
-        set_state(e, e->st);
-        break;
-    case P2OS_VEL:
-        if (has) {
-            e->v = c.ival / 1000.0;
-        }
-        break;
-    case P2OS_RVEL:
-        if (has) {
-            e->w = c.ival * DEG;
-            e->head_mode = 0;
-        }
-        break;
-    case P2OS_VEL2:
-        if (has) {
-            int l, r;
-            p2os_vel2_unpack(c.ival, &l, &r);
-            double vl = l * e->pr->vel2_div / 1000.0, vr = r * e->pr->vel2_div / 1000.0;
-            e->v = (vl + vr) / 2.0;
-            e->w = (vr - vl) / d->wheel_base;
-            e->head_mode = 0;
-        }
-        break;
-    case P2OS_HEAD:
-    case P2OS_DHEAD:
-        if (has) {
-            double base = 0.0;
-            if (c.cmd == P2OS_DHEAD) {
-                double fx, fy, fth;
-                pose_rel(e, &fx, &fy, &fth);
-                base = fth;
-            }
-            e->head = p2os_norm_angle(base + c.ival * DEG);
-            e->head_mode = 1;
-        }
-        break;
-    case P2OS_STOP:
-    case P2OS_E_STOP:
-        e->v = e->w = 0.0;
-        e->head_mode = 0;
-        break;
-    case P2OS_SETV:
-        if (has && c.ival > 0) {
-            e->vmax = fmin(d->v_max, c.ival / 1000.0);
-        }
-        break;
-    case P2OS_SETRV:
-        if (has && c.ival > 0) {
-            e->wmax = fmin(d->w_max, c.ival * DEG);
-        }
-        break;
-    case P2OS_SETO:
-        set_origin(e, 0, 0, 0);
-        break;
-    default:
-        break; /* CONFIG, SETA, ENCODER, SAY, ...: not on this firmware */
     }
-    apply(e);
+    if (c.cmd == P2OS_SONAR) {
+        e->sonars = has && c.ival != 0;
+    } else if (c.cmd == P2OS_SETO) {
+        set_origin(e, 0, 0, 0);
+        sim_p2os_motion_reanchor(&e->mo, pose_ctr(e));
+    }
+    int took = sim_p2os_motion_command(&e->mo, c.cmd, has, has ? c.ival : 0, pose_ctr(e),
+                                       e->pr->vel2_div);
+    note_cmd(e, &c, not_done(&c, took));
+    if (took == P2M_DISABLED) {
+        pthread_mutex_lock(&e->mu);
+        e->stats.discarded++;
+        pthread_mutex_unlock(&e->mu);
+    }
+    e->motors = e->mo.enabled;
+    set_state(e, e->st);
+    apply(e, 0.0);
 }
 
 static void take_packet(sim_p2os *e, const p2os_packet *p, double now)
@@ -491,19 +448,16 @@ static void take_packet(sim_p2os *e, const p2os_packet *p, double now)
         /* The server starts: motors off, sonars on, counters from here. */
         e->motors = 0;
         e->sonars = 1;
-        e->v = e->w = 0.0;
-        e->head_mode = 0;
-        const hal_robot_desc *d = sim_robot_desc(e->sim, e->robot);
-        e->vmax = d->v_max;
-        e->wmax = d->w_max;
         set_origin(e, e->o.raw_x0, e->o.raw_y0, e->o.raw_th0);
+        sim_p2os_motion_init(&e->mo, sim_robot_desc(e->sim, e->robot), pose_ctr(e));
+        e->last_tick = sim_time(e->sim);
         e->last_rx = now;
         e->dog = 0;
         pthread_mutex_lock(&e->mu);
         e->stats.opens++;
         pthread_mutex_unlock(&e->mu);
         set_state(e, E_OPEN);
-        apply(e);
+        apply(e, 0.0);
     } else {
         set_state(e, E_UNSYNC); /* out of order: start again */
     }
@@ -596,93 +550,129 @@ static int16_t clamp16(double v)
     return (int16_t)(r > 32767 ? 32767 : r < -32768 ? -32768 : r);
 }
 
-void sim_p2os_tick(sim_p2os *e, double now)
+static int16_t angle_units(const sim_p2os *e, double rad)
 {
-    check_power(e);
-    if (e->st != E_OPEN || !e->powered) {
-        return;
-    }
-    if (now - e->last_rx > e->o.watchdog && !e->dog) {
-        e->dog = 1;
-        halt(e);
-        pthread_mutex_lock(&e->mu);
-        e->stats.watchdog++;
-        pthread_mutex_unlock(&e->mu);
-        if (e->o.verbose) {
-            fprintf(logf_(e), "p2os: %s: watchdog: no packet for %.1f s, robot stopped\n", e->name,
-                    now - e->last_rx);
-        }
-    }
-    apply(e); /* HEAD follows the heading */
+    long u = lround(rad / e->pr->angle_conv) % 4096;
+    return (int16_t)(u < 0 ? u + 4096 : u);
+}
 
-    hal_frame f;
-    if (sim_frame(e->sim, e->robot, &f) != HAL_OK) {
-        return;
-    }
-    const hal_robot_desc *d = sim_robot_desc(e->sim, e->robot);
-    double fx, fy, fth;
-    pose_rel(e, &fx, &fy, &fth);
+/* Pose, wheel speeds, motion state: what the encoders and the motion
+ * controller tell. The wheel speeds are the wheels' own motion in the
+ * physics (a blocked wheel reads 0), not the commanded speeds. */
+static void sip_motion(sim_p2os *e, p2os_sip *s)
+{
+    sim_pose c = pose_ctr(e);
+    s->x = counter15(e->rx0, c.x, e->pr->dist_conv);
+    s->y = counter15(e->ry0, c.y, e->pr->dist_conv);
+    s->th = angle_units(e, c.theta);
     double wl, wr;
-    sim_wheel_speeds(e->sim, e->robot, &wl, &wr);
-    double bv, bw;
-    sim_truth_speed(e->sim, e->robot, &bv, &bw);
+    sim_wheel_motion(e->sim, e->robot, &wl, &wr);
+    s->lvel = clamp16(wl * 1000.0 / e->pr->vel_conv);
+    s->rvel = clamp16(wr * 1000.0 / e->pr->vel_conv);
     hal_cmd cmd = sim_get_cmd(e->sim, e->robot);
+    int moving = s->lvel != 0 || s->rvel != 0 || fabs(cmd.v) > 1e-6 || fabs(cmd.w) > 1e-6 ||
+                 sim_p2os_motion_busy(&e->mo, c);
+    s->type = moving ? P2OS_PKT_SIP_MOVING : P2OS_PKT_SIP_STOPPED;
+    s->control = e->mo.rot == P2M_POS ? angle_units(e, e->mo.head) : s->th;
+}
 
-    p2os_sip s;
-    memset(&s, 0, sizeof s);
-    int moving = fabs(wl) > 1e-3 || fabs(wr) > 1e-3 || fabs(cmd.v) > 1e-6 || fabs(cmd.w) > 1e-6;
-    s.type = moving ? P2OS_PKT_SIP_MOVING : P2OS_PKT_SIP_STOPPED;
-    /* The counters' own frame: the robot's heading there was rth0 units
-     * at the origin, so a move in the origin's frame turns by that. */
-    double a0 = e->rth0 * e->pr->angle_conv;
-    double cx = fx * cos(a0) - fy * sin(a0), cy = fx * sin(a0) + fy * cos(a0);
-    s.x = counter15(e->rx0, cx, e->pr->dist_conv);
-    s.y = counter15(e->ry0, cy, e->pr->dist_conv);
-    long th = ((long)e->rth0 + lround(fth / e->pr->angle_conv)) % 4096;
-    s.th = (int16_t)(th < 0 ? th + 4096 : th);
-    s.lvel = clamp16(wl * 1000.0 / e->pr->vel_conv);
-    s.rvel = clamp16(wr * 1000.0 / e->pr->vel_conv);
-    s.battery = 130;
-    /* Bumpers: the description's first bumper is the front ring, the second
-     * the rear; each ring's 5 segments are bits 1-5 of its byte. */
+/* A wheel is stalled when its motor drives it and it hardly turns. */
+static int wheel_stalled(double motor, double turns)
+{
+    return fabs(motor) > 0.02 && fabs(turns) < 0.2 * fabs(motor);
+}
+
+/* Bumpers (the description's first bumper is the front ring, the second
+ * the rear; each ring's 5 segments are bits 1-5 of its byte) and the
+ * stall bits (bit 0 of each byte: left, right wheel). */
+static uint16_t sip_stall_bumpers(sim_p2os *e, const hal_frame *f)
+{
+    const hal_robot_desc *d = sim_robot_desc(e->sim, e->robot);
     uint16_t sb = 0;
     int nb = 0;
     for (int i = 0; i < d->n_sensors; i++) {
         if (d->sensor[i].kind != HAL_BUMPER) {
             continue;
         }
-        if (f.bumpers & (1u << nb)) {
+        if (f->bumpers & (1u << nb)) {
             sb |= nb == 0 ? 0x3E00u : 0x003Eu;
         }
         nb++;
     }
-    int stalled = (sim_touching(e->sim, e->robot) || f.bumpers) && (fabs(cmd.v) > 1e-3) &&
-                  fabs(bv) < 0.2 * fabs(cmd.v);
-    if (stalled) {
-        sb |= 0x0101u;
+    double ml, mr, wl, wr;
+    sim_wheel_speeds(e->sim, e->robot, &ml, &mr);
+    sim_wheel_motion(e->sim, e->robot, &wl, &wr);
+    if (wheel_stalled(ml, wl)) {
+        sb |= 0x0001u;
     }
-    s.stall_bumpers = sb;
-    if (e->head_mode) {
-        long hc = ((long)e->rth0 + lround(e->head / e->pr->angle_conv)) % 4096;
-        s.control = (int16_t)(hc < 0 ? hc + 4096 : hc);
-    } else {
-        s.control = s.th;
+    if (wheel_stalled(mr, wr)) {
+        sb |= 0x0100u;
     }
+    return sb;
+}
+
+/* Every sonar of the description, numbered in its order (0-7 the front
+ * ring, 8-15 the rear ring when the world gives it). */
+static void sip_sonars(sim_p2os *e, const hal_frame *f, p2os_sip *s)
+{
+    const hal_robot_desc *d = sim_robot_desc(e->sim, e->robot);
+    int k = 0;
+    for (int i = 0; i < d->n_sensors && k < (int)P2OS_SIP_MAX_SONAR - 1; i++) {
+        if (d->sensor[i].kind != HAL_SONAR) {
+            continue;
+        }
+        double mm = hal_no_echo(f->range[i]) ? P2OS_NO_ECHO_MM
+                                              : fmin(P2OS_NO_ECHO_MM, f->range[i] * 1000.0);
+        double u = round(mm / e->pr->range_conv);
+        s->sonar_num[k] = (uint8_t)k;
+        s->sonar_range[k] = (uint16_t)(u > 65535 ? 65535 : u < 0 ? 0 : u);
+        k++;
+    }
+    s->n_sonar = (uint8_t)k;
+}
+
+static void watchdog(sim_p2os *e, double now)
+{
+    if (now - e->last_rx <= e->o.watchdog || e->dog) {
+        return;
+    }
+    e->dog = 1;
+    halt(e);
+    pthread_mutex_lock(&e->mu);
+    e->stats.watchdog++;
+    pthread_mutex_unlock(&e->mu);
+    if (e->o.verbose) {
+        fprintf(logf_(e), "p2os: %s: watchdog: no packet for %.1f s, robot stopped\n", e->name,
+                now - e->last_rx);
+    }
+}
+
+void sim_p2os_tick(sim_p2os *e, double now)
+{
+    check_power(e);
+    if (e->st != E_OPEN || !e->powered) {
+        return;
+    }
+    watchdog(e, now);
+    /* The step just taken: MOVE counts it, the position modes steer. */
+    double t = sim_time(e->sim);
+    sim_p2os_motion_observe(&e->mo, pose_ctr(e));
+    apply(e, t > e->last_tick ? t - e->last_tick : 0.0);
+    e->last_tick = t;
+
+    hal_frame f;
+    if (sim_frame(e->sim, e->robot, &f) != HAL_OK) {
+        return;
+    }
+    p2os_sip s;
+    memset(&s, 0, sizeof s);
+    sip_motion(e, &s);
+    s.battery = 130;
+    s.stall_bumpers = sip_stall_bumpers(e, &f);
     s.flags = (uint16_t)((e->motors ? 1u : 0u) | (e->sonars ? 0x1Eu : 0u));
     s.compass = 0;
     if (e->sonars) {
-        int k = 0;
-        for (int i = 0; i < d->n_sensors && k < 8; i++) {
-            if (d->sensor[i].kind != HAL_SONAR) {
-                continue;
-            }
-            double mm = hal_no_echo(f.range[i]) ? P2OS_NO_ECHO_MM : fmin(P2OS_NO_ECHO_MM, f.range[i] * 1000.0);
-            double u = round(mm / e->pr->range_conv);
-            s.sonar_num[k] = (uint8_t)k;
-            s.sonar_range[k] = (uint16_t)(u > 65535 ? 65535 : u < 0 ? 0 : u);
-            k++;
-        }
-        s.n_sonar = (uint8_t)k;
+        sip_sonars(e, &f, &s);
     }
     s.has_io = 1;
     s.timer = (uint16_t)((uint64_t)llround(now * 1000.0) & 0xFFFFu);

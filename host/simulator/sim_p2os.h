@@ -92,6 +92,7 @@ typedef struct {
     uint64_t bad;           /* bad checksums and counts */
     uint64_t watchdog;      /* times the watchdog stopped the robot */
     uint64_t dropped;       /* SIPs the link had no room for */
+    uint64_t discarded;     /* motion commands discarded: the motors were off */
 } sim_p2os_stats;
 
 /* A copy of the counters (thread-safe with respect to the serving thread). */
