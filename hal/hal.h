@@ -230,6 +230,11 @@ static inline const char *hal_error(hal_t *h)
 /* ActivMedia Pioneer 2DX: 8 front sonars (the P2 ring's front half),
  * front and rear bumpers, a 0.44 x 0.38 m body. */
 hal_robot_desc hal_robot_pioneer2dx(void);
+/* The Pioneer's rear sonar ring (ARIA's sonars 8-15: the P2DE/P3DX and a
+ * 2DX with the rear array), appended to d's sensors in that order; the
+ * index of the first, or -1 when there is no room (d unchanged). */
+int hal_robot_add_pioneer_rear_sonars(hal_robot_desc *d);
+#define HAL_PIONEER_REAR_SONARS 8
 /* TRC Labmate: 24 sonars every 15 degrees, 12 IR proximity sensors every
  * 30 degrees, a 0.76 x 0.76 m body with chamfered corners. */
 hal_robot_desc hal_robot_labmate(void);

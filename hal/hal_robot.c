@@ -90,6 +90,25 @@ hal_robot_desc hal_robot_pioneer2dx(void)
     return d;
 }
 
+int hal_robot_add_pioneer_rear_sonars(hal_robot_desc *d)
+{
+    /* x, y mm, heading degrees: ARIA's params/p2dx.p SonarUnit 8-15 (the
+     * rear ring mirrors the front one, sonar 8 on the right) */
+    static const double sonar[HAL_PIONEER_REAR_SONARS][3] = {
+        {-157, -136, -90}, {-203, -119, -130}, {-237, -78, -150}, {-255, -27, -170},
+        {-255, 27, 170},   {-237, 78, 150},    {-203, 119, 130},  {-157, 136, 90},
+    };
+    if (d->n_sensors + HAL_PIONEER_REAR_SONARS > HAL_MAX_SENSORS) {
+        return -1;
+    }
+    int first = d->n_sensors;
+    for (int i = 0; i < HAL_PIONEER_REAR_SONARS; i++) {
+        add_sensor(d, HAL_SONAR, sonar[i][0] / 1000.0, sonar[i][1] / 1000.0, sonar[i][2] * DEG,
+                   0.1, 5.0, 25.0 * DEG);
+    }
+    return first;
+}
+
 hal_robot_desc hal_robot_labmate(void)
 {
     static const double body[8][2] = {

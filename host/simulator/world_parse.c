@@ -228,7 +228,7 @@ static const struct {
 } stmts[] = {
     {"world", st_world},   {"bounds", st_bounds}, {"wall", st_wall},     {"polygon", st_polygon},
     {"box", st_box},       {"circle", st_circle}, {"robot", wp_robot},   {"sensor", wp_sensor},
-    {"laser", wp_laser},   {"pose", wp_pose},
+    {"laser", wp_laser},   {"pose", wp_pose},     {"sonar-ring", wp_sonar_ring},
 };
 
 static int statement(wp_ctx *c, char *line)
@@ -257,7 +257,7 @@ static int statement(wp_ctx *c, char *line)
         }
     }
     return wp_err(c, "unknown keyword '%s'; expected one of world, bounds, wall, polygon, box, "
-                   "circle, robot, sensor, laser, pose",
+                   "circle, robot, sensor, laser, sonar-ring, pose",
                 tok[0]);
 }
 

@@ -1,7 +1,7 @@
 /*
  * world_parse_i.h: internals shared by the world parser's two files:
  * world_parse.c (lines, the world's own statements, obstacles) and
- * world_parse_robot.c (robot, sensor, laser, pose). Not a public API.
+ * world_parse_robot.c (robot, sensor, laser, sonar-ring, pose). Not a public API.
  */
 #ifndef WORLD_PARSE_I_H
 #define WORLD_PARSE_I_H
@@ -33,6 +33,7 @@ int wp_count_err(wp_ctx *c, const char *kw, int got, const char *want, const cha
 int wp_robot(wp_ctx *c, char **tok, int n);
 int wp_sensor(wp_ctx *c, char **tok, int n);
 int wp_laser(wp_ctx *c, char **tok, int n);
+int wp_sonar_ring(wp_ctx *c, char **tok, int n);
 int wp_pose(wp_ctx *c, char **tok, int n);
 
 #endif /* WORLD_PARSE_I_H */

@@ -266,6 +266,49 @@ int wp_laser(wp_ctx *c, char **tok, int n)
     return 0;
 }
 
+static int count_kind(const hal_robot_desc *d, hal_sensor_kind k)
+{
+    int n = 0;
+    for (int i = 0; i < d->n_sensors; i++) {
+        n += d->sensor[i].kind == k;
+    }
+    return n;
+}
+
+/* sonar-ring ROBOT rear: a Pioneer's rear sonar ring (its 8 sonars appended
+ * to the robot's sensors: the 16 sonars of ARIA's p2dx.p / p3dx.p). */
+int wp_sonar_ring(wp_ctx *c, char **tok, int n)
+{
+    static const char *usage = "sonar-ring ROBOT rear";
+    if (n != 3) {
+        return wp_count_err(c, "sonar-ring", n - 1, "2", usage);
+    }
+    world_robot *r = robot_ref(c, "sonar-ring", tok[1]);
+    if (!r) {
+        return -1;
+    }
+    if (strcmp(tok[2], "rear") != 0) {
+        return wp_err(c, "sonar ring '%s' is not known; expected 'rear' ('%s')", tok[2], usage);
+    }
+    if (strcmp(r->desc.model, "pioneer2dx") != 0) {
+        return wp_err(c, "robot %s is a %s; expected a pioneer2dx (only a Pioneer has a rear ring)",
+                    r->name, r->desc.model);
+    }
+    if (count_kind(&r->desc, HAL_SONAR) > 8) {
+        return wp_err(c, "robot %s has its rear sonar ring already; expected one sonar-ring line",
+                    r->name);
+    }
+    int first = hal_robot_add_pioneer_rear_sonars(&r->desc);
+    if (first < 0) {
+        return wp_err(c, "robot %s has %d sensors already; expected at most %d with the ring's %d",
+                    r->name, r->desc.n_sensors, HAL_MAX_SENSORS, HAL_PIONEER_REAR_SONARS);
+    }
+    for (int i = first; i < r->desc.n_sensors; i++) {
+        r->sensor[i] = sim_sensor_defaults(HAL_SONAR);
+    }
+    return 0;
+}
+
 /* pose ROBOT noise SX SY SDEG | pose ROBOT odometry [noise K] [slip S] | pose ROBOT truth */
 int wp_pose(wp_ctx *c, char **tok, int n)
 {

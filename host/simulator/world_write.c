@@ -81,6 +81,37 @@ static int same(double a, double b)
     return (isnan(a) && isnan(b)) || fabs(a - b) <= 1e-12 * fmax(1.0, fabs(a));
 }
 
+/* sensor lines for the keys of sensor i that differ from what its line
+ * (laser, sonar-ring) gives it: description d0 with the kind's defaults */
+static void write_overrides(const world_robot *r, int i, const hal_sensor_desc *d0, FILE *f)
+{
+    char b1[32];
+    sim_sensor_params p0 = sim_sensor_defaults(d0->kind);
+    for (int k = 0; k < K_N; k++) {
+        double v = key_val(&r->desc.sensor[i], &r->sensor[i], k);
+        if (!isnan(v) && !same(v, key_val(d0, &p0, k))) {
+            fprintf(f, "sensor %s %d %s %s\n", r->name, i, key_name[k],
+                    k == K_BEAM ? num_deg(b1, v) : num(b1, v));
+        }
+    }
+}
+
+/* The rear ring starting at sensor first: its line and its overrides;
+ * returns the index after it. */
+static int write_rear_ring(const world_robot *r, int first, FILE *f)
+{
+    hal_robot_desc ring = r->desc;
+    ring.n_sensors = first;
+    if (hal_robot_add_pioneer_rear_sonars(&ring) != first) {
+        return first + 1;
+    }
+    fprintf(f, "sonar-ring %s rear\n", r->name);
+    for (int i = first; i < ring.n_sensors && i < r->desc.n_sensors; i++) {
+        write_overrides(r, i, &ring.sensor[i], f);
+    }
+    return ring.n_sensors;
+}
+
 static void write_sensors(const world_robot *r, FILE *f)
 {
     char b1[32];
@@ -132,11 +163,16 @@ static void write_sensors(const world_robot *r, FILE *f)
             }
         }
     }
-    /* sensors beyond the model's: lasers added by laser lines */
+    /* sensors beyond the model's: lasers (laser lines) and a Pioneer's
+     * rear sonar ring (sonar-ring), in the order they were added */
     for (int i = n0; i < r->desc.n_sensors; i++) {
         const hal_sensor_desc *d = &r->desc.sensor[i];
+        if (d->kind == HAL_SONAR) {
+            i = write_rear_ring(r, i, f) - 1;
+            continue;
+        }
         if (d->kind != HAL_LASER) {
-            continue; /* the format adds only lasers */
+            continue; /* the format adds no other kind */
         }
         char b2[32], b3[32], b4[32], b5[32];
         fprintf(f, "laser %s %s %s %s %s %d %s\n", r->name, num(b1, d->x), num(b2, d->y),
@@ -144,14 +180,7 @@ static void write_sensors(const world_robot *r, FILE *f)
                 d->n_beams, num(b5, d->range_max));
         hal_sensor_desc l0 = *d;
         l0.range_min = 0.02;
-        sim_sensor_params p0 = sim_sensor_defaults(HAL_LASER);
-        for (int k = 0; k < K_N; k++) {
-            double v = key_val(d, &r->sensor[i], k);
-            if (!isnan(v) && !same(v, key_val(&l0, &p0, k))) {
-                fprintf(f, "sensor %s %d %s %s\n", r->name, i, key_name[k],
-                        k == K_BEAM ? num_deg(b1, v) : num(b1, v));
-            }
-        }
+        write_overrides(r, i, &l0, f);
     }
 }
 

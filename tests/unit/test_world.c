@@ -100,6 +100,12 @@ static const bad_case bad[] = {
     {HDR R1 "laser r 0 0 0 400 10 8\n", 4, "laser field of view 400 is not in (0, 360]"},
     {HDR R1 "laser r 0 0 0 180 10 0\n", 4, "laser range 0 is not valid"},
     {HDR R1 "laser r 0 0 0 180 10\n", 4, "laser takes 7 values, got 6"},
+    {HDR R1 "sonar-ring r\n", 4, "sonar-ring takes 2 values, got 1; expected 'sonar-ring ROBOT rear'"},
+    {HDR R1 "sonar-ring r front\n", 4, "sonar ring 'front' is not known; expected 'rear'"},
+    {HDR LM "sonar-ring m rear\n", 4, "robot m is a labmate; expected a pioneer2dx"},
+    {HDR R1 "sonar-ring r rear\nsonar-ring r rear\n", 5,
+     "robot r has its rear sonar ring already; expected one sonar-ring line"},
+    {HDR R1 "sonar-ring q rear\n", 4, "sonar-ring: unknown robot 'q'"},
 };
 
 /* One bad input: the parse fails with "t.world:LINE: " + the message, and
@@ -307,6 +313,38 @@ static void test_round_trip(void **state)
     round_trip(HDR "robot r pioneer2dx 2 2 0.1 goal 8 6\npose r truth\n"
                    "sensor r 0 noise 0.125\nsensor r bumper beam 120\n",
                "per-index");
+    round_trip(HDR R1 "laser r 0.1 0 0 180 19 8\nsonar-ring r rear\nsensor r 13 noise 0.2\n"
+                      "sensor r 11 noise 0.07\n",
+               "rear ring");
+}
+
+/* sonar-ring r rear: the 16 sonars of ARIA's p2dx.p, the rear ones after
+ * what the robot had, with the sonar defaults; sensor lines after it
+ * reach them. */
+static void test_rear_sonar_ring(void **state)
+{
+    (void)state;
+    world_t w;
+    char err[WORLD_ERR_MAX];
+    assert_int_equal(world_parse(&w, HDR R1 "sonar-ring r rear\nsensor r sonar noise 0.04\n",
+                                 "t.world", err, sizeof err),
+                     0);
+    const world_robot *r = &w.robot[0];
+    assert_int_equal(r->desc.n_sensors, 18);
+    int sonars = 0;
+    for (int i = 0; i < r->desc.n_sensors; i++) {
+        sonars += r->desc.sensor[i].kind == HAL_SONAR;
+    }
+    assert_int_equal(sonars, 16);
+    const hal_sensor_desc *s8 = &r->desc.sensor[10], *s15 = &r->desc.sensor[17];
+    assert_int_equal(s8->kind, HAL_SONAR);
+    assert_true(fabs(s8->x + 0.157) < 1e-12 && fabs(s8->y + 0.136) < 1e-12);
+    assert_true(fabs(s8->heading + M_PI / 2) < 1e-12);
+    assert_true(fabs(r->desc.sensor[13].heading * 180 / M_PI + 170) < 1e-9);
+    assert_true(fabs(s15->y - 0.136) < 1e-12 && fabs(s15->heading - M_PI / 2) < 1e-12);
+    assert_true(fabs(s15->range_max - 5.0) < 1e-12);
+    assert_true(fabs(r->sensor[17].sonar.noise - 0.04) < 1e-12);
+    world_free(&w);
 }
 
 static void test_save_and_load(void **state)
@@ -404,6 +442,7 @@ int main(void)
     static const struct CMUnitTest fixed[] = {
         cmocka_unit_test(test_full_world),     cmocka_unit_test(test_builtin_worlds),
         cmocka_unit_test(test_round_trip),     cmocka_unit_test(test_save_and_load),
+        cmocka_unit_test(test_rear_sonar_ring),
         cmocka_unit_test(test_build_in_code),  cmocka_unit_test(test_geometry),
     };
     struct CMUnitTest tests[N_BAD + sizeof fixed / sizeof fixed[0]];
