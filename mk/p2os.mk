@@ -83,9 +83,16 @@ P2OS_TESTS += $(P2OS_MOTION_TEST)
 
 TESTS += $(P2OS_TESTS)
 
-# End to end: ./sim --p2os and ./fgctl --hal p2os over a pty and TCP.
-P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh
-$(P2OS_E2E): $(BUILD)/tests/test_p2os_log
+# End to end: ./sim --p2os and ./fgctl --hal p2os over a pty and TCP;
+# p2os_aria.sh: an ARIA-like client (tests/e2e/p2os_probe.c) sends MOVE,
+# HEAD, VEL while the motors are off, drives into a wall.
+P2OS_PROBE := $(BUILD)/tests/p2os_probe
+$(P2OS_PROBE): $(BUILD)/san/tests/e2e/p2os_probe.o $(P2OS_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) -o $@ $^ -lm
+P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh \
+            tests/e2e/p2os_aria.sh
+$(P2OS_E2E): $(BUILD)/tests/test_p2os_log $(P2OS_PROBE)
 TESTS += $(P2OS_E2E)
 
 .PHONY: p2os-test
