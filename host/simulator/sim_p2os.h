@@ -16,14 +16,16 @@
  *   - OPEN (with or without an argument) starts the server: a SIP every
  *     sim_p2os_serve period (0.1 s) with the pose in robot units (15-bit
  *     X/Y counters, 4096 heading units per turn) measured from the pose at
- *     OPEN, the 8 front sonars of the sim's frame in RangeConv units (no
- *     echo: 5000 mm), the bumpers, the wheel speeds, the flags;
+ *     OPEN, every sonar of the robot's description (8 front, 16 with the
+ *     world's rear ring) in RangeConv units (no echo: 5000 mm), the
+ *     bumpers, the stall bits, the wheels' real speeds, the flags;
  *   - once open, 0 is PULSE, 1 OPEN (ignored), 2 CLOSE (back to unsynced);
- *   - the motors come up disabled: ENABLE 1 lets motion commands move the
- *     robot; VEL (mm/s), RVEL (deg/s), VEL2 (20 mm/s wheel counts), HEAD
- *     (degrees, in the frame of OPEN), STOP, E_STOP, SETV, SETRV (speed
- *     limits), SETO (counters to 0 here), SONAR 0/1; anything else (CONFIG,
- *     SETA, ...) is ignored, as firmware without the feature does;
+ *   - the motors come up disabled; motion commands (VEL, RVEL, ROTATE,
+ *     VEL2, MOVE, HEAD, DHEAD, DCHEAD) sent while they are are discarded,
+ *     and ENABLE starts at rest; the motion and limit commands work as in
+ *     P2OS (sim_p2os_motion.h); SETO (counters to 0 here), SONAR 0/1;
+ *     what the robot lacks (CONFIG, GRIPPER, ...) is ignored, as firmware
+ *     without the feature does (sim_p2os_cmdtab.h, docs/p2os.md);
  *   - the watchdog: open, and no packet for opts.watchdog (2 s): the robot
  *     stops (a new motion command moves it again);
  *   - the client goes away (the pty's last user closes it, the TCP peer
