@@ -80,6 +80,12 @@ $(P2OS_MOTION_TEST): $(BUILD)/san/tests/unit/test_p2os_motion.o \
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lm
 P2OS_TESTS += $(P2OS_MOTION_TEST)
+# test_p2os_emu: the emulator on a fake clock, the test its client on the pty.
+$(BUILD)/tests/test_p2os_emu: $(BUILD)/san/tests/unit/test_p2os_emu.o $(P2OS_EMU_SAN_OBJS) \
+    $(P2OS_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(FW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lpthread -lm
+P2OS_TESTS += $(BUILD)/tests/test_p2os_emu
 
 TESTS += $(P2OS_TESTS)
 
