@@ -176,17 +176,37 @@ void sim_p2os_motion_observe(sim_p2os_motion *m, sim_pose now)
     m->last = now;
 }
 
-/* The speed towards a target `left` away (signed) that can still stop
- * there at deceleration dec, at most top, and no more than covers it in
- * one period dt (so that a held command does not run past it). */
-static double profile(double left, double top, double dec, double dt, double done)
+/* The speed to command for the next dt seconds towards a target `left`
+ * away (signed), the wheels going at v_now and ramping at most acc_lim:
+ * the highest, up to top, from which the robot can still stop there at
+ * deceleration dec after this period. The period's travel is that of the
+ * wheels ramping from v_now to the speed commanded (hence the quadratic):
+ * planning with the ramp the simulated wheels have is what keeps a held
+ * command from running past the target. 0 within `done` of it. */
+static double approach(double left, double top, double dec, double acc_lim, double v_now,
+                       double dt, double done)
 {
-    double a = fabs(left);
+    double a = fabs(left), sgn = left < 0 ? -1.0 : 1.0;
     if (a < done) {
         return 0.0;
     }
-    double s = fmin(top, fmin(sqrt(2.0 * dec * a), a / dt));
-    return left < 0 ? -s : s;
+    double vn = v_now * sgn; /* towards the target; negative: away from it */
+    double room = a - 0.5 * vn * dt;
+    if (room <= 0.0) {
+        return 0.0;
+    }
+    double h = 0.5 * dec * dt;
+    double v = -h + sqrt(h * h + 2.0 * dec * room);
+    v = fmin(v, fmin(top, fmax(vn, 0.0) + acc_lim * dt));
+    return sgn * v;
+}
+
+/* The wheels' speed one period after commanding `cmd` from `cur`: the
+ * simulated wheels' ramp at lim. */
+static double wheels_after(double cur, double cmd, double lim, double dt)
+{
+    double step = lim * dt;
+    return cur + fmax(-step, fmin(step, cmd - cur));
 }
 
 /* From cur towards want by at most acc (speeding up) or dec (slowing
@@ -213,15 +233,20 @@ void sim_p2os_motion_output(sim_p2os_motion *m, sim_pose now, double dt, hal_cmd
     double per = dt > 0.0 ? dt : NOMINAL_DT;
     double v = 0.0, w = 0.0;
     if (m->enabled) {
-        v = m->trans == P2M_POS
-                ? profile(m->dist - m->gone, m->vmax, fmin(m->dec, m->lim_acc), per, MOVE_DONE_M)
-                : clampd(m->v, m->vmax);
-        w = m->rot == P2M_POS ? profile(p2os_norm_angle(m->head - now.theta), m->wmax,
-                                        fmin(m->rdec, m->lim_racc), per, HEAD_DONE_RAD)
-                              : clampd(m->w, m->wmax);
+        v = m->trans == P2M_POS ? approach(m->dist - m->gone, m->vmax, fmin(m->dec, m->lim_acc),
+                                           m->lim_acc, m->v_wheels, per, MOVE_DONE_M)
+                                : clampd(m->v, m->vmax);
+        w = m->rot == P2M_POS
+                ? approach(p2os_norm_angle(m->head - now.theta), m->wmax,
+                           fmin(m->rdec, m->lim_racc), m->lim_racc, m->w_wheels, per, HEAD_DONE_RAD)
+                : clampd(m->w, m->wmax);
     }
     m->v_out = ramp(m->v_out, v, m->acc, m->dec, m->lim_acc, dt);
     m->w_out = ramp(m->w_out, w, m->racc, m->rdec, m->lim_racc, dt);
+    if (dt > 0.0) {
+        m->v_wheels = wheels_after(m->v_wheels, m->v_out, m->lim_acc, dt);
+        m->w_wheels = wheels_after(m->w_wheels, m->w_out, m->lim_racc, dt);
+    }
     out->v = m->v_out;
     out->w = m->w_out;
 }

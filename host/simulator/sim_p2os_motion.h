@@ -51,6 +51,7 @@ typedef struct {
     double acc, dec;        /* SETA: m/s^2 */
     double racc, rdec;      /* SETRA: rad/s^2 */
     double v_out, w_out;    /* what was commanded last */
+    double v_wheels, w_wheels; /* where the wheels' ramp has brought them: m/s, rad/s */
     sim_pose last;          /* the pose observed last */
 } sim_p2os_motion;
 

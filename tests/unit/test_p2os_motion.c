@@ -30,7 +30,8 @@
 typedef struct {
     sim_t *sim;
     sim_p2os_motion m;
-    double vpeak; /* the largest |v| commanded */
+    double vpeak;         /* the largest |v| commanded */
+    double xpeak, thpeak; /* the farthest x and the largest heading reached */
 } rig;
 
 static const char *OPEN =
@@ -46,6 +47,7 @@ static void rig_init(rig *r, const char *text)
     assert_non_null(r->sim);
     sim_p2os_motion_init(&r->m, sim_robot_desc(r->sim, 0), sim_truth_pose(r->sim, 0));
     r->vpeak = 0.0;
+    r->xpeak = r->thpeak = -1e9;
 }
 
 static sim_pose pose(rig *r)
@@ -72,6 +74,8 @@ static void run(rig *r, int n)
         sim_set_cmd(r->sim, 0, &out);
         sim_step(r->sim, DT);
         sim_p2os_motion_observe(&r->m, pose(r));
+        r->xpeak = fmax(r->xpeak, pose(r).x);
+        r->thpeak = fmax(r->thpeak, pose(r).theta);
     }
 }
 
@@ -104,6 +108,36 @@ static void test_move(void **st)
     run(&r, 60);
     assert_true(fabs(pose(&r).x - 10.2) < 0.005);
     assert_false(sim_p2os_motion_busy(&r.m, pose(&r)));
+    sim_destroy(r.sim);
+}
+
+/* At the robot's top speeds (ARIA sends SETV 2200 and SETRV 500 from
+ * p2dx.p's MaxVelocity and MaxRVelocity) MOVE and HEAD stop at their
+ * targets, not past them and back. */
+static void test_no_overshoot(void **st)
+{
+    (void)st;
+    static const int dist[] = {50, 500, 2000};
+    for (size_t i = 0; i < sizeof dist / sizeof dist[0]; i++) {
+        rig r;
+        rig_init(&r, OPEN);
+        cmd(&r, P2OS_ENABLE, 1);
+        cmd(&r, P2OS_SETV, 2200);
+        cmd(&r, P2OS_MOVE, dist[i]);
+        run(&r, 60);
+        assert_true(fabs(pose(&r).x - (10.0 + dist[i] / 1000.0)) < 0.002);
+        assert_true(r.xpeak < 10.0 + dist[i] / 1000.0 + 0.002);
+        assert_true(r.vpeak > fmin(1.0, 0.5 * dist[i] / 1000.0)); /* it did hurry */
+        sim_destroy(r.sim);
+    }
+    rig r;
+    rig_init(&r, OPEN);
+    cmd(&r, P2OS_ENABLE, 1);
+    cmd(&r, P2OS_SETRV, 500);
+    cmd(&r, P2OS_HEAD, 90);
+    run(&r, 30);
+    assert_true(fabs(pose(&r).theta - 90 * DEG) < 0.5 * DEG);
+    assert_true(r.thpeak < 90.5 * DEG);
     sim_destroy(r.sim);
 }
 
@@ -259,6 +293,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_move),
+        cmocka_unit_test(test_no_overshoot),
         cmocka_unit_test(test_vel_overrides_move),
         cmocka_unit_test(test_heading),
         cmocka_unit_test(test_seta),
