@@ -3,7 +3,8 @@
  * (host/simulator/sim_p2os_motion.c) driving a simulated robot step by
  * step, on the simulation's clock: MOVE goes its distance within its
  * speed limit and stops (forwards, backwards, overridden by VEL), HEAD,
- * DHEAD and DCHEAD reach their headings, ROTATE is RVEL, SETA ramps,
+ * DHEAD and DCHEAD reach their headings, ROTATE is RVEL, SETA and SETRA
+ * ramp (STOP with them, E_STOP without),
  * motion commands are discarded while the motors are off and ENABLE
  * starts at rest; the command table. The wheels' real motion
  * (sim_wheel_motion) against a wall, and the odometry with it.
@@ -209,6 +210,25 @@ static void test_seta(void **st)
     cmd(&r, P2OS_VEL, 0);
     run(&r, 5);
     assert_true(fabs(speed(&r) - 0.3) < 0.03);
+    /* STOP decelerates at SETA's rate too; E_STOP does not wait for it */
+    cmd(&r, P2OS_VEL, 500);
+    run(&r, 30);
+    cmd(&r, P2OS_STOP, 0);
+    run(&r, 5);
+    assert_true(fabs(speed(&r) - 0.3) < 0.03);
+    cmd(&r, P2OS_E_STOP, 0);
+    run(&r, 5); /* the wheels' own ramp: 0.3 s at 1 m/s^2 */
+    assert_true(fabs(speed(&r)) < 1e-9);
+    /* SETRA: 60 deg/s^2 up to RVEL 90 */
+    cmd(&r, P2OS_SETRA, 60);
+    cmd(&r, P2OS_RVEL, 90);
+    run(&r, 5);
+    double v, w;
+    sim_truth_speed(r.sim, 0, &v, &w);
+    assert_true(fabs(w - 30 * DEG) < 4 * DEG);
+    run(&r, 20);
+    sim_truth_speed(r.sim, 0, &v, &w);
+    assert_true(fabs(w - 90 * DEG) < 1e-3);
     sim_destroy(r.sim);
 }
 
