@@ -19,7 +19,9 @@ cleanup() { [ -n "$simpid" ] && kill "$simpid" 2>/dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
 PROBE=build/tests/p2os_probe
 
-# A robot 3.6 m in front of a wall (its front at 2.185, the wall at 5.8).
+# A robot 3.6 m in front of a wall (its front at 2.185, the wall at 5.8):
+# 12 s at 0.3 m/s after the MOVE; the client waits 20 s, so a loaded
+# machine (the emulator steps on the wall clock) still gets there.
 cat >"$tmp/aria.world" <<'W'
 world aria
 bounds 10 6
@@ -43,7 +45,7 @@ timeout 80 "$PROBE" "$dev" VEL=300 wait=0.5 ENABLE=1 wait=1 \
   SETV=300 MOVE=500 stopped=8 wait=0.3 \
   HEAD=90 stopped=6 wait=0.3 HEAD=0 stopped=6 \
   c18=1 c224=0 \
-  VEL=300 wait=12 wait=1 >"$tmp/probe.out" 2>"$tmp/probe.err"
+  VEL=300 wait=20 wait=1 >"$tmp/probe.out" 2>"$tmp/probe.err"
 check "the client runs (exit $?: $(cat "$tmp/probe.err"))" $?
 line() { sed -n "${1}p" "$tmp/probe.out"; }
 field() { echo "$1" | awk -v k="$2" '{ for (i = 1; i < NF; i++) if ($i == k) { print $(i + 1); exit } }'; }
