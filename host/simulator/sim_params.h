@@ -67,8 +67,9 @@ typedef enum {
  * d * (1 + slip * |N(0,1)|) + N(0, odo_noise^2 * |d|) per physics step
  * (odo_noise in sqrt(m): 0.01 gives 1 cm 1-sigma after 1 m of wheel
  * travel; slip: the wheels over-count by slip * |N(0,1)|, on average
- * 0.8 * slip, as when they spin on a slippery floor). A blocked
- * robot's wheels still turn, so odometry also drifts in collisions. */
+ * 0.8 * slip, as when they spin on a slippery floor). d is how far the
+ * wheel really rolled (sim_wheel_motion): a robot held by a wall stands
+ * in its odometry too. */
 typedef struct {
     sim_pose_mode mode;
     double sigma_x, sigma_y; /* m (0.02) */
