@@ -39,7 +39,8 @@ $(BUILD)/bin/fgctl: $(P2OS_HOST_LIB) $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
 
 # ./sim --p2os: the emulator and the packet code it shares with the backend,
 # compiled into the sim binary.
-SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_cmd_p2os.c $(P2OS_CORE_SRCS)
+SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_p2os_motion.c \
+                 host/simulator/sim_p2os_cmdtab.c host/simulator/sim_cmd_p2os.c $(P2OS_CORE_SRCS)
 
 # ---- tests (cmocka, sanitizers) ----
 # test_p2os_packet: the codec against packets built by hand from the
@@ -48,7 +49,8 @@ SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_cmd_p2os.c $(P2OS_
 #                   against the emulator over a pty and TCP (a thread runs the
 #                   emulator in real time), failures, the control loop;
 #                   test_p2os_log: the LCM run log and the external pose.
-P2OS_EMU_SAN_OBJS := $(BUILD)/san/host/simulator/sim_p2os.o
+P2OS_EMU_SAN_OBJS := $(BUILD)/san/host/simulator/sim_p2os.o \
+    $(BUILD)/san/host/simulator/sim_p2os_motion.o $(BUILD)/san/host/simulator/sim_p2os_cmdtab.o
 P2OS_TEST_NAMES := test_p2os_packet test_p2os_sip test_p2os_conn test_p2os_log
 P2OS_TESTS := $(patsubst %,$(BUILD)/tests/%,$(P2OS_TEST_NAMES))
 
@@ -68,11 +70,35 @@ $(BUILD)/tests/test_p2os_log: $(BUILD)/san/tests/unit/test_p2os_log.o $(P2OS_SAN
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka $(LCM_LDLIBS) -lm
 
+# test_p2os_motion: the emulator's motion controller on the simulation's
+#                   clock (MOVE, HEAD, limits, motors off), the command
+#                   table, the wheels' real motion against a wall.
+P2OS_MOTION_TEST := $(BUILD)/tests/test_p2os_motion
+$(P2OS_MOTION_TEST): $(BUILD)/san/tests/unit/test_p2os_motion.o \
+    $(BUILD)/san/host/simulator/sim_p2os_motion.o $(BUILD)/san/host/simulator/sim_p2os_cmdtab.o \
+    $(P2OS_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(FW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lm
+P2OS_TESTS += $(P2OS_MOTION_TEST)
+# test_p2os_emu: the emulator on a fake clock, the test its client on the pty.
+$(BUILD)/tests/test_p2os_emu: $(BUILD)/san/tests/unit/test_p2os_emu.o $(P2OS_EMU_SAN_OBJS) \
+    $(P2OS_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(FW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lpthread -lm
+P2OS_TESTS += $(BUILD)/tests/test_p2os_emu
+
 TESTS += $(P2OS_TESTS)
 
-# End to end: ./sim --p2os and ./fgctl --hal p2os over a pty and TCP.
-P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh
-$(P2OS_E2E): $(BUILD)/tests/test_p2os_log
+# End to end: ./sim --p2os and ./fgctl --hal p2os over a pty and TCP;
+# p2os_aria.sh: an ARIA-like client (tests/e2e/p2os_probe.c) sends MOVE,
+# HEAD, VEL while the motors are off, drives into a wall.
+P2OS_PROBE := $(BUILD)/tests/p2os_probe
+$(P2OS_PROBE): $(BUILD)/san/tests/e2e/p2os_probe.o $(P2OS_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) -o $@ $^ -lm
+P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh \
+            tests/e2e/p2os_aria.sh
+$(P2OS_E2E): $(BUILD)/tests/test_p2os_log $(P2OS_PROBE)
 TESTS += $(P2OS_E2E)
 
 .PHONY: p2os-test
