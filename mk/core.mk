@@ -74,3 +74,10 @@ $(BUILD)/tests/test_ctl_sim: $(BUILD)/san/tests/unit/test_ctl_sim.o $(CTL_SAN_LI
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lm
 TESTS += $(BUILD)/tests/test_ctl_sim
+
+# The control loop's timing counters on a scripted backend with its own clock.
+$(BUILD)/tests/test_ctl_loop: $(BUILD)/san/tests/unit/test_ctl_loop.o $(CTL_SAN_LIB) $(DEFAULT_RULES_SAN_O) \
+                              $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
+TESTS += $(BUILD)/tests/test_ctl_loop

@@ -67,7 +67,11 @@ typedef enum {
 typedef struct {
     ctl_result_t result;
     uint64_t steps;
-    uint64_t overruns;      /* steps that took longer than the period */
+    uint64_t overruns;      /* steps that took longer than the period, from
+                               when they asked for their frame (or when it
+                               was due, a period after the last, if later;
+                               the first frame and the one that ends a link
+                               gap: when it came) to the command written */
     uint64_t bumps;         /* steps with a bumper pressed */
     uint64_t link_gaps;     /* times the link went quiet past link_timeout */
     double elapsed;         /* s of backend time */

@@ -58,6 +58,7 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
     const double t0 = hal_now(hal);
     double next = t0;
     double last_frame = t0;
+    double frame_due = NAN; /* a period after the last frame came */
     int quiet_link = 0;
     double px = NAN, py = NAN;
     double last_progress = t0;
@@ -69,6 +70,7 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
         if (opts->stop_flag != NULL && *opts->stop_flag) {
             return ctl_finish(hal, rep, CTL_INTERRUPTED, t0);
         }
+        const double asked = hal_now(hal);
         int rc = hal_read(hal, &frame, opts->link_timeout);
         double now = hal_now(hal);
         if (rc == HAL_TIMEOUT) {
@@ -89,6 +91,14 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
             snprintf(rep->error, sizeof rep->error, "read: %s", hal_error(hal));
             return ctl_finish(hal, rep, CTL_LINK_LOST, t0);
         }
+        /* The step starts when it asks for its frame, or when that frame was
+         * due if that is later: a loop that waits for the robot's readings
+         * (P2OS sends a SIP every 100 ms) may ask early, and the wait for a
+         * frame not yet due is the robot's pace, not lateness. The first
+         * frame, and the one that ends a link gap (counted as the gap),
+         * were not due at any time: the step starts when they come. */
+        const double began = (isnan(frame_due) || quiet_link) ? now : fmax(asked, frame_due);
+        frame_due = now + period;
         quiet_link = 0;
         last_frame = now;
         if (hal_frame_to_nav(&frame, &robot, &sensors) != HAL_OK) {
@@ -115,6 +125,11 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
         if (opts->on_step != NULL) {
             opts->on_step(opts->user, &frame, &cmd);
         }
+        /* A deadline miss: the step's own wait and work took longer than
+         * the period, so the robot went a period without a fresh command. */
+        if (hal_now(hal) - began > period) {
+            rep->overruns++;
+        }
         if (cmd.status == NAV_AT_GOAL) {
             return ctl_finish(hal, rep, CTL_AT_GOAL, t0);
         }
@@ -132,9 +147,11 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
         }
         next += period;
         if (hal_now(hal) > next) {
-            /* Overran the period: count it and start the next one now
-             * rather than bunching steps to catch up. */
-            rep->overruns++;
+            /* Behind the schedule (a late frame, a long step, a gap): start
+             * the next step now rather than bunching steps to catch up. Not
+             * an overrun in itself: a loop that waits for each frame slips
+             * phase against its own clock whenever a frame is a little
+             * late. */
             next = hal_now(hal);
         } else {
             (void)hal_sleep_until(hal, next);
