@@ -31,6 +31,7 @@ typedef struct {
     double rate_hz;         /* --rate (10) */
     double time_limit;      /* --time-limit S (0: none) */
     long baud;              /* --baud (0: the backend's default) */
+    const char *subclass;   /* --subclass NAME (p2os: the model's factors) */
     int selector;           /* nav_selector_t: --selector distance|bearing */
     int quiet;              /* --quiet */
 } fgctl_args_t;

@@ -40,14 +40,22 @@ static void drive_usage(FILE *f)
             "  --robot NAME       which robot (simulator)\n"
             "  --lcm URL          LCM provider (simulator, --pose-lcm, --log)\n"
             "  --baud B           serial speed (p2os, labmate over slcan)\n"
+            "  --subclass NAME    p2os: the robot's model (p3dx-sh, ...) when it names one\n"
+            "                     fgctl does not know, or names it wrongly\n"
             "  --log FILE         record frames and commands as an LCM log\n"
             "  --pose-lcm CHANNEL take the pose from an external localiser\n"
             "  --quiet            no progress line\n"
             "  -h, --help         this text\n"
             "\n"
             "SIGINT or SIGTERM stops the robot and closes the link before exiting.\n"
-            "Exit codes: 0 at the goal, 1 bad input (rules), 2 bad command line,\n"
-            "4 robot link failed or lost, 5 stopped by a signal, 6 time limit.\n");
+            "At the end fgctl prints the steps, the distance, the overruns (steps whose\n"
+            "own wait for the robot's readings and computation took longer than the\n"
+            "control period: the controller acted late; a wait that the link's\n"
+            "silence ended is a link gap, not an overrun), the bumper steps and the\n"
+            "link gaps (times the robot fell silent; motion was stopped).\n"
+            "Exit codes: 0 at the goal, 1 bad input (rules; a robot of a model fgctl\n"
+            "does not know), 2 bad command line, 4 robot link failed or lost,\n"
+            "5 stopped by a signal, 6 time limit.\n");
 }
 
 static int parse_goal(const char *s, double *x, double *y)
@@ -65,7 +73,7 @@ static int parse_goal(const char *s, double *x, double *y)
 static int parse_args(int argc, char **argv, fgctl_args_t *a)
 {
     enum { O_GOAL = 256, O_RULES, O_SEL, O_RATE, O_TLIM, O_ROBOT, O_LCM, O_BAUD, O_LOG, O_POSE,
-           O_QUIET, O_HAL };
+           O_QUIET, O_HAL, O_SUBCLASS };
     static const struct option opts[] = {
         {"hal", required_argument, NULL, O_HAL},      {"goal", required_argument, NULL, O_GOAL},
         {"rules", required_argument, NULL, O_RULES},  {"selector", required_argument, NULL, O_SEL},
@@ -73,6 +81,7 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
         {"robot", required_argument, NULL, O_ROBOT},  {"lcm", required_argument, NULL, O_LCM},
         {"baud", required_argument, NULL, O_BAUD},    {"log", required_argument, NULL, O_LOG},
         {"pose-lcm", required_argument, NULL, O_POSE}, {"quiet", no_argument, NULL, O_QUIET},
+        {"subclass", required_argument, NULL, O_SUBCLASS},
         {"help", no_argument, NULL, 'h'},             {NULL, 0, NULL, 0},
     };
     memset(a, 0, sizeof *a);
@@ -132,6 +141,7 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
             }
             break;
         case O_LOG: a->log_path = optarg; break;
+        case O_SUBCLASS: a->subclass = optarg; break;
         case O_POSE: a->pose_lcm = optarg; break;
         case O_QUIET: a->quiet = 1; break;
         case 'h': drive_usage(stdout); exit(FGCTL_EXIT_OK);
@@ -216,11 +226,14 @@ int fgctl_drive(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
 
     int rc = FGCTL_EXIT_OK;
-    if (hal_open(&hal) != HAL_OK) {
+    int orc = hal_open(&hal);
+    if (orc != HAL_OK) {
         fprintf(stderr, "fgctl: --hal %s: %s\n", a.hal, hal_error(&hal));
         hal_close(&hal);
         free(file);
-        return FGCTL_EXIT_LINK;
+        /* A robot that answers but is of a model we cannot read is bad
+         * input, not a failed link: retrying will not help. */
+        return orc == HAL_ERR_UNSUPPORTED ? FGCTL_EXIT_INPUT : FGCTL_EXIT_LINK;
     }
     hal_robot_desc robot;
     nav_def_t def;

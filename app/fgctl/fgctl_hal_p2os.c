@@ -1,14 +1,16 @@
 /* fgctl_hal_p2os.c: fgctl --hal p2os DEVICE: a Pioneer over P2OS on a
  * serial port or TCP (hal/p2os, docs/p2os.md).
  *
- *   fgctl --hal p2os /dev/ttyUSB0 --goal 3,0 [--baud B] [--log FILE]
+ *   fgctl --hal p2os /dev/ttyUSB0 --goal 3,0 [--baud B] [--subclass NAME] [--log FILE]
  *         [--pose-lcm CHANNEL [--lcm URL]] [--quiet]
  *   fgctl --hal p2os tcp:localhost:8101 --goal 3,0      (MobileSim, ./sim --p2os-tcp)
  *
  * The backend handed to the control loop is the P2OS backend wrapped in a
  * small layer (all of it here, so fgctl_drive.c needs nothing special):
- *   - open prints what answered ("robot r1 (Pioneer p2dx) on ... at 9600
- *     baud") unless --quiet, and starts the log with the description;
+ *   - open prints what answered and over what ("robot r1 (Pioneer p2dx) on
+ *     /dev/ttyS0 at 9600 baud", "... on /dev/pts/5, a pseudo-terminal",
+ *     "... on tcp:localhost:8101, TCP": only a serial line has a baud
+ *     rate) unless --quiet, and starts the log with the description;
  *   - --pose-lcm: frames carry the pose of the external localiser
  *     (HAL_POSE_GLOBAL), carried on by the odometry between fixes; until
  *     the first fix read returns HAL_TIMEOUT ("waiting for the first pose");
@@ -47,6 +49,25 @@ typedef struct {
     char err[512];
 } glue_t;
 
+/* What answered, over what link, with whose factors. */
+static void print_banner(const hal_p2os_info *info)
+{
+    char link[64];
+    if (info->link == P2OS_LINK_SERIAL) {
+        snprintf(link, sizeof link, " at %ld baud", info->baud);
+    } else {
+        snprintf(link, sizeof link, ", %s%s", info->link == P2OS_LINK_PTY ? "a " : "",
+                 p2os_link_name(info->link));
+    }
+    char factors[96] = "";
+    if (info->subclass_override) {
+        snprintf(factors, sizeof factors, ", the factors of %s (--subclass)",
+                 info->params->subclass);
+    }
+    fprintf(stderr, "fgctl: p2os: robot %s (%s %s) on %s%s%s\n", info->name, info->cls,
+            info->subclass, info->device, link, factors);
+}
+
 static int g_open(void *p)
 {
     glue_t *g = p;
@@ -57,17 +78,7 @@ static int g_open(void *p)
     hal_p2os_info info;
     if (hal_p2os_get_info(&g->inner, &info) == HAL_OK) {
         if (!g->quiet) {
-            if (info.baud > 0) {
-                fprintf(stderr, "fgctl: p2os: robot %s (%s %s) on %s at %ld baud\n", info.name,
-                        info.cls, info.subclass, info.device, info.baud);
-            } else {
-                fprintf(stderr, "fgctl: p2os: robot %s (%s %s) on %s\n", info.name, info.cls,
-                        info.subclass, info.device);
-            }
-        }
-        if (!info.known_subclass) {
-            fprintf(stderr, "fgctl: p2os: warning: unknown subclass '%s': using the p2dx conversion "
-                            "factors (docs/p2os.md)\n", info.subclass);
+            print_banner(&info);
         }
     }
     if (g->log != NULL) {
@@ -225,6 +236,7 @@ static int p2os_create(const fgctl_args_t *a, hal_t *h, char *err, size_t errlen
         }
         o.baud = a->baud;
     }
+    o.subclass = a->subclass;
     glue_t *g = calloc(1, sizeof *g);
     if (g == NULL) {
         snprintf(err, errlen, "out of memory");
@@ -265,7 +277,10 @@ const fgctl_backend_t fgctl_backend_p2os = {
     .usage = "p2os DEVICE       a Pioneer (P2OS) on a serial port, DEVICE /dev/ttyUSB0 (--baud,\n"
              "                    9600 by default, other rates tried when it does not answer),\n"
              "                    or tcp:HOST:PORT (MobileSim, ./sim --p2os-tcp); --goal in the\n"
-             "                    robot's start frame (docs/p2os.md)",
+             "                    robot's start frame; the subclass the robot names picks the\n"
+             "                    conversion factors (p2dx, p3dx-sh, ... as in ARIA's params),\n"
+             "                    an unknown one is refused (exit 1) unless --subclass NAME\n"
+             "                    (docs/p2os.md)",
     .create = p2os_create,
     .goal_from_robot = NULL,
 };

@@ -26,10 +26,10 @@ static int sim_create(const fgctl_args_t *a, hal_t *h, char *err, size_t errlen)
                               "server's world");
         return -1;
     }
-    if (a->baud != 0 || a->pose_lcm != NULL || a->log_path != NULL) {
+    if (a->baud != 0 || a->pose_lcm != NULL || a->log_path != NULL || a->subclass != NULL) {
         snprintf(err, errlen, "%s is not for the simulator (record a run with lcm-logger, "
                  "docs/protocol-lcm.md)",
-                 a->baud ? "--baud" : a->pose_lcm ? "--pose-lcm" : "--log");
+                 a->baud ? "--baud" : a->pose_lcm ? "--pose-lcm" : a->log_path ? "--log" : "--subclass");
         return -1;
     }
     if (a->device != NULL && !hal_simlcm_session_ok(a->device)) {

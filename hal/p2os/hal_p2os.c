@@ -33,6 +33,7 @@ typedef struct {
     hal_robot_desc desc;
     hal_p2os_info info;
     const p2os_params *pr;
+    const p2os_params *forced; /* the subclass option's model, or NULL */
     hal_p2os_stats stats;
 
     p2os_odom odom;
@@ -222,14 +223,51 @@ static void take_names(ctx_t *c, const p2os_packet *p)
             i++; /* the NUL */
         }
     }
-    const p2os_params *pr = p2os_params_for(c->info.subclass);
-    c->info.known_subclass = pr != NULL;
-    c->pr = pr ? pr : p2os_params_p2dx();
-    c->info.params = c->pr;
+    if (c->info.name[0] != '\0') {
+        snprintf(c->desc.name, HAL_NAME_MAX, "%s", c->info.name);
+    }
+}
+
+/* The description: a Pioneer 2DX's, with the model's front sonar ring. */
+static void describe_model(ctx_t *c)
+{
     c->desc = hal_robot_pioneer2dx();
     if (c->info.name[0] != '\0') {
         snprintf(c->desc.name, HAL_NAME_MAX, "%s", c->info.name);
     }
+    for (int i = 0; i < N_SONAR; i++) {
+        hal_sensor_desc *d = &c->desc.sensor[i];
+        d->x = (*c->pr->sonar)[i][0] / 1000.0;
+        d->y = (*c->pr->sonar)[i][1] / 1000.0;
+        d->heading = (*c->pr->sonar)[i][2] * DEG;
+    }
+}
+
+/* The factors for the subclass the robot named (or the subclass option's).
+ * 0, or -1 when the robot's subclass is unknown: guessed factors put the
+ * robot into walls (a p3dx-sh read with p2dx factors sees walls 3.7 times
+ * nearer than they are and under-reads its odometry by 16 %). */
+static int choose_params(ctx_t *c)
+{
+    const p2os_params *pr = p2os_params_for(c->info.subclass);
+    c->info.known_subclass = pr != NULL;
+    c->info.subclass_override = c->forced != NULL;
+    if (c->forced != NULL) {
+        pr = c->forced;
+    }
+    if (pr == NULL) {
+        char known[400];
+        return fail(c, -1,
+                    "%s: robot '%s' (%s) says it is of subclass '%s', whose conversion factors "
+                    "are not known (known: %s); if it is one of those, name it with --subclass "
+                    "NAME (docs/p2os.md)",
+                    c->device, c->info.name, c->info.cls, c->info.subclass,
+                    p2os_params_names(known, sizeof known));
+    }
+    c->pr = pr;
+    c->info.params = pr;
+    describe_model(c);
+    return 0;
 }
 
 /*
@@ -283,6 +321,37 @@ static int handshake(ctx_t *c)
     return 1;
 }
 
+/*
+ * The handshake at one rate. A link that fails during it (a TCP server that
+ * resets the connection it has just accepted, as MobileSim may; a serial
+ * adapter that hangs up) is reopened after sync_timeout and the handshake
+ * starts again at SYNC0, the way an unanswered SYNC is retried, sync_tries
+ * times at most. 0 synced, 1 not, -1 the link kept failing (c->err).
+ */
+static int handshake_at(ctx_t *c, long baud)
+{
+    for (int failures = 1;; failures++) {
+        int rc = handshake(c);
+        if (rc >= 0) {
+            return rc;
+        }
+        char why[sizeof c->err];
+        snprintf(why, sizeof why, "%s", c->err);
+        if (failures >= c->o.sync_tries) {
+            return fail(c, -1, "%s (the link failed during the SYNC handshake %d times)", why,
+                        failures);
+        }
+        p2os_sleep(c->o.sync_timeout);
+        char e[300];
+        if (p2os_io_open(&c->io, c->device, baud, e, sizeof e) != 0) {
+            return fail(c, -1, "%s (reopening after: %s)", e, why);
+        }
+        p2os_io_flush_input(&c->io);
+        p2os_parser_clear(&c->ps);
+        c->stats.open_retries++;
+    }
+}
+
 /* OPEN, ENABLE 1, SONAR 1. */
 static int start_server(ctx_t *c)
 {
@@ -325,13 +394,13 @@ static int op_open(void *p)
         p2os_io_flush_input(&c->io);
         p2os_parser_clear(&c->ps);
         n_tried++;
-        rc = handshake(c);
+        rc = handshake_at(c, order[k]);
         if (rc == 0) {
             c->info.baud = is_tcp ? 0 : order[k];
         }
     }
     if (rc < 0) {
-        return HAL_ERR_IO; /* err set by link_down */
+        return HAL_ERR_IO; /* err set by handshake_at */
     }
     if (rc > 0) {
         char rates[96] = "";
@@ -362,6 +431,11 @@ static int op_open(void *p)
                     c->device, (unsigned long long)good);
     }
     snprintf(c->info.device, sizeof c->info.device, "%s", c->device);
+    c->info.link = c->io.kind;
+    if (choose_params(c) != 0) {
+        p2os_io_close(&c->io);
+        return HAL_ERR_UNSUPPORTED;
+    }
     if (start_server(c) != 0) {
         return HAL_ERR_IO;
     }
@@ -750,6 +824,18 @@ int hal_p2os_init(hal_t *h, const char *device, const hal_p2os_opts *o, char *er
         }
         return HAL_ERR_ARG;
     }
+    const p2os_params *forced = NULL;
+    if (opt.subclass != NULL) {
+        forced = p2os_params_for(opt.subclass);
+        if (forced == NULL) {
+            char known[400];
+            if (err && errlen) {
+                snprintf(err, errlen, "subclass '%s' is not known; expected one of %s",
+                         opt.subclass, p2os_params_names(known, sizeof known));
+            }
+            return HAL_ERR_ARG;
+        }
+    }
     ctx_t *c = calloc(1, sizeof *c);
     if (c == NULL) {
         if (err && errlen) {
@@ -758,6 +844,8 @@ int hal_p2os_init(hal_t *h, const char *device, const hal_p2os_opts *o, char *er
         return HAL_ERR_IO;
     }
     c->o = opt;
+    c->o.subclass = NULL; /* not kept: the caller's string may go away */
+    c->forced = forced;
     if (c->o.baud == 0) {
         c->o.baud = 9600;
     }

@@ -13,12 +13,17 @@
  *   open        opens the port (termios raw 8N1, no flow control) and runs
  *               the connection sequence: SYNC0, SYNC1, SYNC2 (each echoed;
  *               the SYNC2 answer names the robot, its class and subclass,
- *               which selects the conversion factors), OPEN, ENABLE 1 (the
+ *               which selects the conversion factors: a subclass the table
+ *               does not know is refused with HAL_ERR_UNSUPPORTED unless the
+ *               subclass option names the model), OPEN, ENABLE 1 (the
  *               motors come up disabled), SONAR 1; then waits for the first
  *               information packet (SIP). Each SYNC is retried (sync_tries
  *               times, sync_timeout each); a robot that is still open from
  *               an earlier client (it sends SIPs) is sent CLOSE and synced
- *               again. With no answer at the first baud rate the others
+ *               again; a link that fails during the handshake (a TCP
+ *               server that resets the connection it just accepted) is
+ *               reopened and the handshake started again, sync_tries times
+ *               at most. With no answer at the first baud rate the others
  *               are tried (9600, 19200, 38400, 57600, 115200). HAL_ERR_IO
  *               with a message that says what was seen: nothing at all
  *               (wrong port, robot off, cable), bytes but no valid packet
@@ -56,6 +61,7 @@
 #include <stdint.h>
 
 #include "hal/hal.h"
+#include "hal/p2os/p2os_io.h"
 #include "hal/p2os/p2os_sip.h"
 
 #ifdef __cplusplus
@@ -71,13 +77,16 @@ typedef struct {
     double link_timeout;  /* s without a SIP: the link is lost (0.5) */
     double keepalive;     /* s: re-send the velocity, or PULSE (0.5) */
     int use_vel2;         /* drive with VEL2 instead of VEL + RVEL (0) */
+    const char *subclass; /* use this model's factors whatever the robot says
+                             (NULL: the robot's subclass, which must be known) */
 } hal_p2os_opts;
 
 hal_p2os_opts hal_p2os_default_opts(void);
 
 /* Make *h a backend for the robot on device ("tcp:HOST:PORT" or a serial
  * device path); not yet open. o NULL: the defaults. HAL_OK, or HAL_ERR_ARG
- * (no device, a bad option) / HAL_ERR_IO (out of memory) with err. */
+ * (no device, a bad option, a subclass option the table does not know) /
+ * HAL_ERR_IO (out of memory) with err. */
 int hal_p2os_init(hal_t *h, const char *device, const hal_p2os_opts *o, char *err, size_t errlen);
 
 /* What the robot said about itself, valid after open. */
@@ -85,9 +94,12 @@ typedef struct {
     char name[HAL_NAME_MAX];     /* SYNC2: the robot's name */
     char cls[HAL_NAME_MAX];      /* its class ("Pioneer") */
     char subclass[HAL_NAME_MAX]; /* its subclass ("p2dx") */
-    int known_subclass;          /* 0: unknown, the p2dx factors are used */
+    int known_subclass;          /* the robot's subclass is in the table */
+    int subclass_override;       /* the factors are the subclass option's */
     const p2os_params *params;   /* the conversion factors in use */
-    long baud;                   /* serial: the rate it answered at; TCP: 0 */
+    p2os_link_kind link;         /* serial port, pseudo-terminal or TCP */
+    long baud;                   /* serial: the rate it answered at (a pty
+                                    ignores it); TCP: 0 */
     char device[256];
 } hal_p2os_info;
 
@@ -102,6 +114,7 @@ typedef struct {
     uint64_t commands;      /* command packets sent */
     uint64_t link_losses;   /* times the link was lost */
     uint64_t reconnects;    /* times it came back */
+    uint64_t open_retries;  /* links reopened during open's handshake */
     int motors_on;          /* the last SIP's flags */
     int sonars_on;
     double battery_v;

@@ -12,6 +12,8 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
@@ -68,6 +70,32 @@ void p2os_io_init(p2os_io *io)
 int p2os_io_is_open(const p2os_io *io)
 {
     return io->fd >= 0;
+}
+
+const char *p2os_link_name(p2os_link_kind k)
+{
+    switch (k) {
+    case P2OS_LINK_PTY: return "pseudo-terminal";
+    case P2OS_LINK_TCP: return "TCP";
+    case P2OS_LINK_SERIAL: break;
+    }
+    return "serial port";
+}
+
+/* A pseudo-terminal takes any baud rate and ignores it. Linux numbers the
+ * Unix 98 pty slaves (/dev/pts/N) with majors 136..143 and the master
+ * multiplexer /dev/ptmx is 5:2; a symlink to either is still a pty. */
+static p2os_link_kind tty_kind(int fd)
+{
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISCHR(st.st_mode)) {
+        return P2OS_LINK_SERIAL;
+    }
+    unsigned ma = major(st.st_rdev), mi = minor(st.st_rdev);
+    if ((ma >= 136 && ma <= 143) || (ma == 5 && mi == 2)) {
+        return P2OS_LINK_PTY;
+    }
+    return P2OS_LINK_SERIAL;
 }
 
 static int set_err(char *err, size_t len, const char *fmt, const char *a, const char *b)
@@ -157,6 +185,7 @@ static int tcp_open(p2os_io *io, const char *spec, char *err, size_t errlen)
             setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
             io->fd = fd;
             io->is_tcp = 1;
+            io->kind = P2OS_LINK_TCP;
             io->baud = 0;
             freeaddrinfo(res);
             return 0;
@@ -197,6 +226,7 @@ int p2os_io_open(p2os_io *io, const char *device, long baud, char *err, size_t e
     }
     io->fd = fd;
     io->is_tcp = 0;
+    io->kind = tty_kind(fd);
     if (serial_setup(io, baud, err, errlen) != 0) {
         close(fd);
         io->fd = -1;

@@ -21,9 +21,17 @@
 extern "C" {
 #endif
 
+/* What kind of link a device is: only a real serial line has a baud rate. */
+typedef enum {
+    P2OS_LINK_SERIAL = 0, /* a serial port (or USB-serial adapter) */
+    P2OS_LINK_PTY = 1,    /* a pseudo-terminal (/dev/pts/N, /dev/ptmx): no baud rate */
+    P2OS_LINK_TCP = 2,    /* tcp:HOST:PORT */
+} p2os_link_kind;
+
 typedef struct {
     int fd;           /* -1 when closed */
     int is_tcp;
+    p2os_link_kind kind;
     char name[256];   /* the device as given */
     long baud;        /* serial: the rate set; TCP: 0 */
     uint64_t bytes_in, bytes_out;
@@ -40,6 +48,8 @@ void p2os_io_init(p2os_io *io);
  * baud ignored, connect waits up to 3 s). 0, or -1 with err. */
 int p2os_io_open(p2os_io *io, const char *device, long baud, char *err, size_t errlen);
 int p2os_io_is_open(const p2os_io *io);
+/* "serial port", "pseudo-terminal", "TCP". */
+const char *p2os_link_name(p2os_link_kind k);
 /* Serial: change the rate (and drop what is buffered). TCP: no-op. */
 int p2os_io_set_baud(p2os_io *io, long baud, char *err, size_t errlen);
 /* Drop bytes received and not yet read. */

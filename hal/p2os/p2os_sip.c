@@ -4,18 +4,51 @@
 
 #include <ctype.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "hal/p2os/p2os_cmd.h"
 
-/* From ARIA's params/p2dx.p, p2de.p, p2d8.p, p3dx.p. The .p files write the
- * angle factor rounded as 0.00153; it is 2 pi / 4096 = 0.0015340. */
+/* The front sonar rings of ARIA's params files: the 2DX-sized bodies, and
+ * the 4-wheel AT bodies whose ring sits 78 mm further forward. */
+static const p2os_sonar_ring ring_dx = {
+    {69, 136, 90},   {114, 119, 50},  {148, 78, 30},   {166, 27, 10},
+    {166, -27, -10}, {148, -78, -30}, {114, -119, -50}, {69, -136, -90},
+};
+static const p2os_sonar_ring ring_at = {
+    {147, 136, 90},  {193, 119, 50},  {227, 79, 30},   {245, 27, 10},
+    {245, -27, -10}, {227, -79, -30}, {193, -119, -50}, {147, -136, -90},
+};
+
+/*
+ * One row per subclass, copied by hand from ARIA's robot parameter files,
+ * params/<subclass>.p of ARIA 2.9 (as in AriaCoda): DistConvFactor,
+ * AngleConvFactor, VelConvFactor, RangeConvFactor, DiffConvFactor,
+ * Vel2Divisor, MaxVelocity, MaxRVelocity, RobotRadius, RobotWidth,
+ * RobotLengthFront, RobotLengthRear, SonarUnit 0..7. The files write the
+ * angle factor rounded as 0.00153; it is 2 pi / 4096 = 0.0015340. Where a
+ * file gives RobotLengthFront/Rear as 0 (p2pb, p2pp, peoplebot-sh) ARIA
+ * takes half of RobotLength (513 mm): 256.5 each.
+ */
 const p2os_params p2os_params_table[] = {
-    {"p2dx", 0.84, 0.001534, 1.0, 0.268, 0.0056, 20.0, 2200.0, 500.0},
-    {"p2de", 0.969, 0.001534, 1.0, 0.268, 0.0056, 20.0, 2200.0, 500.0},
-    {"p2d8", 0.485, 0.001534, 1.0, 1.0, 0.0056, 20.0, 2200.0, 500.0},
-    {"p3dx", 0.485, 0.001534, 1.0, 1.0, 0.0056, 20.0, 2200.0, 500.0},
-    {NULL, 0, 0, 0, 0, 0, 0, 0, 0},
+    /* subclass      dist   angle     vel  range  diff    vel2  maxv    maxrv  radius width front  rear   sonar */
+    {"p2dx",         0.84,  0.001534, 1.0, 0.268, 0.0056, 20.0, 2200.0, 500.0, 250.0, 425.0, 210.0, 301.0, &ring_dx},
+    {"p2de",         0.969, 0.001534, 1.0, 0.268, 0.0056, 20.0, 2200.0, 500.0, 250.0, 425.0, 210.0, 301.0, &ring_dx},
+    {"p2df",         0.485, 0.001534, 1.0, 0.268, 0.006,  20.0, 2200.0, 500.0, 250.0, 425.0, 210.0, 301.0, &ring_dx},
+    {"p2d8",         0.485, 0.001534, 1.0, 1.0,   0.0056, 20.0, 2200.0, 500.0, 250.0, 425.0, 210.0, 301.0, &ring_dx},
+    {"p2d8+",        0.485, 0.001534, 1.0, 1.0,   0.0056, 20.0, 2200.0, 500.0, 250.0, 425.0, 210.0, 301.0, &ring_dx},
+    {"p2at",         1.32,  0.001534, 1.0, 0.268, 0.0034, 20.0, 1200.0, 300.0, 500.0, 505.0, 313.0, 313.0, &ring_at},
+    {"p2at8",        1.32,  0.001534, 1.0, 1.0,   0.0034, 20.0, 1200.0, 300.0, 500.0, 505.0, 313.0, 313.0, &ring_at},
+    {"p2at8+",       0.465, 0.001534, 1.0, 1.0,   0.0034, 20.0, 1200.0, 300.0, 500.0, 505.0, 313.0, 313.0, &ring_at},
+    {"p2ce",         0.826, 0.001534, 1.0, 0.268, 0.0057, 20.0, 2200.0, 500.0, 250.0, 425.0, 210.0, 301.0, &ring_dx},
+    {"p2pb",         0.424, 0.001534, 1.0, 0.268, 0.0056, 20.0, 2200.0, 500.0, 300.0, 425.0, 256.5, 256.5, &ring_dx},
+    {"p2pp",         0.485, 0.001534, 1.0, 0.268, 0.006,  20.0, 2200.0, 500.0, 300.0, 425.0, 256.5, 256.5, &ring_dx},
+    {"p3dx",         0.485, 0.001534, 1.0, 1.0,   0.0056, 20.0, 2200.0, 500.0, 250.0, 425.0, 210.0, 301.0, &ring_dx},
+    {"p3dx-sh",      1.0,   0.001534, 1.0, 1.0,   0.0056, 20.0, 2200.0, 500.0, 250.0, 425.0, 210.0, 301.0, &ring_dx},
+    {"p3at",         0.465, 0.001534, 1.0, 1.0,   0.0034, 20.0, 1200.0, 300.0, 500.0, 505.0, 313.0, 313.0, &ring_at},
+    {"p3at-sh",      1.0,   0.001534, 1.0, 1.0,   0.0034, 20.0, 1200.0, 300.0, 500.0, 505.0, 313.0, 313.0, &ring_at},
+    {"peoplebot-sh", 1.0,   0.001534, 1.0, 1.0,   0.006,  20.0, 2200.0, 500.0, 340.0, 425.0, 256.5, 256.5, &ring_dx},
+    {NULL, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, NULL},
 };
 
 static int eq_nocase(const char *a, const char *b)
@@ -47,6 +80,20 @@ const p2os_params *p2os_params_for(const char *subclass)
 const p2os_params *p2os_params_p2dx(void)
 {
     return &p2os_params_table[0];
+}
+
+const char *p2os_params_names(char *buf, size_t len)
+{
+    size_t off = 0;
+    if (len == 0) {
+        return buf;
+    }
+    buf[0] = '\0';
+    for (const p2os_params *p = p2os_params_table; p->subclass != NULL && off < len; p++) {
+        int n = snprintf(buf + off, len - off, "%s%s", off ? ", " : "", p->subclass);
+        off += n > 0 ? (size_t)n : 0;
+    }
+    return buf;
 }
 
 int p2os_sip_parse(const p2os_packet *p, p2os_sip *s)

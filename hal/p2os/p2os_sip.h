@@ -26,6 +26,7 @@
 #ifndef P2OS_SIP_H
 #define P2OS_SIP_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "hal/p2os/p2os_packet.h"
@@ -34,7 +35,12 @@
 extern "C" {
 #endif
 
-/* Conversion factors and limits of one robot model (ARIA's params/<sub>.p). */
+/* The front sonar ring of a model: sonars 0..7, each x mm, y mm, heading
+ * degrees (ARIA's SonarUnit lines). */
+typedef int16_t p2os_sonar_ring[8][3];
+
+/* Conversion factors, limits and geometry of one robot model (ARIA's
+ * params/<subclass>.p). */
 typedef struct {
     const char *subclass;
     double dist_conv;  /* mm per position unit */
@@ -45,15 +51,21 @@ typedef struct {
     double vel2_div;   /* mm/s per VEL2 wheel count */
     double max_vel;    /* mm/s, the model's top translational speed */
     double max_rvel;   /* deg/s, the model's top rotational speed */
+    double radius;     /* mm, RobotRadius */
+    double width;      /* mm, RobotWidth */
+    double length_front, length_rear; /* mm from the centre of rotation */
+    const p2os_sonar_ring *sonar;     /* the front ring's poses */
 } p2os_params;
 
-/* The models known, ending with a NULL subclass: p2dx, p2de, p2d8, p3dx.
- */
+/* The models known, one per subclass, ending with a NULL subclass: the
+ * Pioneer 2 and 3 family of ARIA's params folder (docs/p2os.md). */
 extern const p2os_params p2os_params_table[];
 /* A model by subclass (case-insensitive), or NULL when unknown. */
 const p2os_params *p2os_params_for(const char *subclass);
-/* The Pioneer 2DX's (the default when the robot names no known subclass). */
+/* The Pioneer 2DX's (before a robot has named its subclass). */
 const p2os_params *p2os_params_p2dx(void);
+/* The known subclasses, ", "-separated, into buf (for messages). */
+const char *p2os_params_names(char *buf, size_t len);
 
 #define P2OS_SIP_MIN 19 /* data bytes before the sonar readings */
 #define P2OS_SIP_MAX_SONAR ((P2OS_DATA_MAX - P2OS_SIP_MIN) / 3) /* 59 */

@@ -49,8 +49,9 @@ check "the device is a pty ($dev)" $ok
 timeout 120 ./fgctl --hal p2os "$dev" --goal "$goal" --log "$tmp/run.lcmlog" 2>"$tmp/fgctl.err"
 rc=$?
 check "fgctl reaches the goal (exit 0, got $rc)" $rc
-grep -q 'robot r1 (Pioneer p2dx) on /dev/pts/.* at 9600 baud' "$tmp/fgctl.err"
-check "fgctl says what answered" $?
+grep -Eq 'robot r1 \(Pioneer p2dx\) on /dev/pts/[0-9]+, a pseudo-terminal$' "$tmp/fgctl.err" &&
+  ! grep -q 'baud' "$tmp/fgctl.err"
+check "fgctl says what answered, on a pty without a baud rate" $?
 grep -q 'reached the goal' "$tmp/fgctl.err"
 check "fgctl reports the goal reached" $?
 stop_sim
@@ -104,7 +105,7 @@ check "the emulator listens on $dev" $?
 timeout 60 ./fgctl --hal p2os "$dev" --goal 3,0.5 2>"$tmp/fgctl.err"
 rc=$?
 check "fgctl over TCP reaches 3,0.5 (exit 0, got $rc)" $rc
-grep -q "robot r1 (Pioneer p2dx) on tcp:127.0.0.1:$port\$" "$tmp/fgctl.err"
+grep -q "robot r1 (Pioneer p2dx) on tcp:127.0.0.1:$port, TCP\$" "$tmp/fgctl.err"
 check "fgctl over TCP says what answered" $?
 stop_sim
 check "the TCP emulator exits 0" $?

@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <math.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <pthread.h>
 #include <setjmp.h>
 #include <signal.h>
@@ -125,6 +126,199 @@ static int read_for(hal_t *h, double seconds, hal_frame *f)
     return n;
 }
 
+/* ---- a hand-made robot: MobileSim's answers, any subclass ---- */
+
+/* What MobileSim does, without the physics: it answers SYNC0, SYNC1, SYNC2
+ * (name "r1", type "Pioneer", the subclass it is told), and after OPEN
+ * sends a SIP every 0.1 s: each 100 position units further along X, sonar 3
+ * at 1000 range units, the others at 4000; the I/O block and newer
+ * firmware's fields follow. Over TCP the first `resets` connections are
+ * reset as soon as they are accepted. */
+typedef struct {
+    int fd;                  /* the robot's end: a pty master, or -1 until accepted */
+    int listen_fd;           /* TCP: the listening socket, or -1 */
+    const char *subclass;
+    int resets;              /* TCP: connections to reset at once */
+    volatile sig_atomic_t stop;
+    int accepted, sips;      /* counts, read after the join */
+    pthread_t th;
+} fake_t;
+
+static void fake_send(int fd, const p2os_packet *p)
+{
+    uint8_t b[P2OS_PACKET_MAX];
+    int n = p2os_packet_encode(p, b, sizeof b);
+    if (n > 0 && write(fd, b, (size_t)n) != n) {
+        /* the client went away: it is gone, fine */
+    }
+}
+
+static void fake_sync_answer(int fd, uint8_t type, const char *subclass)
+{
+    p2os_packet p;
+    memset(&p, 0, sizeof p);
+    p.type = type;
+    if (type == P2OS_SYNC2) {
+        char names[96];
+        int n = snprintf(names, sizeof names, "r1%cPioneer%c%s", 0, 0, subclass);
+        memcpy(p.data, names, (size_t)n + 1);
+        p.len = (uint8_t)(n + 1);
+    }
+    fake_send(fd, &p);
+}
+
+static void fake_sip(fake_t *f, uint16_t x)
+{
+    p2os_sip s;
+    memset(&s, 0, sizeof s);
+    s.type = P2OS_PKT_SIP_MOVING;
+    s.x = x;
+    s.y = 2000;
+    s.battery = 130;
+    s.flags = 0x1F;
+    s.n_sonar = 8;
+    for (int i = 0; i < 8; i++) {
+        s.sonar_num[i] = (uint8_t)i;
+        s.sonar_range[i] = i == 3 ? 1000 : 4000;
+    }
+    s.has_io = 1;
+    p2os_packet p;
+    assert_int_equal(p2os_sip_encode(&s, &p), 0);
+    for (int i = 0; i < 12 && p.len < P2OS_DATA_MAX; i++) {
+        p.data[p.len++] = 0; /* battery x10, charge state, rotvel, fault flags, ... */
+    }
+    fake_send(f->fd, &p);
+    f->sips++;
+}
+
+/* Serve one connection until it closes or stop. */
+static void fake_serve(fake_t *f)
+{
+    p2os_parser ps;
+    p2os_parser_init(&ps);
+    int synced = 0, open = 0;
+    uint16_t x = 1000;
+    double next_sip = 0;
+    while (!f->stop) {
+        struct pollfd pfd = {f->fd, POLLIN, 0};
+        if (poll(&pfd, 1, 10) == 1) {
+            uint8_t b[256];
+            ssize_t n = read(f->fd, b, sizeof b);
+            if (n <= 0 && f->listen_fd >= 0) {
+                return; /* the TCP client went away */
+            }
+            if (n <= 0) {
+                /* Nobody has the pty open: a robot waits for the next. */
+                open = synced = 0;
+                p2os_sleep(0.01);
+                continue;
+            }
+            p2os_parser_feed(&ps, b, (size_t)n);
+        }
+        p2os_packet p;
+        while (p2os_parser_next(&ps, &p)) {
+            if (!open && p.type <= P2OS_SYNC2 && !(synced && p.type == P2OS_OPEN)) {
+                fake_sync_answer(f->fd, p.type, f->subclass);
+                synced = p.type == P2OS_SYNC2;
+            } else if (synced && p.type == P2OS_OPEN) {
+                open = 1;
+            } else if (open && p.type == P2OS_CLOSE) {
+                open = synced = 0;
+            }
+        }
+        if (open && p2os_clock() >= next_sip) {
+            next_sip = p2os_clock() + 0.1;
+            fake_sip(f, x);
+            x = (uint16_t)((x + 100) & 0x7FFF);
+        }
+    }
+}
+
+static void *fake_thread(void *p)
+{
+    fake_t *f = p;
+    if (f->listen_fd < 0) {
+        fake_serve(f);
+        return NULL;
+    }
+    while (!f->stop) {
+        struct pollfd pfd = {f->listen_fd, POLLIN, 0};
+        if (poll(&pfd, 1, 10) != 1) {
+            continue;
+        }
+        int c = accept(f->listen_fd, NULL, NULL);
+        if (c < 0) {
+            continue;
+        }
+        f->accepted++;
+        if (f->resets > 0) {
+            f->resets--;
+            /* Linger 0: close sends a reset, as a server that drops the
+             * connection it has just accepted does. */
+            struct linger lg = {1, 0};
+            setsockopt(c, SOL_SOCKET, SO_LINGER, &lg, sizeof lg);
+            close(c);
+            continue;
+        }
+        f->fd = c;
+        fake_serve(f);
+        close(c);
+        f->fd = -1;
+    }
+    return NULL;
+}
+
+/* A fake robot on a new pty; *dev gets the client's end. */
+static void fake_start_pty(fake_t *f, const char *subclass, char *dev, size_t devlen)
+{
+    memset(f, 0, sizeof *f);
+    f->listen_fd = -1;
+    f->subclass = subclass;
+    f->fd = posix_openpt(O_RDWR | O_NOCTTY);
+    assert_true(f->fd >= 0);
+    assert_int_equal(grantpt(f->fd), 0);
+    assert_int_equal(unlockpt(f->fd), 0);
+    struct termios t;
+    tcgetattr(f->fd, &t);
+    cfmakeraw(&t);
+    tcsetattr(f->fd, TCSANOW, &t);
+    snprintf(dev, devlen, "%s", ptsname(f->fd));
+    assert_int_equal(pthread_create(&f->th, NULL, fake_thread, f), 0);
+}
+
+/* A fake robot listening on 127.0.0.1; *dev gets tcp:127.0.0.1:PORT. */
+static void fake_start_tcp(fake_t *f, const char *subclass, int resets, char *dev, size_t devlen)
+{
+    memset(f, 0, sizeof *f);
+    f->fd = -1;
+    f->subclass = subclass;
+    f->resets = resets;
+    f->listen_fd = socket(AF_INET, SOCK_STREAM, 0);
+    assert_true(f->listen_fd >= 0);
+    struct sockaddr_in a;
+    memset(&a, 0, sizeof a);
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    assert_int_equal(bind(f->listen_fd, (struct sockaddr *)&a, sizeof a), 0);
+    assert_int_equal(listen(f->listen_fd, 4), 0);
+    socklen_t al = sizeof a;
+    getsockname(f->listen_fd, (struct sockaddr *)&a, &al);
+    snprintf(dev, devlen, "tcp:127.0.0.1:%d", ntohs(a.sin_port));
+    assert_int_equal(pthread_create(&f->th, NULL, fake_thread, f), 0);
+}
+
+static void fake_stop(fake_t *f)
+{
+    f->stop = 1;
+    pthread_join(f->th, NULL);
+    if (f->fd >= 0) {
+        close(f->fd);
+    }
+    if (f->listen_fd >= 0) {
+        close(f->listen_fd);
+    }
+}
+
 /* ---- the tests ---- */
 
 static void test_connect_and_frames(void **st)
@@ -144,6 +338,7 @@ static void test_connect_and_frames(void **st)
     assert_true(info.known_subclass);
     assert_ptr_equal(info.params, p2os_params_for("p2dx"));
     assert_int_equal(info.baud, 9600);
+    assert_int_equal(info.link, P2OS_LINK_PTY); /* the banner gives no baud rate */
 
     hal_robot_desc d;
     assert_int_equal(hal_describe(&h, &d), HAL_OK);
@@ -359,6 +554,7 @@ static void test_tcp(void **st)
         assert_string_equal(info.subclass, "p3dx");
         assert_near(info.params->dist_conv, 0.485, 0);
         assert_int_equal(info.baud, 0);
+        assert_int_equal(info.link, P2OS_LINK_TCP);
         hal_frame f;
         hal_cmd c = {0.3, 0.0};
         double end = hal_now(&h) + 1.5;
@@ -800,6 +996,124 @@ static ctl_result_t drive(rig_t *r, hal_t *h, double gx, double gy, step_ctx *sc
     return ctl_run(h, &def, &o, rep);
 }
 
+/* Frames from the hand-made robot with p3dx-sh's factors: sonar 3 at 1000
+ * units is 1 m, the others 4 m, and the position moves in steps of 100 mm. */
+static void check_p3dx_sh_frames(hal_t *h)
+{
+    hal_frame f;
+    double x0 = NAN;
+    int n = 0;
+    for (int k = 0; k < 8; k++) {
+        if (hal_read(h, &f, 1.0) != HAL_OK) {
+            continue;
+        }
+        n++;
+        assert_near(f.range[3], 1.0, 1e-12);
+        assert_near(f.range[0], 4.0, 1e-12);
+        if (isnan(x0)) {
+            x0 = f.x;
+        }
+        double steps = f.x / 0.1;
+        assert_near(steps, round(steps), 1e-6);
+    }
+    assert_true(n >= 5);
+    assert_true(f.x > x0);
+}
+
+/* MobileSim's P3-DX: subclass p3dx-sh, distance and sonar factors 1.0. */
+static void test_mobilesim_subclass(void **st)
+{
+    (void)st;
+    static fake_t fk; /* static: a failed assertion leaves its thread running */
+    char dev[128];
+    fake_start_pty(&fk, "p3dx-sh", dev, sizeof dev);
+    hal_t h;
+    hal_p2os_opts o = fast_opts();
+    open_hal(&h, dev, &o);
+    hal_p2os_info info;
+    assert_int_equal(hal_p2os_get_info(&h, &info), HAL_OK);
+    assert_string_equal(info.cls, "Pioneer");
+    assert_string_equal(info.subclass, "p3dx-sh");
+    assert_true(info.known_subclass);
+    assert_false(info.subclass_override);
+    assert_ptr_equal(info.params, p2os_params_for("p3dx-sh"));
+    assert_int_equal(info.link, P2OS_LINK_PTY);
+    hal_robot_desc d;
+    assert_int_equal(hal_describe(&h, &d), HAL_OK);
+    assert_near(d.sensor[3].x, 0.166, 1e-12);
+    check_p3dx_sh_frames(&h);
+    hal_close(&h);
+    fake_stop(&fk);
+}
+
+/* A subclass nobody knows is refused, before OPEN; --subclass names it. */
+static void test_unknown_subclass(void **st)
+{
+    (void)st;
+    static fake_t fk; /* static: a failed assertion leaves its thread running */
+    char dev[128], err[512];
+    fake_start_pty(&fk, "p9zz", dev, sizeof dev);
+    hal_t h;
+    hal_p2os_opts o = fast_opts();
+    assert_int_equal(hal_p2os_init(&h, dev, &o, err, sizeof err), HAL_OK);
+    assert_int_equal(hal_open(&h), HAL_ERR_UNSUPPORTED);
+    const char *e = hal_error(&h);
+    assert_non_null(strstr(e, dev));
+    assert_non_null(strstr(e, "subclass 'p9zz'"));
+    assert_non_null(strstr(e, "p3dx-sh"));      /* what is known */
+    assert_non_null(strstr(e, "--subclass NAME")); /* what to do */
+    hal_close(&h);
+    p2os_sleep(0.3);
+    assert_int_equal(fk.sips, 0); /* never opened: the robot did not move */
+
+    o.subclass = "p3dx-sh";
+    open_hal(&h, dev, &o);
+    hal_p2os_info info;
+    assert_int_equal(hal_p2os_get_info(&h, &info), HAL_OK);
+    assert_string_equal(info.subclass, "p9zz");
+    assert_false(info.known_subclass);
+    assert_true(info.subclass_override);
+    assert_ptr_equal(info.params, p2os_params_for("p3dx-sh"));
+    check_p3dx_sh_frames(&h);
+    hal_close(&h);
+    fake_stop(&fk);
+
+    o.subclass = "p9zz";
+    assert_int_equal(hal_p2os_init(&h, "/dev/ttyS0", &o, err, sizeof err), HAL_ERR_ARG);
+    assert_non_null(strstr(err, "subclass 'p9zz' is not known"));
+    assert_non_null(strstr(err, "p2dx, p2de"));
+}
+
+/* A server that resets the connection it has just accepted: open reopens
+ * it and syncs again, as after an unanswered SYNC, sync_tries times. */
+static void test_tcp_reset_after_accept(void **st)
+{
+    (void)st;
+    static fake_t fk; /* static: a failed assertion leaves its thread running */
+    char dev[128], err[512];
+    fake_start_tcp(&fk, "p3dx-sh", 1, dev, sizeof dev);
+    hal_t h;
+    hal_p2os_opts o = fast_opts();
+    open_hal(&h, dev, &o);
+    hal_p2os_stats hs;
+    assert_int_equal(hal_p2os_get_stats(&h, &hs), HAL_OK);
+    assert_int_equal(hs.open_retries, 1);
+    check_p3dx_sh_frames(&h);
+    hal_close(&h);
+    fake_stop(&fk);
+    assert_int_equal(fk.accepted, 2);
+
+    /* Reset every time: open gives up after sync_tries connections. */
+    fake_start_tcp(&fk, "p3dx-sh", 100, dev, sizeof dev);
+    assert_int_equal(hal_p2os_init(&h, dev, &o, err, sizeof err), HAL_OK);
+    assert_int_equal(hal_open(&h), HAL_ERR_IO);
+    assert_non_null(strstr(hal_error(&h), dev));
+    assert_non_null(strstr(hal_error(&h), "during the SYNC handshake 3 times"));
+    hal_close(&h);
+    fake_stop(&fk);
+    assert_int_equal(fk.accepted, 3);
+}
+
 static void test_ctl_reaches_goal(void **st)
 {
     (void)st;
@@ -895,6 +1209,9 @@ int main(void)
         cmocka_unit_test(test_aria_like_client),
         cmocka_unit_test(test_robot_still_open),
         cmocka_unit_test(test_drop_and_reconnect),
+        cmocka_unit_test(test_mobilesim_subclass),
+        cmocka_unit_test(test_unknown_subclass),
+        cmocka_unit_test(test_tcp_reset_after_accept),
         cmocka_unit_test(test_ctl_reaches_goal),
         cmocka_unit_test(test_ctl_robot_drops),
         cmocka_unit_test(test_ctl_interrupted),

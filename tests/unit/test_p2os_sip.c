@@ -342,6 +342,85 @@ static void test_params(void **st)
     assert_near(4096 * p2os_params_p2dx()->angle_conv, 2 * M_PI, 1e-3);
 }
 
+/*
+ * Every subclass of the Pioneer 2 and 3 family in ARIA's params folder, with
+ * the factors its params/<subclass>.p gives (typed here from the files, not
+ * from the table under test), read through a SIP such as MobileSim sends:
+ * robot type "Pioneer", subtype the subclass, the I/O block and newer
+ * firmware's fields after the sonars.
+ */
+static const struct {
+    const char *name;
+    double dist, range, diff, max_vel, max_rvel;
+    int sonar3_x; /* mm: the front ring of an AT sits further forward */
+} aria_models[] = {
+    {"p2dx", 0.84, 0.268, 0.0056, 2200, 500, 166},    {"p2de", 0.969, 0.268, 0.0056, 2200, 500, 166},
+    {"p2df", 0.485, 0.268, 0.006, 2200, 500, 166},    {"p2d8", 0.485, 1.0, 0.0056, 2200, 500, 166},
+    {"p2d8+", 0.485, 1.0, 0.0056, 2200, 500, 166},    {"p2at", 1.32, 0.268, 0.0034, 1200, 300, 245},
+    {"p2at8", 1.32, 1.0, 0.0034, 1200, 300, 245},     {"p2at8+", 0.465, 1.0, 0.0034, 1200, 300, 245},
+    {"p2ce", 0.826, 0.268, 0.0057, 2200, 500, 166},   {"p2pb", 0.424, 0.268, 0.0056, 2200, 500, 166},
+    {"p2pp", 0.485, 0.268, 0.006, 2200, 500, 166},    {"p3dx", 0.485, 1.0, 0.0056, 2200, 500, 166},
+    {"p3dx-sh", 1.0, 1.0, 0.0056, 2200, 500, 166},    {"p3at", 0.465, 1.0, 0.0034, 1200, 300, 245},
+    {"p3at-sh", 1.0, 1.0, 0.0034, 1200, 300, 245},    {"peoplebot-sh", 1.0, 1.0, 0.006, 2200, 500, 166},
+};
+#define N_ARIA_MODELS (sizeof aria_models / sizeof aria_models[0])
+
+static void test_aria_models(void **st)
+{
+    (void)st;
+    size_t rows = 0;
+    while (p2os_params_table[rows].subclass != NULL) {
+        rows++;
+    }
+    assert_int_equal(rows, N_ARIA_MODELS); /* every row is checked below */
+    for (size_t k = 0; k < N_ARIA_MODELS; k++) {
+        const char *name = aria_models[k].name;
+        const p2os_params *pr = p2os_params_for(name);
+        if (pr == NULL) {
+            fail_msg("subclass %s is not in the table", name);
+        }
+        assert_string_equal(pr->subclass, name);
+        assert_near(pr->dist_conv, aria_models[k].dist, 0);
+        assert_near(pr->range_conv, aria_models[k].range, 0);
+        assert_near(pr->diff_conv, aria_models[k].diff, 0);
+        assert_near(pr->vel_conv, 1.0, 0);
+        assert_near(pr->vel2_div, 20.0, 0);
+        assert_near(pr->angle_conv, 0.001534, 0);
+        assert_near(pr->max_vel, aria_models[k].max_vel, 0);
+        assert_near(pr->max_rvel, aria_models[k].max_rvel, 0);
+        assert_int_equal((*pr->sonar)[3][0], aria_models[k].sonar3_x);
+        assert_int_equal((*pr->sonar)[3][2], 10); /* the headings are the same on all */
+        assert_int_equal((*pr->sonar)[0][2], 90);
+
+        /* Two SIPs: 5000 position units ahead, sonar 3 at 1234 range units. */
+        unsigned nums[2] = {3, 9}, ranges[2] = {1234, 700};
+        p2os_packet p;
+        p2os_sip s;
+        p2os_odom o;
+        p2os_odom_reset(&o);
+        build_sip(&p, 1000, 2000, 0, 0, 0, 130, 0, 0, 0x1F, 0, 2, nums, ranges, 1, 12);
+        assert_int_equal(p2os_sip_parse(&p, &s), 0);
+        p2os_odom_update(&o, pr, &s);
+        build_sip(&p, 6000, 2000, 0, 300, 300, 130, 0, 0, 0x1F, 0, 2, nums, ranges, 1, 12);
+        assert_int_equal(p2os_sip_parse(&p, &s), 0);
+        p2os_odom_update(&o, pr, &s);
+        assert_near(o.x, 5000 * aria_models[k].dist / 1000.0, 1e-9);
+        assert_near(o.y, 0.0, 1e-12);
+        assert_int_equal(s.sonar_num[0], 3);
+        assert_near(s.sonar_range[0] * pr->range_conv, 1234 * aria_models[k].range, 1e-9);
+    }
+    /* Names are matched as ARIA matches them: case aside, exactly. */
+    assert_ptr_equal(p2os_params_for("P3DX-SH"), p2os_params_for("p3dx-sh"));
+    assert_null(p2os_params_for("p3dx-s"));
+    assert_null(p2os_params_for("p3dx-sh-lms1xx"));
+    char names[400];
+    p2os_params_names(names, sizeof names);
+    assert_non_null(strstr(names, "p2dx, p2de, "));
+    assert_non_null(strstr(names, ", peoplebot-sh"));
+    p2os_params_names(names, 8); /* a short buffer is cut, not overrun */
+    assert_true(strlen(names) < 8);
+}
+
 static void test_motion_args(void **st)
 {
     (void)st;
@@ -395,6 +474,7 @@ int main(void)
         cmocka_unit_test(test_odometry_start_frame),
         cmocka_unit_test(test_odometry_reanchor),
         cmocka_unit_test(test_params),
+        cmocka_unit_test(test_aria_models),
         cmocka_unit_test(test_motion_args),
         cmocka_unit_test(test_norm_angle),
     };
