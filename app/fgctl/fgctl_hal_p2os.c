@@ -236,6 +236,12 @@ static int p2os_create(const fgctl_args_t *a, hal_t *h, char *err, size_t errlen
         }
         o.baud = a->baud;
     }
+    if (a->subclass != NULL && p2os_params_for(a->subclass) == NULL) {
+        char known[400];
+        snprintf(err, errlen, "--subclass %s: not a model fgctl knows; expected one of %s",
+                 a->subclass, p2os_params_names(known, sizeof known));
+        return -1;
+    }
     o.subclass = a->subclass;
     glue_t *g = calloc(1, sizeof *g);
     if (g == NULL) {

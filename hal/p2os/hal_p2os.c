@@ -322,6 +322,26 @@ static int handshake(ctx_t *c)
 }
 
 /*
+ * Open the device. A TCP server that resets the connection while it is
+ * being set up is tried again after sync_timeout, sync_tries times in all,
+ * as a handshake that fails is; a refused connection or a missing device
+ * fails at once. 0, or -1 with e.
+ */
+static int open_link(ctx_t *c, long baud, char *e, size_t elen)
+{
+    for (int tries = 1;; tries++) {
+        if (p2os_io_open(&c->io, c->device, baud, e, elen) == 0) {
+            return 0;
+        }
+        if (!c->io.transient || tries >= c->o.sync_tries) {
+            return -1;
+        }
+        c->stats.open_retries++;
+        p2os_sleep(c->o.sync_timeout);
+    }
+}
+
+/*
  * The handshake at one rate. A link that fails during it (a TCP server that
  * resets the connection it has just accepted, as MobileSim may; a serial
  * adapter that hangs up) is reopened after sync_timeout and the handshake
@@ -343,7 +363,7 @@ static int handshake_at(ctx_t *c, long baud)
         }
         p2os_sleep(c->o.sync_timeout);
         char e[300];
-        if (p2os_io_open(&c->io, c->device, baud, e, sizeof e) != 0) {
+        if (open_link(c, baud, e, sizeof e) != 0) {
             return fail(c, -1, "%s (reopening after: %s)", e, why);
         }
         p2os_io_flush_input(&c->io);
@@ -371,7 +391,7 @@ static int op_open(void *p)
     }
     char e[300];
     const long first = c->o.baud ? c->o.baud : 9600;
-    if (p2os_io_open(&c->io, c->device, first, e, sizeof e) != 0) {
+    if (open_link(c, first, e, sizeof e) != 0) {
         return fail(c, HAL_ERR_IO, "%s", e);
     }
     /* The first rate, then (serial, autobaud) the others in order. */

@@ -194,6 +194,9 @@ static int tcp_open(p2os_io *io, const char *spec, char *err, size_t errlen)
         close(fd);
     }
     freeaddrinfo(res);
+    /* A server that accepted and at once dropped the connection (MobileSim
+     * may): it is there, so trying again may work; refused is not. */
+    io->transient = last_errno == ECONNRESET || last_errno == ECONNABORTED || last_errno == EPIPE;
     return set_err(err, errlen, "%s: cannot connect: %s; is the robot server (MobileSim, or "
                    "./sim --p2os-tcp) listening there?", io->name, strerror(last_errno));
 }

@@ -34,6 +34,8 @@ typedef struct {
     p2os_link_kind kind;
     char name[256];   /* the device as given */
     long baud;        /* serial: the rate set; TCP: 0 */
+    int transient;    /* the last open failed in a way worth retrying: the
+                         server accepted the connection and reset it */
     uint64_t bytes_in, bytes_out;
 } p2os_io;
 
@@ -45,7 +47,8 @@ int p2os_baud_ok(long baud);
 
 void p2os_io_init(p2os_io *io);
 /* Open the device (serial: at baud, which must be one of p2os_bauds; TCP:
- * baud ignored, connect waits up to 3 s). 0, or -1 with err. */
+ * baud ignored, connect waits up to 3 s). 0, or -1 with err (and
+ * io->transient set when a TCP server reset the connection it accepted). */
 int p2os_io_open(p2os_io *io, const char *device, long baud, char *err, size_t errlen);
 int p2os_io_is_open(const p2os_io *io);
 /* "serial port", "pseudo-terminal", "TCP". */
