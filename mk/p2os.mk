@@ -71,7 +71,10 @@ $(BUILD)/tests/test_p2os_log: $(BUILD)/san/tests/unit/test_p2os_log.o $(P2OS_SAN
 TESTS += $(P2OS_TESTS)
 
 # End to end: ./sim --p2os and ./fgctl --hal p2os over a pty and TCP.
-P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh
+# p2os_models.sh: the subclasses MobileSim showed, an unknown one, a TCP
+# reset right after accept (tests/e2e/p2os_fake.py plays those robots).
+P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh \
+            tests/e2e/p2os_models.sh
 $(P2OS_E2E): $(BUILD)/tests/test_p2os_log
 TESTS += $(P2OS_E2E)
 
