@@ -28,7 +28,8 @@
  *               with a message that says what was seen: nothing at all
  *               (wrong port, robot off, cable), bytes but no valid packet
  *               (wrong baud rate), or an incomplete handshake.
- *   describe    hal_robot_pioneer2dx() with the name the robot gave.
+ *   describe    hal_robot_pioneer2dx() with the name the robot gave and
+ *               the model's front sonar ring (an AT's sits further forward).
  *   read        a frame per SIP (the newest when several arrived): the 8
  *               front sonars in metres (a reading of 5 m or more, or none
  *               yet: HAL_NO_ECHO), bumper bit 0 front, bit 1 rear, the pose

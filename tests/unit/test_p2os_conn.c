@@ -1044,6 +1044,19 @@ static void test_mobilesim_subclass(void **st)
     check_p3dx_sh_frames(&h);
     hal_close(&h);
     fake_stop(&fk);
+
+    /* MobileSim's P3-AT: the same factors, its sonar ring further forward. */
+    fake_start_pty(&fk, "p3at-sh", dev, sizeof dev);
+    open_hal(&h, dev, &o);
+    assert_int_equal(hal_p2os_get_info(&h, &info), HAL_OK);
+    assert_ptr_equal(info.params, p2os_params_for("p3at-sh"));
+    assert_int_equal(hal_describe(&h, &d), HAL_OK);
+    assert_near(d.sensor[3].x, 0.245, 1e-12);
+    assert_near(d.sensor[0].y, 0.136, 1e-12);
+    assert_near(d.sensor[0].heading, 90 * DEG, 1e-12);
+    check_p3dx_sh_frames(&h);
+    hal_close(&h);
+    fake_stop(&fk);
 }
 
 /* A subclass nobody knows is refused, before OPEN; --subclass names it. */
