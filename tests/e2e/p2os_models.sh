@@ -90,7 +90,7 @@ rc=$?
 check "--subclass with --hal sim: exit 2 (got $rc)" $?
 ./fgctl --hal p2os --help | grep -q -- '--subclass NAME'
 check "--help lists --subclass" $?
-./fgctl --hal p2os --help | grep -q 'overruns (steps whose'
+./fgctl --hal p2os --help | grep -q 'An overrun is a step that took longer than the'
 check "--help says what an overrun is" $?
 
 # 3. The robot pauses for 2 s mid-run.
