@@ -34,6 +34,7 @@ typedef struct {
     hal_p2os_info info;
     const p2os_params *pr;
     const p2os_params *forced; /* the subclass option's model, or NULL */
+    int open_failures;      /* links that failed during this open */
     hal_p2os_stats stats;
 
     p2os_odom odom;
@@ -322,53 +323,64 @@ static int handshake(ctx_t *c)
 }
 
 /*
- * Open the device. A TCP server that resets the connection while it is
- * being set up is tried again after sync_timeout, sync_tries times in all,
- * as a handshake that fails is; a refused connection or a missing device
- * fails at once. 0, or -1 with e.
+ * Links that fail while open connects (a TCP server that resets the
+ * connection it has just accepted, as MobileSim may; a serial adapter that
+ * hangs up) are retried the way an unanswered SYNC is: after sync_timeout,
+ * sync_tries failures in all for the whole open. 1 when one more is
+ * allowed (after the pause), 0 when that was the last.
  */
-static int open_link(ctx_t *c, long baud, char *e, size_t elen)
+static int one_more_link(ctx_t *c)
 {
-    for (int tries = 1;; tries++) {
-        if (p2os_io_open(&c->io, c->device, baud, e, elen) == 0) {
+    if (++c->open_failures >= c->o.sync_tries) {
+        return 0;
+    }
+    c->stats.open_retries++;
+    p2os_sleep(c->o.sync_timeout);
+    return 1;
+}
+
+/* Open the device, again after a reset (one_more_link); a refused
+ * connection or a missing device fails at once. 0, or -1 with c->err. */
+static int open_link(ctx_t *c, long baud)
+{
+    for (;;) {
+        char e[300];
+        if (p2os_io_open(&c->io, c->device, baud, e, sizeof e) == 0) {
             return 0;
         }
-        if (!c->io.transient || tries >= c->o.sync_tries) {
-            return -1;
+        if (!c->io.transient) {
+            return fail(c, -1, "%s", e);
         }
-        c->stats.open_retries++;
-        p2os_sleep(c->o.sync_timeout);
+        if (!one_more_link(c)) {
+            return fail(c, -1, "%s (the link failed %d times while connecting)", e,
+                        c->open_failures);
+        }
     }
 }
 
 /*
- * The handshake at one rate. A link that fails during it (a TCP server that
- * resets the connection it has just accepted, as MobileSim may; a serial
- * adapter that hangs up) is reopened after sync_timeout and the handshake
- * starts again at SYNC0, the way an unanswered SYNC is retried, sync_tries
- * times at most. 0 synced, 1 not, -1 the link kept failing (c->err).
+ * The handshake at one rate. A link that fails during it is reopened and
+ * the handshake starts again at SYNC0 (one_more_link). 0 synced, 1 not,
+ * -1 the link kept failing (c->err).
  */
 static int handshake_at(ctx_t *c, long baud)
 {
-    for (int failures = 1;; failures++) {
+    for (;;) {
         int rc = handshake(c);
         if (rc >= 0) {
             return rc;
         }
-        char why[sizeof c->err];
-        snprintf(why, sizeof why, "%s", c->err);
-        if (failures >= c->o.sync_tries) {
-            return fail(c, -1, "%s (the link failed during the SYNC handshake %d times)", why,
-                        failures);
+        if (!one_more_link(c)) {
+            char why[sizeof c->err];
+            snprintf(why, sizeof why, "%s", c->err);
+            return fail(c, -1, "%s (the link failed %d times while connecting)", why,
+                        c->open_failures);
         }
-        p2os_sleep(c->o.sync_timeout);
-        char e[300];
-        if (open_link(c, baud, e, sizeof e) != 0) {
-            return fail(c, -1, "%s (reopening after: %s)", e, why);
+        if (open_link(c, baud) != 0) {
+            return -1;
         }
         p2os_io_flush_input(&c->io);
         p2os_parser_clear(&c->ps);
-        c->stats.open_retries++;
     }
 }
 
@@ -391,8 +403,9 @@ static int op_open(void *p)
     }
     char e[300];
     const long first = c->o.baud ? c->o.baud : 9600;
-    if (open_link(c, first, e, sizeof e) != 0) {
-        return fail(c, HAL_ERR_IO, "%s", e);
+    c->open_failures = 0;
+    if (open_link(c, first) != 0) {
+        return HAL_ERR_IO;
     }
     /* The first rate, then (serial, autobaud) the others in order. */
     long order[8];

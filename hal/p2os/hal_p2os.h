@@ -20,10 +20,11 @@
  *               information packet (SIP). Each SYNC is retried (sync_tries
  *               times, sync_timeout each); a robot that is still open from
  *               an earlier client (it sends SIPs) is sent CLOSE and synced
- *               again; a link that fails during the handshake (a TCP
- *               server that resets the connection it just accepted) is
- *               reopened and the handshake started again, sync_tries times
- *               at most. With no answer at the first baud rate the others
+ *               again; a link that fails while connecting (a TCP server
+ *               that resets the connection it just accepted, at connect or
+ *               at the first SYNC) is opened again and the handshake
+ *               started again, sync_tries failed links in all for the
+ *               open. With no answer at the first baud rate the others
  *               are tried (9600, 19200, 38400, 57600, 115200). HAL_ERR_IO
  *               with a message that says what was seen: nothing at all
  *               (wrong port, robot off, cable), bytes but no valid packet

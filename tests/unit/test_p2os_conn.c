@@ -1121,7 +1121,7 @@ static void test_tcp_reset_after_accept(void **st)
     assert_int_equal(hal_p2os_init(&h, dev, &o, err, sizeof err), HAL_OK);
     assert_int_equal(hal_open(&h), HAL_ERR_IO);
     assert_non_null(strstr(hal_error(&h), dev));
-    assert_non_null(strstr(hal_error(&h), "during the SYNC handshake 3 times"));
+    assert_non_null(strstr(hal_error(&h), "(the link failed 3 times while connecting)"));
     hal_close(&h);
     fake_stop(&fk);
     assert_int_equal(fk.accepted, 3);
