@@ -91,13 +91,15 @@ TESTS += $(P2OS_TESTS)
 
 # End to end: ./sim --p2os and ./fgctl --hal p2os over a pty and TCP;
 # p2os_aria.sh: an ARIA-like client (tests/e2e/p2os_probe.c) sends MOVE,
-# HEAD, VEL while the motors are off, drives into a wall.
+# HEAD, VEL while the motors are off, drives into a wall; p2os_models.sh:
+# the subclasses MobileSim showed, an unknown one, a TCP reset right after
+# accept (tests/e2e/p2os_fake.py plays those robots).
 P2OS_PROBE := $(BUILD)/tests/p2os_probe
 $(P2OS_PROBE): $(BUILD)/san/tests/e2e/p2os_probe.o $(P2OS_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lm
 P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh \
-            tests/e2e/p2os_aria.sh
+            tests/e2e/p2os_aria.sh tests/e2e/p2os_models.sh
 $(P2OS_E2E): $(BUILD)/tests/test_p2os_log $(P2OS_PROBE)
 TESTS += $(P2OS_E2E)
 
