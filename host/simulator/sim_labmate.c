@@ -643,13 +643,16 @@ void sim_labmate_step(sim_labmate *m)
     sim_step(m->sim, m->def.step);
     now = sim_time(m->sim);
 
-    double l, r;
-    sim_wheel_speeds(m->sim, m->robot, &l, &r);
+    /* The encoders count how far the wheels really rolled: against a wall
+     * they stand, whatever the motors do. */
+    double l, r, ml, mr;
+    sim_wheel_motion(m->sim, m->robot, &l, &r);
     m->travel_l += measure(m, 0.5 * (l + m->prev_l) * m->def.step);
     m->travel_r += measure(m, 0.5 * (r + m->prev_r) * m->def.step);
     m->prev_l = l;
     m->prev_r = r;
-    int moving = l != 0.0 || r != 0.0; /* the simulator's ramp ends exactly at 0 */
+    sim_wheel_speeds(m->sim, m->robot, &ml, &mr);
+    int moving = ml != 0.0 || mr != 0.0; /* the simulator's ramp ends exactly at 0 */
     if (m->moving && !moving && m->stop_pending) {
         logf_(m, "drive: at rest");
         m->stop_pending = 0;

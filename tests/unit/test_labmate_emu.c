@@ -256,6 +256,25 @@ static void test_drive_with_odometry(void **state)
     rig_free(&r);
 }
 
+/* Driven on against the east wall, the robot stands: so do its encoders,
+ * and the PC's odometry stays where the robot is. */
+static void test_encoders_stand_at_a_wall(void **state)
+{
+    (void)state;
+    rig r;
+    rig_up(&r);
+    hal_cmd go = {0.3, 0.0};
+    rig_run(&r, 24.0, &go); /* 4.5 m to the wall at 0.3 m/s: there after ~16 s */
+    sim_pose p = sim_truth_pose(r.sim, 0);
+    assert_true(p.x > 6.9 && p.x < 7.2); /* its front (0.38 m + chamfer) at the wall */
+    assert_true(sim_collisions(r.sim, 0) > 0);
+    assert_true(fabs(r.e.x - (p.x - 1.5)) < 0.05); /* not 0.3 m/s x 24 s = 7 m */
+    sim_labmate_status st;
+    sim_labmate_get_status(r.m, &st);
+    assert_true(fabs(st.wheel_l) < 0.01 && fabs(st.wheel_r) < 0.01);
+    rig_free(&r);
+}
+
 static void test_pc_heartbeat_lost(void **state)
 {
     (void)state;
@@ -475,6 +494,7 @@ int main(void)
         cmocka_unit_test(test_adapter),
         cmocka_unit_test(test_not_a_labmate),
         cmocka_unit_test(test_drive_with_odometry),
+        cmocka_unit_test(test_encoders_stand_at_a_wall),
         cmocka_unit_test(test_pc_heartbeat_lost),
         cmocka_unit_test(test_command_deadline),
         cmocka_unit_test(test_estop_on_drive_heartbeat_loss),
