@@ -52,7 +52,10 @@ SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_p2os_motion.c \
 P2OS_EMU_SAN_OBJS := $(BUILD)/san/host/simulator/sim_p2os.o \
     $(BUILD)/san/host/simulator/sim_p2os_motion.o $(BUILD)/san/host/simulator/sim_p2os_cmdtab.o
 P2OS_TEST_NAMES := test_p2os_packet test_p2os_sip test_p2os_conn test_p2os_log
-P2OS_TESTS := $(patsubst %,$(BUILD)/tests/%,$(P2OS_TEST_NAMES))
+P2OS_TEST_BINS := $(patsubst %,$(BUILD)/tests/%,$(P2OS_TEST_NAMES))
+# test_p2os_conn opens TCP ports: it runs in a network namespace of its own.
+P2OS_TESTS := $(filter-out $(BUILD)/tests/test_p2os_conn,$(P2OS_TEST_BINS)) tests/e2e/p2os_conn.sh
+tests/e2e/p2os_conn.sh: $(BUILD)/tests/test_p2os_conn
 
 $(BUILD)/tests/test_p2os_packet $(BUILD)/tests/test_p2os_sip: $(BUILD)/tests/%: \
     $(BUILD)/san/tests/unit/%.o $(P2OS_SAN_LIB) $(BUILD)/san/libhal.a $(FW_SAN_LIB)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tests/e2e/p2os_drive.sh: ./sim emulates the `open` world's Pioneer over a
-# pseudo-terminal (and then over TCP on 127.0.0.1), and ./fgctl --hal p2os
+# pseudo-terminal (and then over TCP on 127.0.0.1, in a private network
+# namespace), and ./fgctl --hal p2os
 # drives it to the world's goal, given in the robot's start frame as a real
 # robot would need it: no collision, at the goal (what the emulator prints
 # at exit). The run is logged (--log) and the log replays: read back event
@@ -9,6 +10,11 @@
 # Prints "N passed, M failed"; exit 0 when nothing failed.
 set -u
 cd "$(dirname "$0")/../.."
+# Part 2 listens on a TCP port: the whole script runs in a network
+# namespace of its own.
+if [ -z "${FGCTL_IN_NETNS:-}" ]; then
+  FGCTL_IN_NETNS=1 exec tools/in-netns "$0" "$@"
+fi
 pass=0; fail=0
 check() { # name, status
   if [ "$2" = 0 ]; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL: $1"; fi

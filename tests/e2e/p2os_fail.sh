@@ -14,6 +14,11 @@
 # hanging the suite. Prints "N passed, M failed".
 set -u
 cd "$(dirname "$0")/../.."
+# One check connects to a TCP port: the script runs in a network namespace
+# of its own.
+if [ -z "${FGCTL_IN_NETNS:-}" ]; then
+  FGCTL_IN_NETNS=1 exec tools/in-netns "$0" "$@"
+fi
 pass=0; fail=0
 check() { # name, status
   if [ "$2" = 0 ]; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL: $1"; fi
