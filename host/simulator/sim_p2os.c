@@ -150,8 +150,9 @@ sim_p2os *sim_p2os_create(sim_t *sim, int robot, const sim_p2os_opts *o, char *e
     }
     const p2os_params *pr = p2os_params_for(opt.subclass);
     if (pr == NULL) {
-        set_err(err, errlen, "p2os: unknown subclass '%s'; expected %s", opt.subclass,
-                "p2dx, p2de, p2d8 or p3dx");
+        char names[512];
+        set_err(err, errlen, "p2os: unknown subclass '%s'; expected one of %s", opt.subclass,
+                p2os_params_names(names, sizeof names));
         return NULL;
     }
     if (!(opt.watchdog > 0) || opt.tcp_port < 0 || opt.tcp_port > 65535) {
