@@ -95,6 +95,12 @@ typedef struct {
                              from the centre of rotation */
     uint8_t n_footprint;  /* 0: the body is the circle of radius above */
     double footprint[HAL_MAX_FOOTPRINT][2]; /* convex, counter-clockwise, robot frame */
+    /* The clearance guard's margins (firmware/nav/nav.h, nav_guard_def_t);
+     * 0 takes the default in brackets: */
+    double guard_side;     /* m kept free beside the body (0.05) */
+    double guard_stop_gap; /* m left ahead when the guard stops the robot (0.2) */
+    double guard_backoff;  /* m: a reading in front nearer than this backs the
+                              robot off (the sonars' range_min + 0.02) */
 } hal_robot_desc;
 
 /* Where a frame's pose comes from. */

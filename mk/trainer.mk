@@ -29,7 +29,8 @@ trainer: $(BUILD)/bin/trainer
 	cp $< $@.tmp && mv -f $@.tmp $@   # atomic: works while an old ./trainer runs
 BINS += trainer
 
-TESTS += tests/e2e/trainer_cli.sh tests/e2e/learned_rules.sh tests/e2e/suite_eval.sh
+TESTS += tests/e2e/trainer_cli.sh tests/e2e/learned_rules.sh tests/e2e/suite_eval.sh \
+         tests/e2e/guard.sh
 
 # ---- learning (host/trainer/learn*.c, docs/trainer.md) ----
 # Unit tests (cmocka, sanitizers): the reward, start poses, determinism,

@@ -33,6 +33,7 @@ typedef struct {
     long baud;              /* --baud (0: the backend's default) */
     const char *subclass;   /* --subclass NAME (p2os: the model's factors) */
     int selector;           /* nav_selector_t: --selector distance|bearing */
+    int no_guard;           /* --guard off: the paper's controller */
     int quiet;              /* --quiet */
 } fgctl_args_t;
 

@@ -35,6 +35,10 @@ static void drive_usage(FILE *f)
             "  --goal X,Y         the goal, metres (the simulator can supply it)\n"
             "  --rules FILE.fcl   rule bases BG, BL, BR (default: built in)\n"
             "  --selector KIND    distance (default) or bearing\n"
+            "  --guard on|off     the clearance guard (on): the forward speed is bounded\n"
+            "                     so that the robot can stop short of what its sonars and\n"
+            "                     IR see ahead, and it backs off from what comes too near;\n"
+            "                     off: the paper's controller\n"
             "  --rate HZ          control rate (10)\n"
             "  --time-limit S     give up after S seconds (default: none)\n"
             "  --robot NAME       which robot (simulator)\n"
@@ -75,7 +79,7 @@ static int parse_goal(const char *s, double *x, double *y)
 static int parse_args(int argc, char **argv, fgctl_args_t *a)
 {
     enum { O_GOAL = 256, O_RULES, O_SEL, O_RATE, O_TLIM, O_ROBOT, O_LCM, O_BAUD, O_LOG, O_POSE,
-           O_QUIET, O_HAL, O_SUBCLASS };
+           O_QUIET, O_HAL, O_SUBCLASS, O_GUARD };
     static const struct option opts[] = {
         {"hal", required_argument, NULL, O_HAL},      {"goal", required_argument, NULL, O_GOAL},
         {"rules", required_argument, NULL, O_RULES},  {"selector", required_argument, NULL, O_SEL},
@@ -84,6 +88,7 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
         {"baud", required_argument, NULL, O_BAUD},    {"log", required_argument, NULL, O_LOG},
         {"pose-lcm", required_argument, NULL, O_POSE}, {"quiet", no_argument, NULL, O_QUIET},
         {"subclass", required_argument, NULL, O_SUBCLASS},
+        {"guard", required_argument, NULL, O_GUARD},
         {"help", no_argument, NULL, 'h'},             {NULL, 0, NULL, 0},
     };
     memset(a, 0, sizeof *a);
@@ -144,6 +149,13 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
             break;
         case O_LOG: a->log_path = optarg; break;
         case O_SUBCLASS: a->subclass = optarg; break;
+        case O_GUARD:
+            if (strcmp(optarg, "on") != 0 && strcmp(optarg, "off") != 0) {
+                fprintf(stderr, "fgctl: --guard '%s': expected on or off\n", optarg);
+                return -1;
+            }
+            a->no_guard = strcmp(optarg, "off") == 0;
+            break;
         case O_POSE: a->pose_lcm = optarg; break;
         case O_QUIET: a->quiet = 1; break;
         case 'h': drive_usage(stdout); exit(FGCTL_EXIT_OK);
@@ -252,6 +264,7 @@ int fgctl_drive(int argc, char **argv)
         rc = FGCTL_EXIT_USAGE;
     } else {
         def.selector = (nav_selector_t)a.selector;
+        def.guard.enabled = a.no_guard ? 0 : 1;
         ctl_opts_t o = ctl_default_opts();
         o.goal_x = a.goal_x;
         o.goal_y = a.goal_y;

@@ -52,6 +52,61 @@ typedef struct {
     uint16_t ir_mask[NAV_MAX_GROUPS];
 } nav_groups_t;
 
+/* The clearance guard (nav_guard.c): whatever the rule bases ask for, the
+ * forward speed stays low enough to stop, at accel_max and after one control
+ * period's reaction, stop_gap_m short of the nearest reading in the way (a
+ * beam whose arc at its range reaches into the corridor the body, grown by
+ * the side margin, sweeps straight ahead); a reading nearer than backoff_m
+ * makes the robot back off; turning on the spot is always allowed. It needs
+ * the beams it watches (at most NAV_GUARD_MAX_BEAMS sensors facing forward,
+ * each with its beam within 90 degrees of ahead); with none it does nothing.
+ *
+ * Formats: a beam's position on the robot in centimetres (int8_t, Q7.0,
+ * x forward from the axle, y left), the cosine and sine of its axis in
+ * Q0.7 (int8_t, 127 = 0.992); a quarter of the widest beam's width (two of
+ * them from the axis to an edge) as its cosine and sine in Q1.14 (int16_t).
+ * The rest Q15.16 as everywhere. */
+#define NAV_GUARD_MAX_BEAMS 8
+#define NAV_GUARD_IR 0x80u /* in a beam's sensor: an IR index, else a sonar's */
+
+typedef struct {
+    uint8_t sensor;   /* index into nav_sensors_t.sonar, or (| NAV_GUARD_IR) .ir */
+    int8_t x_cm, y_cm; /* the transducer on the robot, Q7.0 centimetres */
+    int8_t cos_q7, sin_q7; /* its axis, Q0.7 */
+    uint8_t range_dm; /* its range, Q8.0 decimetres: no echo means nothing this near */
+} nav_guard_beam_t;
+
+typedef struct {
+    uint8_t enabled;  /* 1 (nav_default_def); 0: the paper's controller */
+    uint8_t n_beams;  /* 0..NAV_GUARD_MAX_BEAMS */
+    nav_guard_beam_t beam[NAV_GUARD_MAX_BEAMS];
+    int16_t cos_step_q14, sin_step_q14; /* a quarter of the widest beam, Q1.14 */
+    fx_q16_t half_width_m;  /* half the body's width plus the side margin */
+    fx_q16_t front_m;       /* from the axle to the front of the body */
+    fx_q16_t stop_gap_m;    /* left ahead when stopped by the guard (0.2) */
+    fx_q16_t backoff_m;     /* a reading in front nearer than this: back off (0.12) */
+    fx_q16_t backoff_speed; /* m/s, backwards (0.1) */
+} nav_guard_def_t;
+
+/* The guard's short memory: the nearest readings it saw in the way, in
+ * the robot's frame (Q15.0 millimetres, x forward from the axle, y left),
+ * carried along by the robot's own motion, so that what comes too close to
+ * be seen (the wedge between two beams, below a sonar's range) still
+ * stops it; a point is forgotten when a beam that covers it reads farther,
+ * when it falls behind the axle or out beside the corridor. */
+#define NAV_GUARD_MEMORY 4
+
+typedef struct {
+    uint8_t n;
+    int16_t x_mm[NAV_GUARD_MEMORY], y_mm[NAV_GUARD_MEMORY];
+} nav_guard_mem_t;
+
+typedef enum {
+    NAV_GUARD_FREE = 0,    /* the rules' speed stands */
+    NAV_GUARD_LIMITED = 1, /* the forward speed was cut to v_limit */
+    NAV_GUARD_BACKOFF = 2, /* something too near in front: backing off */
+} nav_guard_state_t;
+
 /* The configuration of a controller (Box2D style: fill with
  * nav_default_def, then change what differs). */
 typedef struct {
@@ -75,6 +130,7 @@ typedef struct {
     fx_q16_t w_max_deg;              /* |angular speed| limit, deg/s */
     fx_q16_t wheel_max;              /* |wheel speed| limit, m/s */
     fx_q16_t accel_max;              /* |wheel acceleration| limit, m/s^2 */
+    nav_guard_def_t guard;           /* the clearance guard (on, no beams) */
 } nav_def_t;
 
 /* One control step's view of the robot. */
@@ -98,6 +154,8 @@ typedef struct {
     nav_status_t status;
     fx_q16_t goal_dist;  /* metres */
     fx_q16_t goal_bearing_deg;
+    nav_guard_state_t guard; /* what the guard did this step */
+    fx_q16_t v_limit;        /* its bound on the forward speed, m/s (NAV_NO_ECHO: none) */
 } nav_command_t;
 
 /* The wall-following timeout of nav_default_def, in control steps. */
@@ -129,6 +187,7 @@ typedef struct {
     nav_select_t sel;
     nav_range_t range;
     nav_drive_t drive;
+    nav_guard_mem_t guard_mem;
     uint32_t last_t_ms;
     uint8_t have_t;
     fx_q16_t goal_dist;         /* the last step's distance to the goal, m */
@@ -174,6 +233,14 @@ nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
 /* The engine inputs from the sensors: in[0] = bearing, in[1..] = group
  * ranges scaled to the nominal Distance range and clamped to it. */
 void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_t *in);
+
+/* The clearance guard on the rules' linear speed *v (m/s; their turn is
+ * left as it is), with the readings s and the time since the last step (0:
+ * one control period of 100 ms is assumed), its memory mem carried by the
+ * wheels' speeds since the last step (moved); writes cmd->guard and
+ * cmd->v_limit. */
+void nav_guard_apply(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t *moved,
+                     const nav_sensors_t *s, uint32_t dt_ms, fx_q16_t *v, nav_command_t *cmd);
 
 /* (v, w) -> wheel speeds under the speed and acceleration limits; writes
  * v, w_deg, left and right of cmd. */

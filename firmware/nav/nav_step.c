@@ -5,6 +5,30 @@
  * stalled link, a paused simulation) is taken as this long. */
 #define NAV_MAX_DT_MS 1000u
 
+/* The guard on, without beams: a robot description gives them. */
+static nav_guard_def_t nav_guard_default_def(void)
+{
+    nav_guard_def_t g;
+    g.enabled = 1;
+    g.n_beams = 0;
+    for (uint8_t k = 0; k < NAV_GUARD_MAX_BEAMS; k++) {
+        g.beam[k].sensor = 0;
+        g.beam[k].x_cm = 0;
+        g.beam[k].y_cm = 0;
+        g.beam[k].cos_q7 = 0;
+        g.beam[k].sin_q7 = 0;
+        g.beam[k].range_dm = 0;
+    }
+    g.cos_step_q14 = 16287; /* 6.25 degrees: a quarter of a 25-degree sonar */
+    g.sin_step_q14 = 1784;
+    g.half_width_m = FX_Q16_RATIO(24, 100);
+    g.front_m = FX_Q16_RATIO(2, 10);
+    g.stop_gap_m = FX_Q16_RATIO(2, 10);
+    g.backoff_m = FX_Q16_RATIO(12, 100);
+    g.backoff_speed = FX_Q16_RATIO(1, 10);
+    return g;
+}
+
 nav_def_t nav_default_def(void)
 {
     nav_def_t d;
@@ -33,6 +57,7 @@ nav_def_t nav_default_def(void)
     d.w_max_deg = FX_Q16_INT(90);
     d.wheel_max = FX_Q16_RATIO(6, 10);
     d.accel_max = FX_Q16_RATIO(5, 10);
+    d.guard = nav_guard_default_def();
     return d;
 }
 
@@ -45,6 +70,12 @@ static nav_status_code_t nav_check(const nav_def_t *d)
     if (d->wheel_base_m <= 0 || d->v_max < 0 || d->w_max_deg < 0 || d->wheel_max < 0 ||
         d->accel_max < 0 || d->range_max_m <= 0 || d->goal_tolerance_m < 0 ||
         d->fixed_base >= NAV_N_BASES) {
+        return NAV_ERR_PARAM;
+    }
+    const nav_guard_def_t *g = &d->guard;
+    if (g->n_beams > NAV_GUARD_MAX_BEAMS || g->cos_step_q14 <= 0 || g->sin_step_q14 < 0 ||
+        g->half_width_m < 0 || g->stop_gap_m < 0 || g->backoff_m < 0 ||
+        g->backoff_speed < 0) {
         return NAV_ERR_PARAM;
     }
     for (uint8_t b = 0; b < NAV_N_BASES; b++) {
@@ -96,6 +127,7 @@ void nav_reset(nav_ctrl_t *c)
     c->range.halved = 0;
     c->drive.left = 0;
     c->drive.right = 0;
+    c->guard_mem.n = 0;
     c->last_t_ms = 0;
     c->have_t = 0;
     c->goal_dist = 0;
@@ -147,6 +179,8 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
 
 static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
 {
+    cmd->guard = NAV_GUARD_FREE;
+    cmd->v_limit = NAV_NO_ECHO;
     c->drive.left = 0;
     c->drive.right = 0;
     cmd->v = 0;
@@ -190,6 +224,7 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     out[0] = 0; /* LinVel and RotVel: fz_eval writes every output */
     out[1] = 0;
     (void)fz_eval(c->def.base[b], &c->work, c->in, out);
+    nav_guard_apply(&c->guard_mem, &c->def, &c->drive, s, dt, &out[0], cmd);
     nav_drive_update(&c->drive, &c->def, out[0], out[1], dt, cmd);
     cmd->base = b;
     cmd->status = NAV_RUNNING;

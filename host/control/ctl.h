@@ -40,6 +40,11 @@ extern const hal_sector ctl_sectors[HAL_N_DEFAULT_GROUPS];
 int ctl_nav_def(const hal_robot_desc *robot, const ctl_rules_t *rules, nav_def_t *out, char *err,
                 size_t errlen);
 
+/* The clearance guard for this robot (ctl_guard.c), on: its body and
+ * margins, and the (at most NAV_GUARD_MAX_BEAMS) sonar and IR beams nearest
+ * ahead. ctl_nav_def puts it in; set .enabled = 0 for the paper's controller. */
+nav_guard_def_t ctl_guard_def(const hal_robot_desc *robot);
+
 typedef struct {
     double goal_x, goal_y;   /* m, world frame */
     double rate_hz;          /* control rate (10) */

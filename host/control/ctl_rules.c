@@ -95,6 +95,7 @@ int ctl_nav_def(const hal_robot_desc *robot, const ctl_rules_t *rules, nav_def_t
     d.w_max_deg = hal_to_q16((robot->w_safe > 0 ? robot->w_safe : robot->w_max) * 180.0 / M_PI);
     d.wheel_max = hal_to_q16(robot->wheel_max);
     d.accel_max = hal_to_q16(robot->accel_max);
+    d.guard = ctl_guard_def(robot);
     nav_ctrl_t probe;
     nav_status_code_t s = nav_init(&probe, &d);
     if (s != NAV_OK) {

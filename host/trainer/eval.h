@@ -25,6 +25,7 @@ typedef struct {
     double px_per_m;     /* picture scale (40; 0 means 40) */
     int png_failures_only; /* png_dir: only a simulation in which a robot failed */
     int sonar_model;       /* sim_def's: SIM_SONAR_WORLD (default), _EXACT or _RAYS */
+    int no_guard;          /* 1: the clearance guard off (the paper's controller) */
 } eval_opts_t;
 
 eval_opts_t eval_default_opts(void);

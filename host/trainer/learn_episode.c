@@ -98,6 +98,9 @@ int learn_nav_def(const learn_env_t *env, nav_base_t base, const fz_engine_t *en
     }
     out->selector = NAV_SEL_FIXED;
     out->fixed_base = base;
+    /* The rules learn on their own, as in the paper: no clearance guard
+     * cuts their speed or hides their collisions. */
+    out->guard.enabled = 0;
     if (base != NAV_BG) {
         out->goal_tolerance_m = 0; /* wall following has no goal to stop at */
     }

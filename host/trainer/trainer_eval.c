@@ -64,6 +64,7 @@ static void eval_usage(FILE *f)
             "                    [--seed-base B] [--selector distance|bearing]\n"
             "                    [--time-limit S] [--json] [--png DIR] [--frames DIR]\n"
             "                    [--frame-every N] [--px-per-m P] [--sonar exact|rays]\n"
+            "                    [--guard on|off] [--paper]\n"
             "       trainer eval --suite NAME|FILE [--split train|validation|test]\n"
             "                    [--family F ...] [--worlds N] [--jobs J]\n"
             "                    [--png-failures DIR] [--rules ...] [--seeds N] [--json] ...\n"
@@ -97,6 +98,10 @@ static void eval_usage(FILE *f)
             "  --sonar MODEL      every sonar the exact beam (exact: the nearest surface\n"
             "                     inside it) or the paper's 3 rays (rays); default: as\n"
             "                     each world says (exact unless `sensor R sonar exact 0`)\n"
+            "  --guard on|off     the clearance guard (on): the forward speed bounded so\n"
+            "                     that the robot can stop short of what its sonars see\n"
+            "  --paper            the paper's controller in the paper's simulator:\n"
+            "                     --guard off --sonar rays\n"
             "\n"
             "The benchmark suite (docs/suite.md): families of generated worlds, each\n"
             "with disjoint train, validation and test seeds. Learn on train, choose on\n"
@@ -142,7 +147,8 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
         {"png", required_argument, NULL, 'p'},     {"seed-base", required_argument, NULL, 'B'},
         {"frames", required_argument, NULL, 'f'}, {"frame-every", required_argument, NULL, 'F'},
         {"px-per-m", required_argument, NULL, 'P'}, {"help", no_argument, NULL, 'h'},
-        {"sonar", required_argument, NULL, 'M'},   TRAINER_SUITE_OPTIONS,
+        {"sonar", required_argument, NULL, 'M'},   {"guard", required_argument, NULL, 'G'},
+        {"paper", no_argument, NULL, 'A'},          TRAINER_SUITE_OPTIONS,
         {NULL, 0, NULL, 0},
     };
     eval_opts_t o = eval_default_opts();
@@ -198,6 +204,17 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
             break;
         }
         case 'j': json = 1; break;
+        case 'G':
+            if (strcmp(optarg, "on") != 0 && strcmp(optarg, "off") != 0) {
+                fprintf(stderr, "trainer eval: --guard '%s': expected on or off\n", optarg);
+                return TRAINER_EXIT_USAGE;
+            }
+            o.no_guard = strcmp(optarg, "off") == 0;
+            break;
+        case 'A':
+            o.no_guard = 1;
+            o.sonar_model = SIM_SONAR_RAYS;
+            break;
         case 'M':
             if (strcmp(optarg, "exact") == 0 || strcmp(optarg, "rays") == 0) {
                 o.sonar_model = optarg[0] == 'e' ? SIM_SONAR_EXACT : SIM_SONAR_RAYS;

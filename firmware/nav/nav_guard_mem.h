@@ -1,0 +1,31 @@
+/* nav_guard_mem.h: the clearance guard's short memory (nav_guard_mem_t in
+ * nav.h), for nav_guard.c. Points are kept in Q15.0 millimetres in the
+ * robot's frame; the functions take and give Q15.16 metres. */
+#ifndef NAV_GUARD_MEM_H
+#define NAV_GUARD_MEM_H
+
+#include "nav.h"
+
+/* cos and sin (Q1.14) of a small angle a (radians, Q15.16, |a| <= 0.5): the
+ * series to the a^4 and a^3 terms (errors below 3e-4). */
+void nav_small_rot(fx_q16_t a, int32_t *c, int32_t *s);
+
+/* Move the points by the robot's motion over dt_ms at the wheel speeds
+ * moved (the last step's command), and forget those behind the axle or
+ * more than 0.3 m beside the corridor, or all after a turn of more than
+ * half a radian in one step. */
+void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *moved,
+                   uint32_t dt_ms);
+/* Forget the points a beam covers and reads past (reading[k] is beam k's,
+ * NAV_NO_ECHO when it saw nothing; bit k of present is set when the robot
+ * has beam k's sensor this step: a missing one is no evidence). */
+void nav_mem_clear_seen(nav_guard_mem_t *m, const nav_guard_def_t *g, const fx_q16_t *reading,
+                        uint32_t present);
+/* Remember (x, y); when full, in place of the farthest ahead if that is
+ * farther. */
+void nav_mem_add(nav_guard_mem_t *m, fx_q16_t x, fx_q16_t y);
+/* The nearest remembered point in the corridor, as its distance ahead of
+ * the front (metres), or NAV_NO_ECHO. */
+fx_q16_t nav_mem_ahead(const nav_guard_mem_t *m, const nav_guard_def_t *g);
+
+#endif /* NAV_GUARD_MEM_H */

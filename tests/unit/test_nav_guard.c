@@ -1,0 +1,318 @@
+/* test_nav_guard.c: the clearance guard (nav_guard.c) against the same
+ * geometry computed by hand in double precision: the bound ahead, readings
+ * beside the corridor, backing off, the guard off or without beams, IR
+ * beams, the bound shrinking with the distance, and nav_step with it. */
+#include "test_util.h"
+
+#include "firmware/nav/nav.h"
+#include "firmware/nav/nav_rules.h"
+
+/* Two sonars: 0 straight ahead at (0.17, 0), 1 at 50 degrees at (0.11, 0.12);
+ * IR 0 straight ahead at (0.18, 0). */
+static nav_def_t guarded(void)
+{
+    nav_def_t d = nav_default_def();
+    d.base[NAV_BG] = &nav_default_BG;
+    d.base[NAV_BL] = &nav_default_BL;
+    d.base[NAV_BR] = &nav_default_BR;
+    d.groups.n_groups = 3;
+    d.groups.sonar_mask[0] = 0x2u;
+    d.groups.sonar_mask[1] = 0x1u;
+    d.groups.sonar_mask[2] = 0x4u;
+    d.accel_max = q16(0.5);
+    nav_guard_def_t *g = &d.guard;
+    g->n_beams = 3;
+    g->beam[0] = (nav_guard_beam_t){0, 17, 0, 127, 0, 50};
+    g->beam[1] = (nav_guard_beam_t){1, 11, 12, 82, 98, 50};
+    g->beam[2] = (nav_guard_beam_t){NAV_GUARD_IR, 18, 0, 127, 0, 8};
+    return d;
+}
+
+/* One guard step with no memory and the robot standing before it. */
+static void apply(const nav_def_t *d, const nav_sensors_t *s, uint32_t dt, fx_q16_t *v,
+                  nav_command_t *cmd)
+{
+    nav_guard_mem_t mem = {0};
+    nav_drive_t still = {0, 0};
+    nav_guard_apply(&mem, d, &still, s, dt, v, cmd);
+}
+
+static nav_sensors_t nothing_seen(void)
+{
+    nav_sensors_t s = {0};
+    s.n_sonar = 3;
+    s.n_ir = 1;
+    for (int i = 0; i < 3; i++) {
+        s.sonar[i] = NAV_NO_ECHO;
+    }
+    s.ir[0] = NAV_NO_ECHO;
+    return s;
+}
+
+/* The bound by hand: a reading r on the forward sonar (axis 127/128, the
+ * edges 12.5 degrees off it) leaves d = the arc's nearest x - front - gap. */
+static double bound_ahead(double r, double a, double t)
+{
+    double c = 127.0 / 128.0;
+    double edge = c * cos(12.5 * M_PI / 180.0);
+    double d = fmax(0.0, 0.17 + r * fmin(edge, c) - 0.2 - 0.2);
+    return sqrt(a * t * a * t + 2.0 * a * d) - a * t;
+}
+
+static void test_bound_ahead(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    nav_sensors_t s = nothing_seen();
+    nav_command_t cmd;
+    s.sonar[0] = q16(2.0);
+    fx_q16_t v = q16(2.0);
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_LIMITED);
+    assert_near(dbl(cmd.v_limit), bound_ahead(2.0, 0.5, 0.1), 2e-3);
+    assert_int_equal(v, cmd.v_limit);
+    /* slower than the bound: the rules' speed stands */
+    v = q16(0.3);
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_FREE);
+    assert_int_equal(v, q16(0.3));
+    /* dt 0 counts as 100 ms; a longer reaction gives a lower bound */
+    fx_q16_t v0 = q16(2.0), v3 = q16(2.0);
+    apply(&d, &s, 0, &v0, &cmd);
+    assert_near(dbl(v0), bound_ahead(2.0, 0.5, 0.1), 2e-3);
+    apply(&d, &s, 300, &v3, &cmd);
+    assert_near(dbl(v3), bound_ahead(2.0, 0.5, 0.3), 2e-3);
+    assert_true(v3 < v0);
+    /* within the stop gap (0.2 m read 0.17 m ahead of the axle, the front at
+     * 0.2: 0.16 m ahead of it): stop, but still turn (only v is touched) */
+    s.sonar[0] = q16(0.2);
+    v = q16(0.4);
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(v, 0);
+    assert_int_equal(cmd.guard, NAV_GUARD_LIMITED);
+}
+
+static void test_bound_shrinks_with_distance(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    nav_sensors_t s = nothing_seen();
+    nav_command_t cmd;
+    fx_q16_t last = FX_Q16_MAX;
+    for (int mm = 5000; mm >= 150; mm -= 50) {
+        s.sonar[0] = (fx_q16_t)((int64_t)mm * 65536 / 1000);
+        fx_q16_t v = q16(5.0);
+        apply(&d, &s, 100, &v, &cmd);
+        assert_true(v <= last);
+        assert_true(v >= 0);
+        /* never more than it can shed before the reading, by hand */
+        assert_true(dbl(v) <= bound_ahead(mm / 1000.0, 0.5, 0.1) + 2e-3);
+        last = v;
+    }
+    assert_int_equal(last, 0);
+}
+
+static void test_beside_is_not_ahead(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    nav_sensors_t s = nothing_seen();
+    nav_command_t cmd;
+    /* sonar 1 at 50 degrees, 1 m: its beam at that range lies 0.73 m and
+     * more to the left, far outside the 0.24 m corridor */
+    s.sonar[1] = q16(1.0);
+    fx_q16_t v = q16(1.0);
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_FREE);
+    assert_int_equal(v, q16(1.0));
+    /* at 0.15 m its beam's right edge reaches y = 0.21: in the corridor */
+    s.sonar[1] = q16(0.15);
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_LIMITED);
+    assert_int_equal(v, 0);
+}
+
+static void test_backoff(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    nav_sensors_t s = nothing_seen();
+    nav_command_t cmd;
+    s.sonar[1] = q16(0.10); /* nearer than backoff_m 0.12, beside or ahead alike */
+    fx_q16_t v = q16(0.5);
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_BACKOFF);
+    assert_int_equal(v, -d.guard.backoff_speed);
+    /* the IR beam counts too */
+    s.sonar[1] = NAV_NO_ECHO;
+    s.ir[0] = q16(0.05);
+    v = q16(0.5);
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_BACKOFF);
+}
+
+static void test_off_or_blind(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    nav_sensors_t s = nothing_seen();
+    nav_command_t cmd;
+    s.sonar[0] = q16(0.05);
+    fx_q16_t v = q16(0.5);
+    d.guard.enabled = 0; /* the paper's controller */
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_FREE);
+    assert_int_equal(cmd.v_limit, NAV_NO_ECHO);
+    assert_int_equal(v, q16(0.5));
+    d = guarded();
+    d.guard.n_beams = 0; /* no beams: nothing to watch */
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(v, q16(0.5));
+    /* a beam naming a sensor the robot lacks reads nothing */
+    d = guarded();
+    s.n_sonar = 0;
+    s.n_ir = 0;
+    apply(&d, &s, 100, &v, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_FREE);
+    assert_int_equal(v, q16(0.5));
+}
+
+static void test_in_nav_step(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    d.accel_max = q16(100); /* so that one step shows the command */
+    nav_ctrl_t c;
+    assert_int_equal(nav_init(&c, &d), NAV_OK);
+    nav_set_goal(&c, q16(10), 0);
+    nav_sensors_t s = nothing_seen();
+    /* the goal straight ahead, and something just ahead that only the IR
+     * sees (no group holds it: the rules drive on as in the open) */
+    s.ir[0] = q16(0.25);
+    nav_command_t cmd;
+    nav_step(&c, &s, &cmd);
+    s.t_ms += 100;
+    nav_step(&c, &s, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_LIMITED);
+    assert_true(cmd.v <= cmd.v_limit);
+    fx_q16_t guarded_v = cmd.v;
+    d.guard.enabled = 0;
+    assert_int_equal(nav_init(&c, &d), NAV_OK);
+    nav_set_goal(&c, q16(10), 0);
+    s.t_ms = 0;
+    nav_step(&c, &s, &cmd);
+    s.t_ms += 100;
+    nav_step(&c, &s, &cmd);
+    assert_int_equal(cmd.guard, NAV_GUARD_FREE);
+    assert_true(cmd.v > guarded_v); /* the rules alone drive on faster */
+    /* a bumper or the goal stop it with the guard free */
+    s.bumpers = 1;
+    nav_step(&c, &s, &cmd);
+    assert_int_equal(cmd.status, NAV_BUMPED);
+    assert_int_equal(cmd.guard, NAV_GUARD_FREE);
+}
+
+/* A 5 mm post dead ahead of a Pioneer falls between its 10-degree beams
+ * within 0.62 m: the guard remembers it, carried by the robot's motion,
+ * and forgets it once a beam sees past it, or once it is behind the axle
+ * or out beside the corridor. */
+static void test_memory(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    nav_guard_mem_t mem = {0};
+    nav_drive_t moving = {q16(0.3), q16(0.3)}, still = {0, 0};
+    nav_sensors_t s = nothing_seen();
+    nav_command_t cmd;
+    s.sonar[0] = q16(0.5); /* seen at 0.5 m: in the way, and near enough to keep */
+    fx_q16_t v = q16(0.3);
+    nav_guard_apply(&mem, &d, &still, &s, 100, &v, &cmd);
+    assert_int_equal(mem.n, 1);
+    fx_q16_t first = cmd.v_limit;
+    /* then the beam reads nothing nearer than the far wall: it sees past */
+    s.sonar[0] = q16(4.0);
+    v = q16(0.3);
+    nav_guard_apply(&mem, &d, &still, &s, 100, &v, &cmd);
+    assert_int_equal(mem.n, 0);
+    /* seen again, then lost from sight (as between two beams: here the
+     * sensors are missing this step, which is no evidence), the robot
+     * moving on 0.03 m */
+    s.sonar[0] = q16(0.5);
+    nav_guard_apply(&mem, &d, &still, &s, 100, &v, &cmd);
+    s.n_sonar = 0;
+    s.n_ir = 0;
+    v = q16(1.0);
+    nav_guard_apply(&mem, &d, &moving, &s, 100, &v, &cmd);
+    assert_int_equal(mem.n, 1);
+    assert_int_equal(cmd.guard, NAV_GUARD_LIMITED);
+    assert_true(cmd.v_limit < first); /* 3 cm nearer now */
+    /* turning on the spot carries it out beside the corridor: after 50
+     * degrees it is still near (0.49 m to the right), after 90 gone */
+    nav_drive_t turning = {q16(-0.5), q16(0.5)}; /* 1 m/s apart on a 0.33 m base: 17 deg/0.1 s */
+    for (int k = 0; k < 3; k++) {
+        nav_guard_apply(&mem, &d, &turning, &s, 100, &v, &cmd);
+    }
+    assert_int_equal(mem.n, 1);
+    for (int k = 0; k < 3; k++) {
+        nav_guard_apply(&mem, &d, &turning, &s, 100, &v, &cmd);
+    }
+    assert_int_equal(mem.n, 0);
+    /* an IR beam that reads no echo clears only what lies within its range
+     * (0.8 m): the point 0.44 m before it goes */
+    s.n_ir = 1;
+    s.n_sonar = 3;
+    s.sonar[0] = q16(0.5);
+    nav_guard_apply(&mem, &d, &still, &s, 100, &v, &cmd);
+    assert_int_equal(mem.n, 1);
+    s.n_sonar = 0;
+    nav_guard_apply(&mem, &d, &still, &s, 100, &v, &cmd);
+    assert_int_equal(mem.n, 0);
+    s.n_ir = 0;
+    /* driven past: behind the axle */
+    s.n_sonar = 3;
+    s.sonar[0] = q16(0.5);
+    nav_guard_apply(&mem, &d, &still, &s, 100, &v, &cmd);
+    s.n_sonar = 0;
+    nav_drive_t fast = {q16(3.0), q16(3.0)};
+    nav_guard_apply(&mem, &d, &fast, &s, 300, &v, &cmd); /* 0.9 m on */
+    assert_int_equal(mem.n, 0);
+    /* what is far is not kept: it will be seen again */
+    s.n_sonar = 3;
+    s.sonar[0] = q16(2.0);
+    nav_guard_apply(&mem, &d, &still, &s, 100, &v, &cmd);
+    assert_int_equal(mem.n, 0);
+    /* nav_reset forgets */
+    nav_ctrl_t c;
+    assert_int_equal(nav_init(&c, &d), NAV_OK);
+    c.guard_mem.n = 2;
+    nav_reset(&c);
+    assert_int_equal(c.guard_mem.n, 0);
+}
+
+static void test_init_refuses(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    nav_ctrl_t c;
+    d.guard.n_beams = NAV_GUARD_MAX_BEAMS + 1;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    d = guarded();
+    d.guard.stop_gap_m = -1;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    d = guarded();
+    d.guard.cos_step_q14 = 0;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    assert_int_equal(nav_default_def().guard.enabled, 1);
+    assert_int_equal(nav_default_def().guard.n_beams, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bound_ahead),        cmocka_unit_test(test_bound_shrinks_with_distance),
+        cmocka_unit_test(test_beside_is_not_ahead), cmocka_unit_test(test_backoff),
+        cmocka_unit_test(test_off_or_blind),       cmocka_unit_test(test_in_nav_step),
+        cmocka_unit_test(test_memory),             cmocka_unit_test(test_init_refuses),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
