@@ -723,6 +723,20 @@ static void nav_seq(uint32_t seq, uint32_t steps)
     d.selector = (nav_selector_t)(seq % 3u);
     d.fixed_base = (nav_base_t)((seq / 3u) % 3u);
     d.adapt_range = (uint8_t)(seq % 4u != 3u);
+    if ((seq & 1u) != 0u) { /* the clearance guard on the front sonars 4..11 and IR 2..5 */
+        static const int8_t gc[8] = {103, 115, 123, 127, 127, 123, 115, 103};
+        static const int8_t gs[8] = {-73, -54, -32, -11, 11, 32, 54, 73};
+        d.guard.n_beams = NAV_GUARD_MAX_BEAMS;
+        for (uint32_t k = 0; k < NAV_GUARD_MAX_BEAMS; k++) {
+            d.guard.beam[k].sensor = (uint8_t)(k < 6u ? 4u + k : (NAV_GUARD_IR | (k - 4u)));
+            d.guard.beam[k].x_cm = (int8_t)(gc[k] / 6);
+            d.guard.beam[k].y_cm = (int8_t)(gs[k] / 6);
+            d.guard.beam[k].cos_q7 = gc[k];
+            d.guard.beam[k].sin_q7 = gs[k];
+            d.guard.beam[k].range_dm = k < 6u ? 50u : 8u;
+        }
+        d.guard.enabled = (uint8_t)(seq != 7u); /* 7: configured, but off */
+    }
     memset(&g_ctrl, 0, sizeof g_ctrl);
     nav_status_code_t st = nav_init(&g_ctrl, &d);
     out("# nav sequence %" PRIu32 ": selector %d, fixed base %d, adapt %u: nav_init: %s\n", seq,
@@ -797,10 +811,12 @@ static void nav_seq(uint32_t seq, uint32_t steps)
             }
         }
         out("nav %05" PRIu32 " seq %" PRIu32 " t " X32 " pose " X32 " " X32 " " X32 " -> v " X32
-            " w " X32 " l " X32 " r " X32 " base %d st %d dist " X32 " brg " X32 " in " X32 "\n",
+            " w " X32 " l " X32 " r " X32 " base %d st %d dist " X32 " brg " X32 " in " X32
+            " guard %d lim " X32 " mem %u\n",
             seq * 1000u + k, seq, s.t_ms, hx(s.x), hx(s.y), hx(s.theta_deg), hx(cmd.v), hx(cmd.w_deg),
             hx(cmd.left), hx(cmd.right), (int)cmd.base, (int)cmd.status, hx(cmd.goal_dist),
-            hx(cmd.goal_bearing_deg), hin);
+            hx(cmd.goal_bearing_deg), hin, (int)cmd.guard, hx(cmd.v_limit),
+            (unsigned)g_ctrl.guard_mem.n);
         g_vectors++;
 
         /* Move the robot by the command: theta += w dt, (x, y) += v dt along
