@@ -122,21 +122,6 @@ static void eval_usage(FILE *f)
             EVAL_MAX_WORLDS, EVAL_SUITE_PNG_PER_FAMILY);
 }
 
-static int trainer_eval_on_suite(const char *rules_path, const trainer_suite_args_t *a,
-                                 eval_opts_t *o, int json)
-{
-    char err[RB_ERR_MAX];
-    ctl_rules_t rules;
-    rb_file_t *file = NULL;
-    if (trainer_load_rules(rules_path, &rules, &file, err, sizeof err) != 0) {
-        fprintf(stderr, "%s\n", err);
-        return TRAINER_EXIT_INPUT;
-    }
-    int rc = trainer_suite_run(a, o, &rules, json);
-    free(file);
-    return rc;
-}
-
 /* trainer eval with the world list's memory given (freed by the caller). */
 static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
 {
@@ -266,8 +251,17 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
         fprintf(stderr, "trainer eval: --suite and --world: expected one of them\n");
         return TRAINER_EXIT_USAGE;
     }
+    char err[RB_ERR_MAX];
+    ctl_rules_t rules;
+    rb_file_t *file = NULL;
+    if (trainer_load_rules(rules_path, &rules, &file, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return TRAINER_EXIT_INPUT;
+    }
     if (suite_args.suite != NULL) {
-        return trainer_eval_on_suite(rules_path, &suite_args, &o, json);
+        int src = trainer_suite_run(&suite_args, &o, &rules, json);
+        free(file);
+        return src;
     }
     if (wl->n == 0) {
         for (int i = 0; world_builtin_names[i] != NULL; i++) {
@@ -277,13 +271,6 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
         }
     }
     int n_worlds = wl->n;
-    char err[RB_ERR_MAX];
-    ctl_rules_t rules;
-    rb_file_t *file = NULL;
-    if (trainer_load_rules(rules_path, &rules, &file, err, sizeof err) != 0) {
-        fprintf(stderr, "%s\n", err);
-        return TRAINER_EXIT_INPUT;
-    }
     /* Per world its result; per robot of every world, one after the other
      * (world i's from rob[rob_at[i]], n_rob[i] of them), grown as scored. */
     eval_result_t *res = calloc((size_t)n_worlds, sizeof *res);
