@@ -155,6 +155,8 @@ typedef struct {
     fx_q16_t goal_dist;  /* metres */
     fx_q16_t goal_bearing_deg;
     nav_guard_state_t guard; /* what the guard did this step */
+    uint8_t escaping;        /* 1: following a wall to get out of where the guard
+                                held the robot (nav_select_held) */
     fx_q16_t v_limit;        /* its bound on the forward speed, m/s (NAV_NO_ECHO: none) */
 } nav_command_t;
 
@@ -165,9 +167,15 @@ typedef struct {
 typedef struct {
     nav_base_t active;
     uint8_t primed;      /* mem_dist holds a value */
+    uint8_t escaping;    /* BL/BR runs because the guard held BG (nav_select_held) */
+    uint16_t held_steps; /* steps in a row the guard has held BG at a standstill */
     fx_q16_t mem_dist;   /* distance-memory selector: the memorised distance */
     uint32_t wall_steps; /* steps of BL/BR since BG last ran (set to 0 when priming) */
 } nav_select_t;
+
+/* Steps in a row (2 s at 10 Hz) that the guard may hold goal seeking at a
+ * standstill before the distance selector hands over to wall following. */
+#define NAV_HELD_STEPS 20u
 
 /* The adaptive Distance range. */
 typedef struct {
@@ -229,6 +237,14 @@ fx_q16_t nav_range_update(nav_range_t *r, const nav_def_t *d, fx_q16_t left, fx_
 /* The selector: which base runs, given the distance and bearing to the goal. */
 nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
                              fx_q16_t bearing_deg);
+
+/* The distance selector after the guard: goal seeking that the guard has
+ * held at a standstill (its bound below 5 cm/s) for NAV_HELD_STEPS steps in
+ * a row hands over to wall following, as if the distance had grown, and the
+ * robot follows the obstacle until it is nearer the goal than it has been
+ * (the paper's leave rule); held says whether it was held this step. The
+ * other selectors are left alone. */
+void nav_select_held(nav_select_t *s, const nav_def_t *d, int held, fx_q16_t bearing_deg);
 
 /* The engine inputs from the sensors: in[0] = bearing, in[1..] = group
  * ranges scaled to the nominal Distance range and clamped to it. */

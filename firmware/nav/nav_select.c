@@ -19,6 +19,12 @@
  * Bearing selector: from BG to obstacle avoidance when |bearing| exceeds
  * bearing_enter_deg (145), back when it falls below bearing_exit_deg (45).
  *
+ * Held by the guard (nav_select_held): goal seeking that the clearance
+ * guard keeps at a standstill for NAV_HELD_STEPS steps is stuck in front
+ * of something its rules do not turn away from; the distance selector then
+ * hands over to the wall follower as if the distance had grown, and the
+ * usual rule hands back.
+ *
  * Both pick the side by the sign of the bearing at the switch: a goal on
  * the left means the robot turned right to get round the obstacle, which
  * is then on its left, so it follows that wall (BL); likewise BR.
@@ -28,6 +34,20 @@
 static nav_base_t nav_avoid_side(fx_q16_t bearing_deg)
 {
     return bearing_deg >= 0 ? NAV_BL : NAV_BR;
+}
+
+void nav_select_held(nav_select_t *s, const nav_def_t *d, int held, fx_q16_t bearing_deg)
+{
+    if (d->selector != NAV_SEL_DISTANCE || s->active != NAV_BG || held == 0) {
+        s->held_steps = 0;
+        return;
+    }
+    if (++s->held_steps >= NAV_HELD_STEPS) {
+        s->active = nav_avoid_side(bearing_deg);
+        s->wall_steps = 0;
+        s->held_steps = 0;
+        s->escaping = 1;
+    }
 }
 
 nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
@@ -70,6 +90,9 @@ nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
             s->mem_dist = dist;
         }
         break;
+    }
+    if (s->active == NAV_BG) {
+        s->escaping = 0;
     }
     return s->active;
 }

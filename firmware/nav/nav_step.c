@@ -5,6 +5,9 @@
  * stalled link, a paused simulation) is taken as this long. */
 #define NAV_MAX_DT_MS 1000u
 
+/* Below this bound the guard holds the robot at a standstill. */
+#define NAV_HELD_SPEED FX_Q16_RATIO(5, 100)
+
 /* The guard on, without beams: a robot description gives them. */
 static nav_guard_def_t nav_guard_default_def(void)
 {
@@ -122,6 +125,8 @@ void nav_reset(nav_ctrl_t *c)
 {
     c->sel.active = NAV_BG;
     c->sel.primed = 0;
+    c->sel.escaping = 0;
+    c->sel.held_steps = 0;
     c->sel.mem_dist = 0;
     c->range.narrow_for_ms = 0;
     c->range.halved = 0;
@@ -179,6 +184,7 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
 
 static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
 {
+    cmd->escaping = c->sel.escaping;
     cmd->guard = NAV_GUARD_FREE;
     cmd->v_limit = NAV_NO_ECHO;
     c->drive.left = 0;
@@ -225,6 +231,10 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     out[1] = 0;
     (void)fz_eval(c->def.base[b], &c->work, c->in, out);
     nav_guard_apply(&c->guard_mem, &c->def, &c->drive, s, dt, &out[0], cmd);
+    nav_select_held(&c->sel, &c->def,
+                    cmd->guard == NAV_GUARD_LIMITED && cmd->v_limit < NAV_HELD_SPEED,
+                    c->goal_bearing_deg);
+    cmd->escaping = c->sel.escaping;
     nav_drive_update(&c->drive, &c->def, out[0], out[1], dt, cmd);
     cmd->base = b;
     cmd->status = NAV_RUNNING;

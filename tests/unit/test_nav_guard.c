@@ -195,6 +195,7 @@ static void test_in_nav_step(void **state)
     nav_step(&c, &s, &cmd);
     assert_int_equal(cmd.guard, NAV_GUARD_LIMITED);
     assert_true(cmd.v <= cmd.v_limit);
+    assert_int_equal(cmd.escaping, 0);
     fx_q16_t guarded_v = cmd.v;
     d.guard.enabled = 0;
     assert_int_equal(nav_init(&c, &d), NAV_OK);
@@ -289,6 +290,34 @@ static void test_memory(void **state)
     assert_int_equal(c.guard_mem.n, 0);
 }
 
+/* Held at a standstill in front of something the rules do not turn from
+ * (only the IR sees it, 0.2 m ahead), the controller follows a wall after
+ * NAV_HELD_STEPS steps and says so. */
+static void test_held_escapes(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    nav_ctrl_t c;
+    assert_int_equal(nav_init(&c, &d), NAV_OK);
+    nav_set_goal(&c, q16(10), q16(1));
+    nav_sensors_t s = nothing_seen();
+    s.ir[0] = q16(0.2);
+    nav_command_t cmd;
+    for (uint32_t k = 0; k + 1u < NAV_HELD_STEPS; k++) {
+        nav_step(&c, &s, &cmd);
+        assert_int_equal(cmd.base, NAV_BG);
+        assert_int_equal(cmd.escaping, 0);
+        s.t_ms += 100;
+    }
+    nav_step(&c, &s, &cmd); /* held the NAV_HELD_STEPS-th time: it says so */
+    assert_int_equal(cmd.base, NAV_BG);
+    assert_int_equal(cmd.escaping, 1);
+    s.t_ms += 100;
+    nav_step(&c, &s, &cmd); /* and follows the wall from the next step */
+    assert_int_equal(cmd.base, NAV_BL); /* the goal a little to the left */
+    assert_int_equal(cmd.escaping, 1);
+}
+
 static void test_init_refuses(void **state)
 {
     (void)state;
@@ -312,7 +341,8 @@ int main(void)
         cmocka_unit_test(test_bound_ahead),        cmocka_unit_test(test_bound_shrinks_with_distance),
         cmocka_unit_test(test_beside_is_not_ahead), cmocka_unit_test(test_backoff),
         cmocka_unit_test(test_off_or_blind),       cmocka_unit_test(test_in_nav_step),
-        cmocka_unit_test(test_memory),             cmocka_unit_test(test_init_refuses),
+        cmocka_unit_test(test_memory),             cmocka_unit_test(test_held_escapes),
+        cmocka_unit_test(test_init_refuses),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

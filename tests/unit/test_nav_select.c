@@ -83,6 +83,49 @@ static void test_wall_timeout(void **state)
     assert_true(s.mem_dist == q16(4.69));
 }
 
+/* Goal seeking the guard holds at a standstill for NAV_HELD_STEPS steps in
+ * a row hands over to the wall follower of the bearing's side, marked as
+ * escaping, until the distance beats the memory; a step not held starts
+ * the count again; the other selectors are left alone. */
+static void test_held_by_the_guard(void **state)
+{
+    (void)state;
+    nav_def_t d = nav_default_def();
+    nav_select_t s = {0};
+    assert_int_equal(nav_select_update(&s, &d, q16(5.0), q16(20)), NAV_BG);
+    for (uint32_t k = 0; k + 1u < NAV_HELD_STEPS; k++) {
+        nav_select_held(&s, &d, 1, q16(20));
+    }
+    nav_select_held(&s, &d, 0, q16(20)); /* free once: the count starts again */
+    for (uint32_t k = 0; k + 1u < NAV_HELD_STEPS; k++) {
+        nav_select_held(&s, &d, 1, q16(20));
+        assert_int_equal(nav_select_update(&s, &d, q16(5.0), q16(20)), NAV_BG);
+    }
+    assert_int_equal(s.escaping, 0);
+    nav_select_held(&s, &d, 1, q16(20)); /* the NAV_HELD_STEPS-th in a row */
+    assert_int_equal(s.active, NAV_BL);  /* the goal on the left: the wall on the left */
+    assert_int_equal(s.escaping, 1);
+    /* the wall follower runs until the distance beats the memory */
+    assert_int_equal(nav_select_update(&s, &d, q16(5.2), q16(40)), NAV_BL);
+    assert_int_equal(s.escaping, 1);
+    assert_int_equal(nav_select_update(&s, &d, q16(4.9), q16(10)), NAV_BG);
+    assert_int_equal(s.escaping, 0);
+    /* to the right for a goal on the right */
+    for (uint32_t k = 0; k < NAV_HELD_STEPS; k++) {
+        nav_select_held(&s, &d, 1, q16(-30));
+    }
+    assert_int_equal(s.active, NAV_BR);
+    /* the bearing selector is not touched */
+    nav_select_t b = {0};
+    d.selector = NAV_SEL_BEARING;
+    assert_int_equal(nav_select_update(&b, &d, q16(5.0), q16(20)), NAV_BG);
+    for (uint32_t k = 0; k < 2u * NAV_HELD_STEPS; k++) {
+        nav_select_held(&b, &d, 1, q16(20));
+    }
+    assert_int_equal(b.active, NAV_BG);
+    assert_int_equal(b.escaping, 0);
+}
+
 static void test_bearing(void **state)
 {
     (void)state;
@@ -112,6 +155,7 @@ int main(void)
         cmocka_unit_test(test_distance_memory),
         cmocka_unit_test(test_distance_memory_paper),
         cmocka_unit_test(test_wall_timeout),
+        cmocka_unit_test(test_held_by_the_guard),
         cmocka_unit_test(test_bearing),
         cmocka_unit_test(test_fixed),
     };
