@@ -336,7 +336,9 @@ private:
     }
 };
 
-void grid_cell_test(const RayGrid &g, size_t c, RayQuery &q)
+// Test every item binned in cell c: the static ones, then the robots (a
+// RayQuery or a ConeQuery: anything with test(const RayItem &)).
+template <class Query> void grid_cell_test(const RayGrid &g, size_t c, Query &q)
 {
     for (int k = g.static_start[c]; k < g.static_start[c + 1]; k++) {
         q.test(g.statics[static_cast<size_t>(g.static_items[static_cast<size_t>(k)])]);
@@ -498,15 +500,7 @@ void grid_cone(const RayGrid &g, ConeQuery &q)
     // its result the same
     for (int j = j0; j <= j1; j++) {
         for (int i = i0; i <= i1; i++) {
-            size_t c = static_cast<size_t>(j) * static_cast<size_t>(g.nx) + static_cast<size_t>(i);
-            for (int k = g.static_start[c]; k < g.static_start[c + 1]; k++) {
-                q.test(g.statics[static_cast<size_t>(g.static_items[static_cast<size_t>(k)])]);
-            }
-            if (g.robot_stamp[c] == g.epoch) {
-                for (int e = g.robot_head[c]; e >= 0; e = g.entry_next[static_cast<size_t>(e)]) {
-                    q.test(g.robots[static_cast<size_t>(g.entry_robot[static_cast<size_t>(e)])]);
-                }
-            }
+            grid_cell_test(g, static_cast<size_t>(j) * static_cast<size_t>(g.nx) + static_cast<size_t>(i), q);
         }
     }
 }
