@@ -3,6 +3,23 @@
 
 #include <string.h>
 
+int gen_parse_seed(const char *s, const char *stop, uint32_t *v)
+{
+    size_t n = (size_t)(stop - s);
+    if (n == 0 || n > 10 || strspn(s, "0123456789") < n) {
+        return -1;
+    }
+    unsigned long long x = 0;
+    for (const char *c = s; c < stop; c++) {
+        x = x * 10u + (unsigned)(*c - '0');
+    }
+    if (x > UINT32_MAX) {
+        return -1;
+    }
+    *v = (uint32_t)x;
+    return 0;
+}
+
 static int add(world_t *w, world_obj *o)
 {
     o->line = 0;

@@ -49,6 +49,10 @@ static inline double gen_mm(double v)
     return round(v * 1000.0) / 1000.0;
 }
 
+/* A decimal seed filling [s, stop): digits only, at most UINT32_MAX. 0 with
+ * *v set, or -1. (Leading zeros are the caller's to refuse.) */
+int gen_parse_seed(const char *s, const char *stop, uint32_t *v);
+
 /* Obstacles in world coordinates, rounded to the millimetre (0, or -1
  * when out of memory). A box turned deg degrees; a wall from (x1, y1) to
  * (x2, y2); a polygon of n (3..WORLD_MAX_POLY) vertices xy[2i], xy[2i+1]. */

@@ -106,24 +106,6 @@ int suite_world(world_t *w, int family, uint32_t seed, char *err, size_t err_len
     return 0;
 }
 
-/* A decimal seed, 1..4294967295, no leading zeros. */
-static int parse_seed(const char *s, uint32_t *v)
-{
-    size_t n = strlen(s);
-    if (n == 0 || n > 10 || strspn(s, "0123456789") != n || s[0] == '0') {
-        return -1;
-    }
-    unsigned long long x = 0;
-    for (; *s; s++) {
-        x = x * 10u + (unsigned)(*s - '0');
-    }
-    if (x > UINT32_MAX) {
-        return -1;
-    }
-    *v = (uint32_t)x;
-    return 0;
-}
-
 int suite_parse_world_name(const char *name, int *family, uint32_t *seed)
 {
     const char *dash = name != NULL ? strrchr(name, '-') : NULL;
@@ -135,7 +117,9 @@ int suite_parse_world_name(const char *name, int *family, uint32_t *seed)
     fam[dash - name] = '\0';
     int f = suite_family_find(fam);
     uint32_t s;
-    if (f < 0 || parse_seed(dash + 1, &s) != 0) {
+    const char *d = dash + 1;
+    /* seeds from 1, no leading zeros: one world, one name */
+    if (f < 0 || d[0] == '0' || gen_parse_seed(d, d + strlen(d), &s) != 0) {
         return 0;
     }
     if (family != NULL) {

@@ -236,24 +236,6 @@ int world_gen(world_t *w, const world_gen_def *def, uint32_t seed, char *err, si
     return 0;
 }
 
-/* A decimal seed filling [s, stop): digits only, at most UINT32_MAX. */
-static int parse_seed(const char *s, const char *stop, uint32_t *v)
-{
-    size_t n = (size_t)(stop - s);
-    if (n == 0 || n > 10 || strspn(s, "0123456789") < n) {
-        return -1;
-    }
-    unsigned long long x = 0;
-    for (const char *c = s; c < stop; c++) {
-        x = x * 10u + (unsigned)(*c - '0');
-    }
-    if (x > UINT32_MAX) {
-        return -1;
-    }
-    *v = (uint32_t)x;
-    return 0;
-}
-
 int world_gen_parse_name(const char *name, uint32_t *seed)
 {
     size_t np = sizeof WORLD_GEN_PREFIX - 1;
@@ -263,7 +245,7 @@ int world_gen_parse_name(const char *name, uint32_t *seed)
     const char *d = name + np;
     uint32_t v;
     /* no leading zeros: one world, one name */
-    if ((d[0] == '0' && d[1] != '\0') || parse_seed(d, d + strlen(d), &v) != 0) {
+    if ((d[0] == '0' && d[1] != '\0') || gen_parse_seed(d, d + strlen(d), &v) != 0) {
         return 0;
     }
     if (seed != NULL) {
@@ -279,8 +261,8 @@ int world_gen_parse_range(const char *spec, uint32_t *first, uint32_t *last)
     }
     const char *r = spec + 4, *dash = strchr(r, '-'), *end = r + strlen(r);
     uint32_t a = 1, b = 0;
-    int ok = dash == NULL ? parse_seed(r, end, &b) == 0 && b >= 1
-                          : parse_seed(r, dash, &a) == 0 && parse_seed(dash + 1, end, &b) == 0 &&
+    int ok = dash == NULL ? gen_parse_seed(r, end, &b) == 0 && b >= 1
+                          : gen_parse_seed(r, dash, &a) == 0 && gen_parse_seed(dash + 1, end, &b) == 0 &&
                                 a <= b;
     if (!ok) {
         return -1;
