@@ -68,6 +68,10 @@ typedef struct {
     uint32_t count[SUITE_MAX_FAMILIES][SUITE_N_SPLITS];
 } suite_def;
 
+/* A whole number lo..hi in decimal (a count of worlds, of threads): 0 with
+ * *v set, or -1. */
+int suite_parse_count(const char *tok, uint32_t lo, uint32_t hi, uint32_t *v);
+
 /* The built-in suites' names, NULL-terminated. */
 extern const char *const suite_builtin_names[];
 /* A built-in suite: 0, or -1 with a message for an unknown name. */

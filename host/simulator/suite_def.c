@@ -52,13 +52,13 @@ static int bad(char *err, size_t n, const char *fname, int line, const char *wha
     return -1;
 }
 
-static int parse_count(const char *tok, uint32_t *v)
+int suite_parse_count(const char *tok, uint32_t lo, uint32_t hi, uint32_t *v)
 {
     char *end;
     errno = 0;
     unsigned long x = tok ? strtoul(tok, &end, 10) : 0;
-    if (tok == NULL || *tok == '\0' || *tok == '-' || *end != '\0' || errno != 0 ||
-        x >= SUITE_SPLIT_SPAN) {
+    if (tok == NULL || *tok == '\0' || *tok == '-' || *end != '\0' || errno != 0 || x < lo ||
+        x > hi) {
         return -1;
     }
     *v = (uint32_t)x;
@@ -90,7 +90,7 @@ static int parse_family(suite_def *s, char *save, const char *fname, int line, c
             return bad(err, n, fname, line, "expected train, validation or test, not", tok);
         }
         tok = strtok_r(NULL, " \t", &save);
-        if (parse_count(tok, &s->count[s->n - 1][sp]) != 0) {
+        if (suite_parse_count(tok, 0, SUITE_SPLIT_SPAN - 1, &s->count[s->n - 1][sp]) != 0) {
             return bad(err, n, fname, line, "expected a count of worlds 0..999999, not", tok);
         }
     }

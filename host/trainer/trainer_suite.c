@@ -27,14 +27,6 @@ int trainer_suite_arg(trainer_suite_args_t *a, int opt, const char *arg)
     }
 }
 
-/* A whole number lo..hi, or -1. */
-static long parse_count(const char *s, long lo, long hi)
-{
-    char *end;
-    long v = s != NULL && *s != '\0' ? strtol(s, &end, 10) : -1;
-    return s == NULL || *s == '\0' || *end != '\0' || v < lo || v > hi ? -1 : v;
-}
-
 /* Which of the suite's families to score: all, or those --family names. */
 static int pick_families(const trainer_suite_args_t *a, const suite_def *s, int *keep)
 {
@@ -79,15 +71,17 @@ static int check_args(const trainer_suite_args_t *a, suite_def *s, eval_suite_op
         return TRAINER_EXIT_USAGE;
     }
     so->split = (suite_split)split;
-    long worlds = a->worlds != NULL ? parse_count(a->worlds, 1, SUITE_SPLIT_SPAN - 1) : 0;
-    long jobs = a->jobs != NULL ? parse_count(a->jobs, 1, 64) : 1;
-    if (worlds < 0 || jobs < 0) {
-        fprintf(stderr, "trainer eval: %s '%s': expected %s\n", worlds < 0 ? "--worlds" : "--jobs",
-                worlds < 0 ? a->worlds : a->jobs,
-                worlds < 0 ? "a count of worlds per family, 1..999999" : "1..64 threads");
+    uint32_t worlds = 0, jobs = 1;
+    if (a->worlds != NULL && suite_parse_count(a->worlds, 1, SUITE_SPLIT_SPAN - 1, &worlds) != 0) {
+        fprintf(stderr, "trainer eval: --worlds '%s': expected a count of worlds per family, "
+                "1..999999\n", a->worlds);
         return TRAINER_EXIT_USAGE;
     }
-    so->max_worlds = (uint32_t)worlds;
+    if (a->jobs != NULL && suite_parse_count(a->jobs, 1, 64, &jobs) != 0) {
+        fprintf(stderr, "trainer eval: --jobs '%s': expected 1..64 threads\n", a->jobs);
+        return TRAINER_EXIT_USAGE;
+    }
+    so->max_worlds = worlds;
     so->jobs = (int)jobs;
     so->png_failures = a->png_failures;
     return pick_families(a, s, so->keep);
