@@ -37,21 +37,12 @@ static int nav_guard_has(const nav_guard_beam_t *b, const nav_sensors_t *s)
     return i < s->n_sonar && i < NAV_MAX_SONARS;
 }
 
-/* A beam's reading (clamped up to 0), or NAV_NO_ECHO when it has none. */
+/* The reading of a beam the robot has (clamped up to 0), or NAV_NO_ECHO. */
 static fx_q16_t nav_guard_reading(const nav_guard_beam_t *b, const nav_sensors_t *s)
 {
-    if (!nav_guard_has(b, s)) {
-        return NAV_NO_ECHO;
-    }
     uint8_t i = (uint8_t)(b->sensor & (uint8_t)~NAV_GUARD_IR);
     fx_q16_t r = (b->sensor & NAV_GUARD_IR) != 0u ? s->ir[i] : s->sonar[i];
     return r == NAV_NO_ECHO ? r : fx_q16_max(r, 0);
-}
-
-/* Centimetres (Q7.0) to metres (Q15.16). */
-static fx_q16_t nav_cm(int8_t cm)
-{
-    return (fx_q16_t)(((int32_t)cm * 65536) / 100);
 }
 
 /* (c, s), Q1.14, turned by the angle whose cosine and sine are (rc, rs). */
@@ -116,8 +107,9 @@ void nav_guard_apply(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t
     fx_q16_t reading[NAV_GUARD_MAX_BEAMS], nearest = NAV_NO_ECHO;
     uint32_t present = 0;
     for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
-        reading[k] = nav_guard_reading(&g->beam[k], s);
-        present |= nav_guard_has(&g->beam[k], s) ? 1u << k : 0u;
+        int has = nav_guard_has(&g->beam[k], s);
+        reading[k] = has ? nav_guard_reading(&g->beam[k], s) : NAV_NO_ECHO;
+        present |= has ? 1u << k : 0u;
         nearest = fx_q16_min(nearest, reading[k]);
     }
     nav_mem_carry(mem, d, moved, dt_ms);

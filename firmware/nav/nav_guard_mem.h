@@ -6,6 +6,12 @@
 
 #include "nav.h"
 
+/* Centimetres (Q7.0, a beam's position) to metres (Q15.16). */
+static inline fx_q16_t nav_cm(int8_t cm)
+{
+    return (fx_q16_t)(((int32_t)cm * 65536) / 100);
+}
+
 /* cos and sin (Q1.14) of a small angle a (radians, Q15.16, |a| <= 0.5): the
  * series to the a^4 and a^3 terms (errors below 3e-4). */
 void nav_small_rot(fx_q16_t a, int32_t *c, int32_t *s);
