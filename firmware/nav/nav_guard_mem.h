@@ -17,7 +17,7 @@ static inline fx_q16_t nav_cm(int8_t cm)
 void nav_small_rot(fx_q16_t a, int32_t *c, int32_t *s);
 
 /* Move the points by the robot's motion over dt_ms at the wheel speeds
- * moved (the last step's command), and forget those behind the axle or
+ * moved (the last step's command), and forget those behind the front or
  * more than 0.3 m beside the corridor, or all after a turn of more than
  * half a radian in one step. */
 void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *moved,

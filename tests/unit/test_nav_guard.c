@@ -277,6 +277,17 @@ static void test_memory(void **state)
     nav_drive_t fast = {q16(3.0), q16(3.0)};
     nav_guard_apply(&mem, &d, &fast, &s, 300, &v, &cmd); /* 0.9 m on */
     assert_int_equal(mem.n, 0);
+    /* a point the front has reached (0.085 m ahead of the axle, inside the
+     * body) was a spurious echo or a corner turned past: no beam can see
+     * past it now, and kept it would hold the robot for ever */
+    s.n_sonar = 3;
+    s.sonar[0] = q16(0.5);
+    nav_guard_apply(&mem, &d, &still, &s, 100, &v, &cmd);
+    s.n_sonar = 0;
+    nav_guard_apply(&mem, &d, &fast, &s, 140, &v, &cmd); /* 0.42 m on: 0.03 m before the front */
+    assert_int_equal(mem.n, 1);
+    nav_guard_apply(&mem, &d, &fast, &s, 50, &v, &cmd); /* 0.15 m more */
+    assert_int_equal(mem.n, 0);
     /* what is far is not kept: it will be seen again */
     s.n_sonar = 3;
     s.sonar[0] = q16(2.0);
