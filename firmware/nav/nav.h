@@ -93,7 +93,7 @@ typedef struct {
  * carried along by the robot's own motion, so that what comes too close to
  * be seen (the wedge between two beams, below a sonar's range) still
  * stops it; a point is forgotten when a beam that covers it reads farther,
- * when it falls behind the axle or out beside the corridor. */
+ * when the front reaches it or it falls out beside the corridor. */
 #define NAV_GUARD_MEMORY 4
 
 typedef struct {
@@ -119,7 +119,8 @@ typedef struct {
     fx_q16_t memory_margin_m;        /* distance selector: growth that counts (0.05) */
     uint32_t wall_timeout_steps;     /* BL/BR back to BG after this many control steps of
                                         wall following, the distance memory restarted
-                                        there (NAV_WALL_TIMEOUT_STEPS); 0: never (the paper) */
+                                        there, the next bout on the other side and twice
+                                        as long (NAV_WALL_TIMEOUT_STEPS); 0: never (the paper) */
     fx_q16_t range_max_m;            /* l_max, the Distance variable's range (sensor range) */
     uint8_t adapt_range;             /* halve l_max in narrow places (1) */
     uint8_t left_group, right_group; /* the groups that detect "narrow" */
@@ -171,7 +172,14 @@ typedef struct {
     uint16_t held_steps; /* steps in a row the guard has held BG at a standstill */
     fx_q16_t mem_dist;   /* distance-memory selector: the memorised distance */
     uint32_t wall_steps; /* steps of BL/BR since BG last ran (set to 0 when priming) */
+    fx_q16_t best_dist;  /* the nearest the robot has been to the goal, m */
+    uint8_t flip;        /* 1: follow the wall on the side away from the goal's bearing */
+    uint8_t tries;       /* timeouts since the last progress: the timeout is
+                            wall_timeout_steps << tries */
 } nav_select_t;
+
+/* The wall-following timeout doubles at most this many times. */
+#define NAV_MAX_TRIES 3u
 
 /* Steps in a row (2 s at 10 Hz) that the guard may hold goal seeking at a
  * standstill before the distance selector hands over to wall following. */

@@ -28,12 +28,43 @@
  * Both pick the side by the sign of the bearing at the switch: a goal on
  * the left means the robot turned right to get round the obstacle, which
  * is then on its left, so it follows that wall (BL); likewise BR.
+ *
+ * Both sides in turn, for longer each time (distance selector, with the
+ * timeout): a bout of wall following that times out chose the side that
+ * does not lead out (a wall's end attached to the room, a room's door the
+ * other way round), so the next bout takes the other side, and each
+ * timeout doubles the next bout's length, up to NAV_MAX_TRIES doublings:
+ * the search for a way out of unknown direction along a boundary from
+ * where it was met (the doubling search of Baeza-Yates, Culberson and
+ * Rawlins, "Searching in the plane", 1993). Getting NAV_PROGRESS_M nearer the goal than ever starts
+ * both again: it is a new obstacle.
  */
 #include "nav.h"
 
-static nav_base_t nav_avoid_side(fx_q16_t bearing_deg)
+/* Nearer the goal than ever by this much is progress. */
+#define NAV_PROGRESS_M FX_Q16_RATIO(25, 100)
+
+static nav_base_t nav_avoid_side(const nav_select_t *s, fx_q16_t bearing_deg)
 {
-    return bearing_deg >= 0 ? NAV_BL : NAV_BR;
+    int left = bearing_deg >= 0;
+    if (s->flip != 0u) {
+        left = !left;
+    }
+    return left ? NAV_BL : NAV_BR;
+}
+
+static uint32_t nav_timeout(const nav_select_t *s, const nav_def_t *d)
+{
+    return d->wall_timeout_steps << s->tries;
+}
+
+static void nav_progress(nav_select_t *s, fx_q16_t dist)
+{
+    if (dist < fx_q16_sub(s->best_dist, NAV_PROGRESS_M)) {
+        s->best_dist = dist;
+        s->tries = 0;
+        s->flip = 0;
+    }
 }
 
 void nav_select_held(nav_select_t *s, const nav_def_t *d, int held, fx_q16_t bearing_deg)
@@ -43,7 +74,7 @@ void nav_select_held(nav_select_t *s, const nav_def_t *d, int held, fx_q16_t bea
         return;
     }
     if (++s->held_steps >= NAV_HELD_STEPS) {
-        s->active = nav_avoid_side(bearing_deg);
+        s->active = nav_avoid_side(s, bearing_deg);
         s->wall_steps = 0;
         s->held_steps = 0;
         s->escaping = 1;
@@ -61,7 +92,7 @@ nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
         fx_q16_t ab = fx_q16_abs(bearing_deg);
         if (s->active == NAV_BG) {
             if (ab > d->bearing_enter_deg) {
-                s->active = nav_avoid_side(bearing_deg);
+                s->active = nav_avoid_side(s, bearing_deg);
             }
         } else if (ab < d->bearing_exit_deg) {
             s->active = NAV_BG;
@@ -73,22 +104,28 @@ nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
         if (s->primed == 0u) {
             s->primed = 1;
             s->mem_dist = dist;
+            s->best_dist = dist;
+            s->tries = 0;
+            s->flip = 0;
             s->active = NAV_BG;
             s->wall_steps = 0;
         } else if (s->active == NAV_BG) {
             if (dist < s->mem_dist) {
                 s->mem_dist = dist;
             } else if (dist > fx_q16_add(s->mem_dist, d->memory_margin_m)) {
-                s->active = nav_avoid_side(bearing_deg);
+                s->active = nav_avoid_side(s, bearing_deg);
                 s->wall_steps = 0;
             }
         } else if (dist < s->mem_dist) {
             s->active = NAV_BG;
             s->mem_dist = dist;
-        } else if (d->wall_timeout_steps > 0u && ++s->wall_steps >= d->wall_timeout_steps) {
+        } else if (d->wall_timeout_steps > 0u && ++s->wall_steps >= nav_timeout(s, d)) {
             s->active = NAV_BG; /* the timeout: BG from here, a fresh memory */
             s->mem_dist = dist;
+            s->flip ^= 1u;
+            s->tries = s->tries < NAV_MAX_TRIES ? (uint8_t)(s->tries + 1u) : s->tries;
         }
+        nav_progress(s, dist);
         break;
     }
     if (s->active == NAV_BG) {

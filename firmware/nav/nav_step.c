@@ -128,6 +128,10 @@ void nav_reset(nav_ctrl_t *c)
     c->sel.escaping = 0;
     c->sel.held_steps = 0;
     c->sel.mem_dist = 0;
+    c->sel.wall_steps = 0;
+    c->sel.best_dist = 0;
+    c->sel.flip = 0;
+    c->sel.tries = 0;
     c->range.narrow_for_ms = 0;
     c->range.halved = 0;
     c->drive.left = 0;

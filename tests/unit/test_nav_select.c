@@ -69,18 +69,48 @@ static void test_wall_timeout(void **state)
     /* the 5th step of wall following without beating 4.0: back to BG, memory 4.5 */
     assert_int_equal(nav_select_update(&s, &d, q16(4.5), q16(30)), NAV_BG);
     assert_true(s.mem_dist == q16(4.5));
-    /* BG from there: 4.52 is within the margin of the new memory, 4.56 past it */
+    assert_int_equal(s.flip, 1);
+    assert_int_equal(s.tries, 1);
+    /* BG from there: 4.52 is within the margin of the new memory, 4.56 past
+     * it, with the goal right; the last bout's side failed, so the other
+     * side is tried: BL, for twice as long */
     assert_int_equal(nav_select_update(&s, &d, q16(4.52), q16(-10)), NAV_BG);
-    assert_int_equal(nav_select_update(&s, &d, q16(4.56), q16(-10)), NAV_BR);
-    /* the count starts again with each switch to wall following */
-    for (int i = 1; i < 5; i++) {
-        assert_int_equal(nav_select_update(&s, &d, q16(4.7), q16(-10)), NAV_BR);
+    assert_int_equal(nav_select_update(&s, &d, q16(4.56), q16(-10)), NAV_BL);
+    for (int i = 1; i < 10; i++) {
+        assert_int_equal(nav_select_update(&s, &d, q16(4.7), q16(-10)), NAV_BL);
     }
     assert_int_equal(nav_select_update(&s, &d, q16(4.7), q16(-10)), NAV_BG);
-    /* beating the memory before the timeout hands back as before */
-    assert_int_equal(nav_select_update(&s, &d, q16(4.76), q16(20)), NAV_BL);
+    assert_int_equal(s.flip, 0);
+    assert_int_equal(s.tries, 2);
+    /* the bearing's side again, for 20 steps; beating the memory before the
+     * timeout hands back as before, and the tries stand */
+    assert_int_equal(nav_select_update(&s, &d, q16(4.76), q16(-20)), NAV_BR);
+    for (int i = 1; i < 19; i++) {
+        assert_int_equal(nav_select_update(&s, &d, q16(4.8), q16(-10)), NAV_BR);
+    }
     assert_int_equal(nav_select_update(&s, &d, q16(4.69), q16(20)), NAV_BG);
     assert_true(s.mem_dist == q16(4.69));
+    assert_int_equal(s.tries, 2);
+    /* the timeout doubles at most NAV_MAX_TRIES times: 5 << 3 = 40 */
+    assert_int_equal(nav_select_update(&s, &d, q16(4.75), q16(20)), NAV_BL);
+    for (int i = 0; i < 19; i++) {
+        assert_int_equal(nav_select_update(&s, &d, q16(4.8), q16(20)), NAV_BL);
+    }
+    assert_int_equal(nav_select_update(&s, &d, q16(4.8), q16(20)), NAV_BG);
+    assert_int_equal(s.tries, 3);
+    assert_int_equal(nav_select_update(&s, &d, q16(4.9), q16(20)), NAV_BR); /* flipped */
+    for (int i = 1; i < 40; i++) {
+        assert_int_equal(nav_select_update(&s, &d, q16(5.0), q16(20)), NAV_BR);
+    }
+    assert_int_equal(nav_select_update(&s, &d, q16(5.0), q16(20)), NAV_BG);
+    assert_int_equal(s.tries, 3);
+    /* progress: 0.25 m nearer than ever (4.0) clears the tries and the flip */
+    assert_int_equal(s.flip, 0);
+    assert_int_equal(nav_select_update(&s, &d, q16(5.1), q16(20)), NAV_BL);
+    assert_int_equal(nav_select_update(&s, &d, q16(3.74), q16(20)), NAV_BG);
+    assert_int_equal(s.tries, 0);
+    assert_int_equal(s.flip, 0);
+    assert_true(s.best_dist == q16(3.74));
 }
 
 /* Goal seeking the guard holds at a standstill for NAV_HELD_STEPS steps in
