@@ -82,3 +82,10 @@ $(BUILD)/tests/test_ctl_loop: $(BUILD)/san/tests/unit/test_ctl_loop.o $(CTL_SAN_
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
 TESTS += $(BUILD)/tests/test_ctl_loop
+
+# The guard's configuration from robot descriptions.
+$(BUILD)/tests/test_ctl_guard: $(BUILD)/san/tests/unit/test_ctl_guard.o $(CTL_SAN_LIB) $(DEFAULT_RULES_SAN_O) \
+                               $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
+TESTS += $(BUILD)/tests/test_ctl_guard

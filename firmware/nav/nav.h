@@ -68,6 +68,7 @@ typedef struct {
  * The rest Q15.16 as everywhere. */
 #define NAV_GUARD_MAX_BEAMS 8
 #define NAV_GUARD_IR 0x80u /* in a beam's sensor: an IR index, else a sonar's */
+#define NAV_GUARD_SECTORS 8 /* of the body's outline, 45 degrees each */
 
 typedef struct {
     uint8_t sensor;   /* index into nav_sensors_t.sonar, or (| NAV_GUARD_IR) .ir */
@@ -86,6 +87,11 @@ typedef struct {
     fx_q16_t stop_gap_m;    /* left ahead when stopped by the guard (0.2) */
     fx_q16_t backoff_m;     /* a reading in front nearer than this: back off (0.12) */
     fx_q16_t backoff_speed; /* m/s, backwards (0.1) */
+    /* The body's reach when it turns on the spot: body_cm[k] is the farthest
+     * the body extends from the axle between 45k - 22.5 and 45k + 22.5
+     * degrees (Q8.0 cm; k = 0 ahead, 2 left, 4 behind); all 0: turning is
+     * not watched. */
+    uint8_t body_cm[NAV_GUARD_SECTORS];
 } nav_guard_def_t;
 
 /* The guard's short memory: the nearest readings it saw in the way, in
@@ -156,13 +162,15 @@ typedef struct {
     fx_q16_t goal_dist;  /* metres */
     fx_q16_t goal_bearing_deg;
     nav_guard_state_t guard; /* what the guard did this step */
+    uint8_t turn_held;       /* bit 0: a turn to the left, bit 1: to the right
+                                was stopped (something beside the body) */
     uint8_t escaping;        /* 1: following a wall to get out of where the guard
                                 held the robot (nav_select_held) */
     fx_q16_t v_limit;        /* its bound on the forward speed, m/s (NAV_NO_ECHO: none) */
 } nav_command_t;
 
 /* The wall-following timeout of nav_default_def, in control steps. */
-#define NAV_WALL_TIMEOUT_STEPS 300u
+#define NAV_WALL_TIMEOUT_STEPS 200u
 
 /* The behaviour selector's memory. */
 typedef struct {
@@ -265,6 +273,14 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
  * cmd->v_limit. */
 void nav_guard_apply(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t *moved,
                      const nav_sensors_t *s, uint32_t dt_ms, fx_q16_t *v, nav_command_t *cmd);
+
+/* The clearance guard on the rules' turn *w_deg (deg/s) when the robot
+ * turns on the spot or nearly (a turning circle, |v| / |w|, within the
+ * body's reach, v the forward speed after nav_guard_apply): a turn that would swing
+ * part of the body (body_cm) into a reading within NAV_GUARD_TURN_MARGIN_M
+ * of it is stopped; the other way stays free. Writes cmd->turn_held. */
+void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t *v, fx_q16_t *w_deg,
+                    nav_command_t *cmd);
 
 /* (v, w) -> wheel speeds under the speed and acceleration limits; writes
  * v, w_deg, left and right of cmd. */

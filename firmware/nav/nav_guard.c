@@ -45,6 +45,17 @@ static fx_q16_t nav_guard_reading(const nav_guard_beam_t *b, const nav_sensors_t
     return r == NAV_NO_ECHO ? r : fx_q16_max(r, 0);
 }
 
+uint32_t nav_guard_read(const nav_guard_def_t *g, const nav_sensors_t *s, fx_q16_t *reading)
+{
+    uint32_t present = 0;
+    for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
+        int has = nav_guard_has(&g->beam[k], s);
+        reading[k] = has ? nav_guard_reading(&g->beam[k], s) : NAV_NO_ECHO;
+        present |= has ? 1u << k : 0u;
+    }
+    return present;
+}
+
 /* (c, s), Q1.14, turned by the angle whose cosine and sine are (rc, rs). */
 static void nav_turn14(int32_t *c, int32_t *s, int32_t rc, int32_t rs)
 {
@@ -54,8 +65,21 @@ static void nav_turn14(int32_t *c, int32_t *s, int32_t rc, int32_t rs)
     *s = ns;
 }
 
-/* base + r * dir, dir in Q1.14: Q15.16 metres. */
-static fx_q16_t nav_along(fx_q16_t base, fx_q16_t r, int32_t dir)
+void nav_guard_edges(const nav_guard_def_t *g, const nav_guard_beam_t *b, int32_t edge[4])
+{
+    int32_t rc = (int32_t)b->cos_q7 * 128, rs = (int32_t)b->sin_q7 * 128;
+    int32_t lc = rc, ls = rs;
+    for (int k = 0; k < 2; k++) { /* two steps of a quarter beam each way */
+        nav_turn14(&rc, &rs, g->cos_step_q14, -g->sin_step_q14);
+        nav_turn14(&lc, &ls, g->cos_step_q14, g->sin_step_q14);
+    }
+    edge[0] = rc;
+    edge[1] = rs;
+    edge[2] = lc;
+    edge[3] = ls;
+}
+
+fx_q16_t nav_along(fx_q16_t base, fx_q16_t r, int32_t dir)
 {
     return fx_q16_sat((int64_t)base + (((int64_t)r * dir) >> 14));
 }
@@ -63,17 +87,15 @@ static fx_q16_t nav_along(fx_q16_t base, fx_q16_t r, int32_t dir)
 /* When the arc of beam b at its reading r reaches into the corridor, the
  * point that stands for it: the arc's nearest x, and of its y the nearest
  * to the centre line (where it would stop the robot soonest); 0 when it
- * does not reach in. Within 90 degrees of ahead y runs monotonically from
- * one edge of the beam to the other, so the edges bound the arc. */
+ * does not reach in. The edges bound the arc's nearest x and, for a beam
+ * within 90 degrees of ahead, the y nearest the centre line (a beam at 90
+ * degrees bulges out beside, away from it). */
 static int nav_guard_in_way(const nav_guard_def_t *g, const nav_guard_beam_t *b, fx_q16_t r,
                             fx_q16_t *px, fx_q16_t *py)
 {
-    int32_t ac = (int32_t)b->cos_q7 * 128, as = (int32_t)b->sin_q7 * 128;
-    int32_t rc = ac, rs = as, lc = ac, ls = as; /* the right and left edges */
-    for (int k = 0; k < 2; k++) { /* two steps of a quarter beam each way */
-        nav_turn14(&rc, &rs, g->cos_step_q14, -g->sin_step_q14);
-        nav_turn14(&lc, &ls, g->cos_step_q14, g->sin_step_q14);
-    }
+    int32_t ac = (int32_t)b->cos_q7 * 128, e[4];
+    nav_guard_edges(g, b, e);
+    int32_t rc = e[0], rs = e[1], lc = e[2], ls = e[3]; /* the right and left edges */
     fx_q16_t bx = nav_cm(b->x_cm), by = nav_cm(b->y_cm);
     fx_q16_t y_r = nav_along(by, r, rs), y_l = nav_along(by, r, ls);
     fx_q16_t lo = fx_q16_min(y_r, y_l), hi = fx_q16_max(y_r, y_l);
@@ -105,11 +127,8 @@ void nav_guard_apply(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t
         return;
     }
     fx_q16_t reading[NAV_GUARD_MAX_BEAMS], nearest = NAV_NO_ECHO;
-    uint32_t present = 0;
+    uint32_t present = nav_guard_read(g, s, reading);
     for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
-        int has = nav_guard_has(&g->beam[k], s);
-        reading[k] = has ? nav_guard_reading(&g->beam[k], s) : NAV_NO_ECHO;
-        present |= has ? 1u << k : 0u;
         nearest = fx_q16_min(nearest, reading[k]);
     }
     nav_mem_carry(mem, d, moved, dt_ms);

@@ -1,6 +1,8 @@
-/* nav_guard_mem.h: the clearance guard's short memory (nav_guard_mem_t in
- * nav.h), for nav_guard.c. Points are kept in Q15.0 millimetres in the
- * robot's frame; the functions take and give Q15.16 metres. */
+/* nav_guard_mem.h: the clearance guard's insides, shared by nav_guard.c,
+ * nav_guard_mem.c and nav_guard_turn.c: the beams' readings and edges, and
+ * the short memory (nav_guard_mem_t in nav.h). Points are kept in Q15.0
+ * millimetres in the robot's frame; the functions take and give Q15.16
+ * metres. */
 #ifndef NAV_GUARD_MEM_H
 #define NAV_GUARD_MEM_H
 
@@ -11,6 +13,16 @@ static inline fx_q16_t nav_cm(int8_t cm)
 {
     return (fx_q16_t)(((int32_t)cm * 65536) / 100);
 }
+
+/* The readings of g's beams (NAV_NO_ECHO for a missing sensor or no echo,
+ * others clamped up to 0) into reading[k]; bit k of the result is set when
+ * the robot has beam k's sensor. */
+uint32_t nav_guard_read(const nav_guard_def_t *g, const nav_sensors_t *s, fx_q16_t *reading);
+/* Beam b's right and left edges (half the widest beam off its axis) as
+ * cos, sin, cos, sin in Q1.14. */
+void nav_guard_edges(const nav_guard_def_t *g, const nav_guard_beam_t *b, int32_t edge[4]);
+/* base + r * dir (dir a cosine or sine in Q1.14), saturated, Q15.16. */
+fx_q16_t nav_along(fx_q16_t base, fx_q16_t r, int32_t dir);
 
 /* cos and sin (Q1.14) of a small angle a (radians, Q15.16, |a| <= 0.5): the
  * series to the a^4 and a^3 terms (errors below 3e-4). */

@@ -29,6 +29,9 @@ static nav_guard_def_t nav_guard_default_def(void)
     g.stop_gap_m = FX_Q16_RATIO(2, 10);
     g.backoff_m = FX_Q16_RATIO(12, 100);
     g.backoff_speed = FX_Q16_RATIO(1, 10);
+    for (uint8_t k = 0; k < NAV_GUARD_SECTORS; k++) {
+        g.body_cm[k] = 0;
+    }
     return g;
 }
 
@@ -189,6 +192,7 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
 static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
 {
     cmd->escaping = c->sel.escaping;
+    cmd->turn_held = 0;
     cmd->guard = NAV_GUARD_FREE;
     cmd->v_limit = NAV_NO_ECHO;
     c->drive.left = 0;
@@ -235,6 +239,7 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     out[1] = 0;
     (void)fz_eval(c->def.base[b], &c->work, c->in, out);
     nav_guard_apply(&c->guard_mem, &c->def, &c->drive, s, dt, &out[0], cmd);
+    nav_guard_turn(&c->def, s, &out[0], &out[1], cmd);
     nav_select_held(&c->sel, &c->def,
                     cmd->guard == NAV_GUARD_LIMITED && cmd->v_limit < NAV_HELD_SPEED,
                     c->goal_bearing_deg);

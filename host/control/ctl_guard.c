@@ -6,8 +6,10 @@
 
 #include "host/control/ctl.h"
 
-/* A sensor the guard may watch: a sonar or IR beam whose half width lies
- * within 90 degrees of ahead (so y runs monotonically across it). */
+/* A sensor the guard may watch: a sonar or IR beam whose axis lies within
+ * 90 degrees of ahead (then the edges of its arc bound the arc's nearest x
+ * and y, all nav_guard_in_way needs; the beams at 90 degrees see beside the
+ * body, for turning on the spot). */
 typedef struct {
     int desc_index;
     uint8_t sensor; /* its nav_sensors_t index, | NAV_GUARD_IR for an IR */
@@ -39,6 +41,39 @@ static int8_t cm(double m)
     return (int8_t)(q > 127 ? 127 : q < -128 ? -128 : q);
 }
 
+/* The body's outline for turning on the spot: the farthest it reaches from
+ * the axle in each 45-degree sector (nav_guard_def_t.body_cm), sampled along
+ * the footprint's edges every millimetre or so. */
+static void outline(const hal_robot_desc *r, uint8_t *body_cm)
+{
+    double far[NAV_GUARD_SECTORS] = {0};
+    int n = r->n_footprint >= 3 ? r->n_footprint : 64;
+    for (int i = 0; i < n; i++) {
+        double a[2], b[2];
+        for (int e = 0; e < 2; e++) {
+            int j = (i + e) % n;
+            double *p = e == 0 ? a : b;
+            if (r->n_footprint >= 3) {
+                p[0] = r->footprint[j][0];
+                p[1] = r->footprint[j][1];
+            } else {
+                p[0] = r->radius * cos(2.0 * M_PI * j / n);
+                p[1] = r->radius * sin(2.0 * M_PI * j / n);
+            }
+        }
+        for (int t = 0; t <= 1000; t++) {
+            double x = a[0] + (b[0] - a[0]) * t / 1000.0, y = a[1] + (b[1] - a[1]) * t / 1000.0;
+            double deg = atan2(y, x) * 180.0 / M_PI;
+            int k = (int)floor((deg + 22.5 + 360.0) / 45.0) % NAV_GUARD_SECTORS;
+            far[k] = fmax(far[k], hypot(x, y));
+        }
+    }
+    for (int k = 0; k < NAV_GUARD_SECTORS; k++) {
+        long c = lround(ceil(far[k] * 100.0));
+        body_cm[k] = (uint8_t)(c > 255 ? 255 : c);
+    }
+}
+
 /* The body: half its width and how far its front lies ahead of the axle. */
 static void body(const hal_robot_desc *r, double *half_width, double *front)
 {
@@ -63,7 +98,7 @@ static int candidates(const hal_robot_desc *r, candidate *c, double *min_range)
         }
         uint8_t idx = s->kind == HAL_SONAR ? (uint8_t)sonar++ : (uint8_t)(ir++ | (int)NAV_GUARD_IR);
         double off = fabs(remainder(s->heading, 2.0 * M_PI));
-        if (off + 0.5 * s->beam < 0.5 * M_PI - 1e-3) {
+        if (off < 0.5 * M_PI + 1e-3) {
             c[n].desc_index = i;
             c[n].sensor = idx;
             c[n].off = off;
@@ -98,6 +133,7 @@ nav_guard_def_t ctl_guard_def(const hal_robot_desc *r)
         g.sin_step_q14 = (int16_t)lround(sin(0.5 * half_beam) * 16384.0);
     }
     body(r, &half_width, &front);
+    outline(r, g.body_cm);
     double side = r->guard_side > 0 ? r->guard_side : 0.05;
     g.half_width_m = hal_to_q16(half_width + side);
     g.front_m = hal_to_q16(front);

@@ -56,7 +56,7 @@ python3 -c "import json,sys; d=json.load(open('$tmp/t.json')); assert d['split']
   grep -q 'the test split is for reporting: choose nothing on it' "$tmp/err"
 check "the test split: scored, and said to be for reporting only" $?
 
-./trainer eval --suite nav --family swap --family head-on --worlds 2 --png-failures "$tmp/png" --json >"$tmp/p.json" 2>/dev/null
+./trainer eval --suite nav --family swap --family head-on --worlds 2 --paper --png-failures "$tmp/png" --json >"$tmp/p.json" 2>/dev/null
 n_png=$(ls "$tmp/png" 2>/dev/null | grep -c '\.png$')
 python3 - "$tmp/p.json" "$n_png" <<'PY'
 import json, sys
@@ -80,8 +80,9 @@ printf 'suite bad\nfamily posts valdation 2\n' >"$tmp/bad.suite"
 check "a bad suite file: exit 1, file:line and what was expected" $?
 
 # Thin posts: the paper's three rays miss what the exact beam sees (20
-# validation worlds: 13 and 18 successes when the beam landed).
-succ() { ./trainer eval --sonar "$1" --suite nav --family posts --worlds 20 --json 2>/dev/null |
+# validation worlds, the guard off so that the sonar model alone counts:
+# 13 and 18 successes).
+succ() { ./trainer eval --guard off --sonar "$1" --suite nav --family posts --worlds 20 --json 2>/dev/null |
          python3 -c "import json,sys; print(json.load(sys.stdin)['overall']['successes'])"; }
 rays=$(succ rays); exact=$(succ exact)
 [ -n "$rays" ] && [ -n "$exact" ] && [ "$exact" -ge $((rays + 3)) ]

@@ -735,6 +735,10 @@ static void nav_seq(uint32_t seq, uint32_t steps)
             d.guard.beam[k].sin_q7 = gs[k];
             d.guard.beam[k].range_dm = k < 6u ? 50u : 8u;
         }
+        static const uint8_t body[NAV_GUARD_SECTORS] = {20, 23, 21, 28, 28, 28, 21, 23};
+        for (uint32_t k = 0; k < NAV_GUARD_SECTORS; k++) {
+            d.guard.body_cm[k] = body[k]; /* a Pioneer's outline: the turn guard on */
+        }
         d.guard.enabled = (uint8_t)(seq != 7u); /* 7: configured, but off */
     }
     memset(&g_ctrl, 0, sizeof g_ctrl);
@@ -812,11 +816,11 @@ static void nav_seq(uint32_t seq, uint32_t steps)
         }
         out("nav %05" PRIu32 " seq %" PRIu32 " t " X32 " pose " X32 " " X32 " " X32 " -> v " X32
             " w " X32 " l " X32 " r " X32 " base %d st %d dist " X32 " brg " X32 " in " X32
-            " guard %d lim " X32 " mem %u esc %u\n",
+            " guard %d lim " X32 " mem %u esc %u turn %u\n",
             seq * 1000u + k, seq, s.t_ms, hx(s.x), hx(s.y), hx(s.theta_deg), hx(cmd.v), hx(cmd.w_deg),
             hx(cmd.left), hx(cmd.right), (int)cmd.base, (int)cmd.status, hx(cmd.goal_dist),
             hx(cmd.goal_bearing_deg), hin, (int)cmd.guard, hx(cmd.v_limit),
-            (unsigned)g_ctrl.guard_mem.n, (unsigned)cmd.escaping);
+            (unsigned)g_ctrl.guard_mem.n, (unsigned)cmd.escaping, (unsigned)cmd.turn_held);
         g_vectors++;
 
         /* Move the robot by the command: theta += w dt, (x, y) += v dt along

@@ -301,6 +301,87 @@ static void test_memory(void **state)
     assert_int_equal(c.guard_mem.n, 0);
 }
 
+/* The guard on turning on the spot: a Pioneer-like outline (the rear
+ * reaching 0.28 m, the sides 0.21) and a sonar looking left from (0.07,
+ * 0.14). Something 0.16 m beside it (0.3 m from the axle) is out of reach
+ * of the side and the front corner but not of the rear corner, which a
+ * turn to the right swings forward into it: that turn stops, the turn to
+ * the left stays free; 0.1 m beside it, the side itself is within the
+ * margin and both stop. Moving on, far readings, the guard off or no
+ * outline leave the turn alone. */
+static void test_turn_on_the_spot(void **state)
+{
+    (void)state;
+    static const uint8_t pioneer[NAV_GUARD_SECTORS] = {20, 23, 21, 28, 28, 28, 21, 23};
+    nav_def_t d = guarded();
+    d.guard.beam[3] = (nav_guard_beam_t){3, 7, 14, 0, 127, 50}; /* in no group */
+    d.guard.n_beams = 4;
+    for (int k = 0; k < NAV_GUARD_SECTORS; k++) {
+        d.guard.body_cm[k] = pioneer[k];
+    }
+    nav_sensors_t s = nothing_seen();
+    s.n_sonar = 4;
+    nav_command_t cmd;
+    s.sonar[3] = q16(0.16);
+    fx_q16_t w = q16(-30), still = 0, moving = q16(0.2);
+    nav_guard_turn(&d, &s, &still, &w, &cmd);
+    assert_true(w == 0);
+    assert_int_equal(cmd.turn_held, 2);
+    w = q16(30);
+    nav_guard_turn(&d, &s, &still, &w, &cmd);
+    assert_true(w == q16(30));
+    assert_int_equal(cmd.turn_held, 0);
+    s.sonar[3] = q16(0.10);
+    nav_guard_turn(&d, &s, &still, &w, &cmd);
+    assert_true(w == 0);
+    assert_int_equal(cmd.turn_held, 1);
+    /* driving on (an arc, not a turn on the spot), a far reading, no
+     * outline, the guard off: free */
+    w = q16(-30);
+    nav_guard_turn(&d, &s, &moving, &w, &cmd);
+    assert_true(w == q16(-30) && moving == q16(0.2));
+    /* a tight circle (0.05 m/s at 60 deg/s: a radius of 0.05 m, within
+     * half the body's reach with the margin, 0.34 m) sweeps like a turn on
+     * the spot */
+    fx_q16_t creeping = q16(0.05);
+    w = q16(-60);
+    nav_guard_turn(&d, &s, &creeping, &w, &cmd);
+    assert_true(w == 0 && creeping == q16(0.05));
+    w = q16(-30);
+    s.sonar[3] = q16(0.6);
+    nav_guard_turn(&d, &s, &still, &w, &cmd);
+    assert_true(w == q16(-30));
+    s.sonar[3] = q16(0.10);
+    nav_def_t off = d;
+    off.guard.enabled = 0;
+    nav_guard_turn(&off, &s, &still, &w, &cmd);
+    assert_true(w == q16(-30));
+    nav_def_t blind = d;
+    for (int k = 0; k < NAV_GUARD_SECTORS; k++) {
+        blind.guard.body_cm[k] = 0;
+    }
+    nav_guard_turn(&blind, &s, &still, &w, &cmd);
+    assert_true(w == q16(-30));
+    assert_int_equal(cmd.turn_held, 0);
+    /* in nav_step: the rules turn right on the spot (a wall 0.2 m ahead on
+     * the IR, so the forward guard holds the robot, and near on the left,
+     * the goal to the right), and the rear is in the way: the command
+     * neither drives nor turns that way */
+    nav_ctrl_t c;
+    assert_int_equal(nav_init(&c, &d), NAV_OK);
+    nav_set_goal(&c, q16(0), q16(-5)); /* the goal to the right */
+    s.ir[0] = q16(0.2);
+    s.sonar[0] = q16(0.3);
+    s.sonar[1] = q16(0.25);
+    s.sonar[3] = q16(0.16);
+    s.t_ms = 100;
+    nav_command_t nc;
+    nav_step(&c, &s, &nc);
+    assert_true(nc.v <= 0);
+    assert_true(nc.w_deg >= 0);
+    assert_int_equal(nc.turn_held, 2);
+}
+
 /* Held at a standstill in front of something the rules do not turn from
  * (only the IR sees it, 0.2 m ahead), the controller follows a wall after
  * NAV_HELD_STEPS steps and says so. */
@@ -352,7 +433,8 @@ int main(void)
         cmocka_unit_test(test_bound_ahead),        cmocka_unit_test(test_bound_shrinks_with_distance),
         cmocka_unit_test(test_beside_is_not_ahead), cmocka_unit_test(test_backoff),
         cmocka_unit_test(test_off_or_blind),       cmocka_unit_test(test_in_nav_step),
-        cmocka_unit_test(test_memory),             cmocka_unit_test(test_held_escapes),
+        cmocka_unit_test(test_memory),             cmocka_unit_test(test_turn_on_the_spot),
+        cmocka_unit_test(test_held_escapes),
         cmocka_unit_test(test_init_refuses),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

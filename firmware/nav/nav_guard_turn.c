@@ -1,0 +1,104 @@
+/* nav_guard_turn.c: the clearance guard on turning on the spot (nav.h,
+ * nav_guard_turn).
+ *
+ * Turning on the spot is what the forward guard always allows, and what
+ * robots in a crowd do: each held by what is ahead, each turning, a
+ * Pioneer's rear corners (0.28 m from the axle, against 0.19 m beside it)
+ * swing into a neighbour beside it. A reading at distance rho from the
+ * axle, at angle phi, is reached by a turn to the left by the parts of the
+ * body now in phi's sector or the one clockwise of it (they turn towards
+ * phi), when they reach to within the margin of rho; likewise to the right
+ * with the sector anticlockwise of phi. Each watched beam gives three
+ * points (its axis and its edges at its reading). The body's outline comes
+ * in 8 sectors (body_cm) so that the long rear of a Pioneer blocks only the
+ * turn that swings it forward, and its short front not at all. */
+#include "nav_guard_mem.h"
+
+#define NAV_GUARD_TURN_MARGIN_M FX_Q16_RATIO(5, 100)
+#define NAV_TURN_LEFT 1u
+#define NAV_TURN_RIGHT 2u
+
+static fx_q16_t nav_body_m(const nav_guard_def_t *g, int k)
+{
+    return (fx_q16_t)(((int32_t)g->body_cm[(k + NAV_GUARD_SECTORS) % NAV_GUARD_SECTORS] * 65536) /
+                      100);
+}
+
+/* The sector (0..7) of a direction in degrees (-180..180]. */
+static int nav_sector(fx_q16_t deg)
+{
+    int32_t d = (deg + FX_Q16_RATIO(45, 2) + FX_Q16_INT(360)) / FX_Q16_INT(45);
+    return (int)(d % NAV_GUARD_SECTORS);
+}
+
+/* The turns a point (x, y) blocks, as NAV_TURN_* bits. */
+static uint8_t nav_turn_blocks(const nav_guard_def_t *g, fx_q16_t x, fx_q16_t y)
+{
+    fx_q16_t reach = fx_q16_sub(fx_q16_hypot(x, y), NAV_GUARD_TURN_MARGIN_M);
+    int k = nav_sector(fx_atan2_deg(y, x));
+    uint8_t blocked = 0;
+    if (nav_body_m(g, k) >= reach) {
+        return NAV_TURN_LEFT | NAV_TURN_RIGHT;
+    }
+    if (nav_body_m(g, k - 1) >= reach) {
+        blocked |= NAV_TURN_LEFT;
+    }
+    if (nav_body_m(g, k + 1) >= reach) {
+        blocked |= NAV_TURN_RIGHT;
+    }
+    return blocked;
+}
+
+static fx_q16_t nav_body_reach(const nav_guard_def_t *g)
+{
+    fx_q16_t m = 0;
+    for (int k = 0; k < NAV_GUARD_SECTORS; k++) {
+        m = fx_q16_max(m, nav_body_m(g, k));
+    }
+    return fx_q16_add(m, NAV_GUARD_TURN_MARGIN_M);
+}
+
+/* The forward speed below which a turn at w_deg sweeps the body round
+ * like a turn on the spot: the turning circle's radius v / w is within half
+ * the body's reach (w in rad/s: deg/s times pi/180, 1144/65536). Wider
+ * arcs are left alone: stopping their turn, measured on validation, drove
+ * Pioneers on into posts and walls they were turning away from. */
+static fx_q16_t nav_sweep_speed(fx_q16_t w_deg, fx_q16_t reach)
+{
+    fx_q16_t w_rad = (fx_q16_t)(((int64_t)fx_q16_abs(w_deg) * 1144) / 65536);
+    return fx_q16_mul(w_rad, reach) / 2;
+}
+
+void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t *v, fx_q16_t *w_deg,
+                    nav_command_t *cmd)
+{
+    const nav_guard_def_t *g = &d->guard;
+    cmd->turn_held = 0;
+    fx_q16_t reach = nav_body_reach(g);
+    if (g->enabled == 0u || *w_deg == 0 || reach == NAV_GUARD_TURN_MARGIN_M ||
+        fx_q16_abs(*v) >= nav_sweep_speed(*w_deg, reach)) {
+        return;
+    }
+    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
+    (void)nav_guard_read(g, s, reading);
+    uint8_t blocked = 0;
+    for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
+        const nav_guard_beam_t *b = &g->beam[k];
+        if (reading[k] == NAV_NO_ECHO || reading[k] > reach) {
+            continue;
+        }
+        int32_t e[4];
+        nav_guard_edges(g, b, e);
+        int32_t dir[6] = {(int32_t)b->cos_q7 * 128, (int32_t)b->sin_q7 * 128, e[0], e[1], e[2], e[3]};
+        fx_q16_t bx = nav_cm(b->x_cm), by = nav_cm(b->y_cm);
+        for (int p = 0; p < 6; p += 2) {
+            blocked |= nav_turn_blocks(g, nav_along(bx, reading[k], dir[p]),
+                                       nav_along(by, reading[k], dir[p + 1]));
+        }
+    }
+    uint8_t want = *w_deg > 0 ? NAV_TURN_LEFT : NAV_TURN_RIGHT;
+    if ((blocked & want) != 0u) {
+        *w_deg = 0;
+        cmd->turn_held = want;
+    }
+}
