@@ -167,6 +167,9 @@ typedef struct {
     uint8_t escaping;        /* 1: following a wall to get out of where the guard
                                 held the robot (nav_select_held) */
     fx_q16_t v_limit;        /* its bound on the forward speed, m/s (NAV_NO_ECHO: none) */
+    uint8_t searching;       /* stuck: wall-following bouts that timed out since the
+                                last progress (nav_select.c); each next one takes the
+                                other side, for twice as long; 0: not stuck */
 } nav_command_t;
 
 /* The wall-following timeout of nav_default_def, in control steps. */

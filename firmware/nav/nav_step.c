@@ -192,6 +192,7 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
 static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
 {
     cmd->escaping = c->sel.escaping;
+    cmd->searching = c->sel.tries;
     cmd->turn_held = 0;
     cmd->guard = NAV_GUARD_FREE;
     cmd->v_limit = NAV_NO_ECHO;
@@ -244,6 +245,7 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
                     cmd->guard == NAV_GUARD_LIMITED && cmd->v_limit < NAV_HELD_SPEED,
                     c->goal_bearing_deg);
     cmd->escaping = c->sel.escaping;
+    cmd->searching = c->sel.tries;
     nav_drive_update(&c->drive, &c->def, out[0], out[1], dt, cmd);
     cmd->base = b;
     cmd->status = NAV_RUNNING;

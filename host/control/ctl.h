@@ -45,6 +45,12 @@ int ctl_nav_def(const hal_robot_desc *robot, const ctl_rules_t *rules, nav_def_t
  * ahead. ctl_nav_def puts it in; set .enabled = 0 for the paper's controller. */
 nav_guard_def_t ctl_guard_def(const hal_robot_desc *robot);
 
+/* What a control step did, in words, for a progress line: "searching the
+ * other side (N)" when stuck (cmd->searching), "escaping" when following a
+ * wall because the guard held it, else what the guard did ("backing off",
+ * "turn held", "slowed to V m/s"), else "free"; written into buf. */
+const char *ctl_status_str(const nav_command_t *cmd, char *buf, size_t len);
+
 typedef struct {
     double goal_x, goal_y;   /* m, world frame */
     double rate_hz;          /* control rate (10) */

@@ -138,11 +138,12 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
             /* From the pose, not cmd.goal_dist: a step that a bumper cut
              * short never measured the goal (it would read 0 at start). */
             double goal_m = hypot(opts->goal_x - frame.x, opts->goal_y - frame.y);
+            char status[64];
             fprintf(opts->progress,
-                    "\rt %6.1f s  pose (%6.2f, %6.2f, %4.0f deg)  goal %5.2f m  base %s  v %4.2f  w %5.1f   ",
+                    "\rt %6.1f s  pose (%6.2f, %6.2f, %4.0f deg)  goal %5.2f m  base %s  v %4.2f  w %5.1f  %-40s",
                     now - t0, frame.x, frame.y, frame.theta * 180.0 / M_PI,
                     goal_m, cmd.base == NAV_BG ? "BG" : cmd.base == NAV_BL ? "BL" : "BR",
-                    out.v, (double)cmd.w_deg / 65536.0);
+                    out.v, (double)cmd.w_deg / 65536.0, ctl_status_str(&cmd, status, sizeof status));
             fflush(opts->progress);
         }
         if (opts->time_limit > 0 && now - t0 >= opts->time_limit) {

@@ -816,11 +816,12 @@ static void nav_seq(uint32_t seq, uint32_t steps)
         }
         out("nav %05" PRIu32 " seq %" PRIu32 " t " X32 " pose " X32 " " X32 " " X32 " -> v " X32
             " w " X32 " l " X32 " r " X32 " base %d st %d dist " X32 " brg " X32 " in " X32
-            " guard %d lim " X32 " mem %u esc %u turn %u\n",
+            " guard %d lim " X32 " mem %u esc %u turn %u search %u\n",
             seq * 1000u + k, seq, s.t_ms, hx(s.x), hx(s.y), hx(s.theta_deg), hx(cmd.v), hx(cmd.w_deg),
             hx(cmd.left), hx(cmd.right), (int)cmd.base, (int)cmd.status, hx(cmd.goal_dist),
             hx(cmd.goal_bearing_deg), hin, (int)cmd.guard, hx(cmd.v_limit),
-            (unsigned)g_ctrl.guard_mem.n, (unsigned)cmd.escaping, (unsigned)cmd.turn_held);
+            (unsigned)g_ctrl.guard_mem.n, (unsigned)cmd.escaping, (unsigned)cmd.turn_held,
+            (unsigned)cmd.searching);
         g_vectors++;
 
         /* Move the robot by the command: theta += w dt, (x, y) += v dt along

@@ -2,6 +2,8 @@
  * description (ctl_guard_def): the beams it watches, in order, and the
  * body's outline for turning on the spot, against the footprints of
  * hal_robot.c worked out by hand. */
+#include <string.h>
+
 #include "test_util.h"
 
 #include "hal/hal.h"
@@ -59,12 +61,35 @@ static void test_round(void **state)
     }
 }
 
+/* The progress line's words for what a step did, the most telling first. */
+static void test_status_words(void **state)
+{
+    (void)state;
+    char buf[64];
+    nav_command_t c;
+    memset(&c, 0, sizeof c);
+    assert_string_equal(ctl_status_str(&c, buf, sizeof buf), "free");
+    c.guard = NAV_GUARD_LIMITED;
+    c.v_limit = hal_to_q16(0.25);
+    assert_string_equal(ctl_status_str(&c, buf, sizeof buf), "guard: slowed to 0.25 m/s");
+    c.turn_held = 2;
+    assert_string_equal(ctl_status_str(&c, buf, sizeof buf), "guard: turn right held");
+    c.guard = NAV_GUARD_BACKOFF;
+    assert_string_equal(ctl_status_str(&c, buf, sizeof buf), "guard: backing off");
+    c.escaping = 1;
+    assert_string_equal(ctl_status_str(&c, buf, sizeof buf), "escaping: held by the guard");
+    c.searching = 2;
+    assert_string_equal(ctl_status_str(&c, buf, sizeof buf),
+                        "stuck: searching the other side (2)");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pioneer),
         cmocka_unit_test(test_labmate),
         cmocka_unit_test(test_round),
+        cmocka_unit_test(test_status_words),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

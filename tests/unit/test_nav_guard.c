@@ -382,6 +382,34 @@ static void test_turn_on_the_spot(void **state)
     assert_int_equal(nc.turn_held, 2);
 }
 
+/* A robot that makes no progress says so: a wall-following bout that
+ * times out (3 steps here) leaves cmd.searching at 1 until the robot gets
+ * 0.25 m nearer the goal than it has been. The pose is pushed away from
+ * the goal (0, 0) step by step. */
+static void test_stuck_says_so(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    d.wall_timeout_steps = 3;
+    nav_ctrl_t c;
+    assert_int_equal(nav_init(&c, &d), NAV_OK);
+    nav_set_goal(&c, 0, 0);
+    nav_sensors_t s = nothing_seen();
+    nav_command_t cmd;
+    static const double x[] = {4.0, 4.1, 4.3, 4.3, 4.3, 4.3};
+    for (int k = 0; k < 6; k++) {
+        s.x = q16(x[k]);
+        s.theta_deg = q16(180);
+        s.t_ms = (uint32_t)(100 * k);
+        nav_step(&c, &s, &cmd);
+        assert_int_equal(cmd.searching, k < 4 ? 0 : 1);
+    }
+    s.x = q16(3.7);
+    s.t_ms = 600;
+    nav_step(&c, &s, &cmd);
+    assert_int_equal(cmd.searching, 0);
+}
+
 /* Held at a standstill in front of something the rules do not turn from
  * (only the IR sees it, 0.2 m ahead), the controller follows a wall after
  * NAV_HELD_STEPS steps and says so. */
@@ -434,6 +462,7 @@ int main(void)
         cmocka_unit_test(test_beside_is_not_ahead), cmocka_unit_test(test_backoff),
         cmocka_unit_test(test_off_or_blind),       cmocka_unit_test(test_in_nav_step),
         cmocka_unit_test(test_memory),             cmocka_unit_test(test_turn_on_the_spot),
+        cmocka_unit_test(test_stuck_says_so),
         cmocka_unit_test(test_held_escapes),
         cmocka_unit_test(test_init_refuses),
     };
