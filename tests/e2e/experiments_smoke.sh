@@ -83,7 +83,7 @@ check "fgplot sheet writes a PNG" $?
 "$plot" sheet -o "$tmp/sheet2.png" "$tmp/d.tsv" 2>"$tmp/err"; rc=$?
 [ $rc = 1 ] && grep -q "d.tsv:0:" "$tmp/err" && [ ! -e "$tmp/sheet2.png" ]; check "fgplot sheet: not a PNG is file:0, exit 1" $?
 
-tools/experiments --smoke --trainer "${TRAINER:-./trainer}" --plot "$plot" --out "$tmp/out" >"$tmp/log" 2>&1; rc=$?
+tools/experiments --smoke --suite-worlds 2 --trainer "${TRAINER:-./trainer}" --plot "$plot" --out "$tmp/out" >"$tmp/log" 2>&1; rc=$?
 check "tools/experiments --smoke exits 0" $rc
 [ $rc = 0 ] || cat "$tmp/log"
 ! grep -qs "(smoke run)" docs/results.md && [ -s "$tmp/out/results.md" ] && [ -d "$tmp/out/results/paths" ]
@@ -181,6 +181,20 @@ if "results/noise-transfer.png" not in md:
 i = md.find("## Against the paper")
 if i < 0 or md[i:].count("\n- **") < 8:
     errors.append("no generated comparison with the paper (8 claims or more)")
+# 7: the suite's table has a row per family, the bar its computed lines.
+fams = ["doors", "posts", "walls", "corridors", "traps", "clutter", "clutter-lm", "head-on",
+        "junction", "swap", "overtake"]
+if rows_after("### 7a.") != fams + ["overall", "mean of families"]:
+    errors.append("7a rows: %s" % rows_after("### 7a."))
+sec = md[md.find("## 7. The benchmark suite"):md.find("## Against the paper")]
+bar = re.findall(r"^- (Mean of families|Multi-robot families)[^\n]* — \*\*(met|not met)\*\*",
+                 sec, re.M)
+if [b[0] for b in bar] != ["Mean of families"] * 2 + ["Multi-robot families"]:
+    errors.append("7b: bar lines %r" % bar)
+for s in ("--split test", "for reporting only", "not on the suite's validation split",
+          "<!-- section:suite -->", "<!-- /section:suite -->", "### 7d."):
+    if s not in sec and s not in md:
+        errors.append("7: no %r" % s)
 # Every .tsv next to a figure has a header and rows.
 for f in os.listdir(os.path.join(out, "results")):
     if f.endswith(".tsv"):
@@ -192,6 +206,57 @@ for e in errors:
 sys.exit(1 if errors else 0)
 PY
 check "results.md: every table has its rows, every figure is a PNG" $?
+
+# --sections suite on a copy whose other content was changed: only the part
+# between the suite's markers is new, the rest byte for byte the same.
+mkdir -p "$tmp/part"
+python3 - "$md" "$tmp/part/results.md" <<'PY'
+import sys
+t = open(sys.argv[1]).read()
+b, e = "<!-- section:suite -->", "<!-- /section:suite -->"
+i, j = t.index(b), t.index(e)
+t = ("hand-written line\n" + t[:i] + "other content\n\n" + b + "\nstale\n" + t[j:]
+     + "trailing text, no newline")
+open(sys.argv[2], "w").write(t)
+PY
+cp "$tmp/part/results.md" "$tmp/before.md"
+tools/experiments --sections suite --suite-worlds 2 --trainer "${TRAINER:-./trainer}" --plot "$plot" --out "$tmp/part" >"$tmp/log2" 2>&1; rc=$?
+check "tools/experiments --sections suite exits 0" $rc
+[ $rc = 0 ] || cat "$tmp/log2"
+python3 - "$tmp/before.md" "$tmp/part/results.md" <<'PY'
+import sys
+old, new = open(sys.argv[1]).read(), open(sys.argv[2]).read()
+b, e = "<!-- section:suite -->", "<!-- /section:suite -->"
+cut = lambda t: (t[:t.index(b)], t[t.index(b):t.index(e)], t[t.index(e):])
+(o1, om, o2), (n1, nm, n2) = cut(old), cut(new)
+ok = o1 == n1 and o2 == n2 and "stale" not in nm and "## 7. The benchmark suite" in nm
+sys.exit(0 if ok else 1)
+PY
+check "--sections suite: the suite's part new, the rest byte-identical" $?
+ls "$tmp/part" | grep -q '\.tmp$'; [ $? = 1 ]; check "--sections suite leaves no temp file" $?
+
+# A page written before the markers: the section goes in before Against the
+# paper; a section there without markers is refused.
+python3 - <<'PY'
+import importlib.machinery, importlib.util, sys
+ld = importlib.machinery.SourceFileLoader("experiments", "tools/experiments")
+spec = importlib.util.spec_from_loader("experiments", ld)
+X = importlib.util.module_from_spec(spec)
+ld.exec_module(X)
+old = "# Results\n\n## 6. Learned rules\n\nsix\n\n## Against the paper\n\n- x\n"
+t = X.replace_section(old, "suite", "## 7. The benchmark suite\n\nseven\n")
+want = old.replace("## Against", "<!-- section:suite -->\n\n## 7. The benchmark suite\n\n"
+                   "seven\n\n<!-- /section:suite -->\n\n## Against")
+errors = [] if t == want else ["inserted: %r" % t]
+try:
+    X.replace_section(old, "learn", "## 6. new\n")
+    errors.append("an unmarked section 6 was replaced")
+except ValueError:
+    pass
+print("\n".join(errors))
+sys.exit(1 if errors else 0)
+PY
+check "replace_section: inserted before Against the paper; unmarked sections refused" $?
 
 echo "experiments_smoke: $pass passed, $fail failed"
 [ "$fail" = 0 ]
