@@ -30,6 +30,16 @@ $(DEFAULT_FCL_C): $(DEFAULT_RULES) tools/embed-text
 	@mkdir -p $(@D)
 	tools/embed-text fgctl_default_fcl $(DEFAULT_RULES) $@
 
+# The hand-written expert rules as text: the paper's controller
+# (trainer eval --paper) runs them when no --rules is given, whatever
+# DEFAULT_RULES is.
+HAND_RULES := rules/expert-hand.fcl
+HAND_FCL_C := $(BUILD)/gen/hand_fcl.c
+GENERATED += $(HAND_FCL_C)
+$(HAND_FCL_C): $(HAND_RULES) tools/embed-text
+	@mkdir -p $(@D)
+	tools/embed-text fgctl_hand_fcl $(HAND_RULES) $@
+
 # The shared control loop (host/control): robot description + rules ->
 # controller, and read -> nav_step -> write against any HAL.
 CTL_SRCS := $(wildcard host/control/*.c)

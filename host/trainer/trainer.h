@@ -21,5 +21,9 @@ int trainer_vote(int argc, char **argv);
  * file (if any) is heap-allocated into *file for the caller to free. */
 int trainer_load_rules(const char *path, ctl_rules_t *rules, rb_file_t **file, char *err,
                        size_t errlen);
+/* The hand-written expert rules (rules/expert-hand.fcl, built in): the
+ * paper's controller's rules, whatever the build's default rules are. The
+ * same contract as trainer_load_rules. */
+int trainer_load_hand_rules(ctl_rules_t *rules, rb_file_t **file, char *err, size_t errlen);
 
 #endif

@@ -101,7 +101,9 @@ static void eval_usage(FILE *f)
             "  --guard on|off     the clearance guard (on): the forward speed bounded so\n"
             "                     that the robot can stop short of what its sonars see\n"
             "  --paper            the paper's controller in the paper's simulator:\n"
-            "                     --guard off --sonar rays\n"
+            "                     --guard off --sonar rays, and without --rules the\n"
+            "                     hand-written expert rules (rules/expert-hand.fcl, built\n"
+            "                     in), not the revised default\n"
             "\n"
             "The benchmark suite (docs/suite.md): families of generated worlds, each\n"
             "with disjoint train, validation and test seeds. Learn on train, choose on\n"
@@ -138,6 +140,7 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
     };
     eval_opts_t o = eval_default_opts();
     const char *rules_path = NULL;
+    int paper = 0; /* --paper: without --rules, the hand-written rules */
     trainer_suite_args_t suite_args;
     memset(&suite_args, 0, sizeof suite_args);
     int json = 0;
@@ -197,6 +200,7 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
             o.no_guard = strcmp(optarg, "off") == 0;
             break;
         case 'A':
+            paper = 1;
             o.no_guard = 1;
             o.sonar_model = SIM_SONAR_RAYS;
             break;
@@ -254,7 +258,10 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
     char err[RB_ERR_MAX];
     ctl_rules_t rules;
     rb_file_t *file = NULL;
-    if (trainer_load_rules(rules_path, &rules, &file, err, sizeof err) != 0) {
+    int loaded = paper && rules_path == NULL
+                     ? trainer_load_hand_rules(&rules, &file, err, sizeof err)
+                     : trainer_load_rules(rules_path, &rules, &file, err, sizeof err);
+    if (loaded != 0) {
         fprintf(stderr, "%s\n", err);
         return TRAINER_EXIT_INPUT;
     }
