@@ -57,14 +57,22 @@ static void *worker(void *arg)
     }
 }
 
+/* How many worlds of family slot i are scored: the split's count less the
+ * first_world skipped, at most max_worlds. */
+static uint32_t family_count(const eval_suite_opts_t *so, int i)
+{
+    uint32_t c = so->suite->count[i][so->split];
+    c = so->first_world < c ? c - so->first_world : 0;
+    return so->max_worlds && so->max_worlds < c ? so->max_worlds : c;
+}
+
 /* The worlds to score, family by family in the suite's order. */
 static job_t *make_jobs(const eval_suite_opts_t *so, int *n_jobs, char *err, size_t n)
 {
     const suite_def *s = so->suite;
     size_t total = 0;
     for (int i = 0; i < s->n; i++) {
-        uint32_t c = s->count[i][so->split];
-        total += so->keep[i] ? (so->max_worlds && so->max_worlds < c ? so->max_worlds : c) : 0;
+        total += so->keep[i] ? family_count(so, i) : 0;
     }
     if (total > EVAL_SUITE_MAX_WORLDS) {
         snprintf(err, n, "suite %s: %zu worlds in the %s split; expected at most %d (--worlds N "
@@ -79,11 +87,10 @@ static job_t *make_jobs(const eval_suite_opts_t *so, int *n_jobs, char *err, siz
     }
     int k = 0;
     for (int i = 0; i < s->n; i++) {
-        uint32_t c = s->count[i][so->split];
-        c = so->max_worlds && so->max_worlds < c ? so->max_worlds : c;
+        uint32_t c = family_count(so, i);
         for (uint32_t w = 0; so->keep[i] && w < c; w++) {
             job[k].slot = i;
-            job[k].seed = suite_seed(so->split, w);
+            job[k].seed = suite_seed(so->split, so->first_world + w);
             k++;
         }
     }

@@ -21,6 +21,7 @@ typedef struct {
     suite_split split;
     int keep[SUITE_MAX_FAMILIES]; /* keep[i]: score the suite's family i */
     uint32_t max_worlds;          /* per family; 0: the suite's count */
+    uint32_t first_world;         /* per family, the worlds skipped (0) */
     const char *png_failures;     /* DIR for DIR/WORLD.png, or NULL */
     int jobs;                     /* threads (1..64) */
     int progress;                 /* a progress line on stderr */

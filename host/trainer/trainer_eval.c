@@ -66,7 +66,7 @@ static void eval_usage(FILE *f)
             "                    [--frame-every N] [--px-per-m P] [--sonar exact|rays]\n"
             "                    [--guard on|off] [--paper]\n"
             "       trainer eval --suite NAME|FILE [--split train|validation|test]\n"
-            "                    [--family F ...] [--worlds N] [--jobs J]\n"
+            "                    [--family F ...] [--worlds N] [--first K] [--jobs J]\n"
             "                    [--png-failures DIR] [--rules ...] [--seeds N] [--json] ...\n"
             "\n"
             "Runs the controller with its behaviour selector on every robot of each world\n"
@@ -115,6 +115,8 @@ static void eval_usage(FILE *f)
             "  --split SPLIT      train, validation (default) or test\n"
             "  --family F         only this family (repeatable)\n"
             "  --worlds N         the first N worlds of each family in the split\n"
+            "  --first K          skip the first K worlds of each family (0), e.g. for a\n"
+            "                     second sample of the train split\n"
             "  --jobs J           worlds scored at once, one thread each (1)\n"
             "  --png-failures DIR pictures of each family's first %d failing worlds\n"
             "  --seeds N          simulations per world (1 with --suite)\n"
@@ -232,7 +234,7 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
             }
             break;
         case 'h': eval_usage(stdout); return TRAINER_EXIT_OK;
-        case 1001: case 1002: case 1003: case 1004: case 1005: case 1006:
+        case 1001: case 1002: case 1003: case 1004: case 1005: case 1006: case 1007:
             if (trainer_suite_arg(&suite_args, c, optarg) != 0) {
                 return TRAINER_EXIT_USAGE;
             }

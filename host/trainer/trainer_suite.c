@@ -23,6 +23,7 @@ int trainer_suite_arg(trainer_suite_args_t *a, int opt, const char *arg)
     case 1004: a->worlds = arg; return 0;
     case 1005: a->jobs = arg; return 0;
     case 1006: a->png_failures = arg; return 0;
+    case 1007: a->first = arg; return 0;
     default: return TRAINER_EXIT_USAGE;
     }
 }
@@ -82,6 +83,13 @@ static int check_args(const trainer_suite_args_t *a, suite_def *s, eval_suite_op
         return TRAINER_EXIT_USAGE;
     }
     so->max_worlds = worlds;
+    uint32_t first = 0;
+    if (a->first != NULL && suite_parse_count(a->first, 0, SUITE_SPLIT_SPAN - 1, &first) != 0) {
+        fprintf(stderr, "trainer eval: --first '%s': expected how many worlds of each family "
+                "to skip, 0..999999\n", a->first);
+        return TRAINER_EXIT_USAGE;
+    }
+    so->first_world = first;
     so->jobs = (int)jobs;
     so->png_failures = a->png_failures;
     return pick_families(a, s, so->keep);

@@ -13,6 +13,7 @@ typedef struct {
     const char *family[SUITE_MAX_FAMILIES]; /* --family, repeatable */
     int n_family;
     const char *worlds;       /* --worlds N */
+    const char *first;        /* --first K */
     const char *jobs;         /* --jobs J */
     const char *png_failures; /* --png-failures DIR */
     int seeds_given;          /* --seeds was given (else 1 a world) */
@@ -22,7 +23,8 @@ typedef struct {
 #define TRAINER_SUITE_OPTIONS                                                                      \
     {"suite", required_argument, NULL, 1001}, {"split", required_argument, NULL, 1002},            \
         {"family", required_argument, NULL, 1003}, {"worlds", required_argument, NULL, 1004},    \
-        {"jobs", required_argument, NULL, 1005}, {"png-failures", required_argument, NULL, 1006}
+        {"jobs", required_argument, NULL, 1005}, {"png-failures", required_argument, NULL, 1006}, \
+        {"first", required_argument, NULL, 1007}
 
 /* Take one of those options: 0, or TRAINER_EXIT_USAGE with a message. */
 int trainer_suite_arg(trainer_suite_args_t *a, int opt, const char *arg);

@@ -88,6 +88,14 @@ rays=$(succ rays); exact=$(succ exact)
 [ -n "$rays" ] && [ -n "$exact" ] && [ "$exact" -ge $((rays + 3)) ]
 check "--sonar: the exact beam passes thin posts more often than 3 rays ($exact vs $rays of 20)" $?
 
+# --first K skips K worlds of each family: worlds 1 and 2 scored apart add
+# up to the two scored together.
+runs() { ./trainer eval --suite nav --family head-on --json "$@" 2>/dev/null |
+         python3 -c "import json,sys; o=json.load(sys.stdin)['overall']; print(o['runs'], o['successes'])"; }
+read -r r2 s2 < <(runs --worlds 2); read -r ra sa < <(runs --worlds 1); read -r rb sb < <(runs --worlds 1 --first 1)
+[ -n "$r2" ] && [ "$r2" = $((ra + rb)) ] && [ "$s2" = $((sa + sb)) ] && [ "$ra" = 2 ]
+check "--first 1 --worlds 1 is the second world ($r2 = $ra + $rb runs)" $?
+
 refuse() { # ARGS... : exit 2 with a message naming what was expected
   ./trainer eval "$@" >/dev/null 2>"$tmp/err"; local rc=$?
   [ $rc -eq 2 ] && grep -q 'expected' "$tmp/err"
@@ -99,6 +107,7 @@ refuse --suite nav --family dors
 refuse --suite single --family swap
 refuse --suite nav --worlds 0
 refuse --suite nav --jobs 0
+refuse --suite nav --first x
 refuse --split test
 refuse --suite nav --world open
 refuse --suite nav --png "$tmp/x"
