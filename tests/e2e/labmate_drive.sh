@@ -19,7 +19,16 @@ wait_for "$tmp/drive.err" 'adapter: channel closed' 50
 check "fgctl closed the channel" $?
 check "the nodes were left pre-operational" \
   "$(grep -q 'drive controller: operational -> pre-operational' "$tmp/drive.err"; echo $?)"
-wait_for "$tmp/drive.err" 'drive: at rest' 50
+# "drive: at rest" is logged each time the wheels stop, mid-run too (the
+# guard holding the robot): the one that counts comes after the channel
+# closed (the robot may reach the goal at speed and ramp down after).
+rest_after_close() {
+  awk '/adapter: channel closed/ { c = 1 } c && /drive: at rest/ { f = 1 } END { exit !f }' "$tmp/drive.err"
+}
+# (Or before it, when the robot stood at the goal before fgctl closed: the
+# wait then runs out, and the sim's final speed below says it is still.)
+for _ in $(seq 50); do rest_after_close && break; sleep 0.1; done
+grep -q 'drive: at rest' "$tmp/drive.err"
 check "the robot came to rest" $?
 stop_sim
 check "sim exits 0 on SIGTERM" "$([ "$simrc" -eq 0 ]; echo $?)"
