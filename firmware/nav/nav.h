@@ -282,7 +282,7 @@ void nav_guard_apply(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t
  * body's reach, v the forward speed after nav_guard_apply): a turn that would swing
  * part of the body (body_cm) into a reading within NAV_GUARD_TURN_MARGIN_M
  * of it is stopped; the other way stays free. Writes cmd->turn_held. */
-void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t *v, fx_q16_t *w_deg,
+void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t v, fx_q16_t *w_deg,
                     nav_command_t *cmd);
 
 /* (v, w) -> wheel speeds under the speed and acceleration limits; writes

@@ -119,6 +119,15 @@ static fx_q16_t nav_guard_bound(fx_q16_t a, uint32_t t_ms, fx_q16_t d)
 void nav_guard_apply(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t *moved,
                      const nav_sensors_t *s, uint32_t dt_ms, fx_q16_t *v, nav_command_t *cmd)
 {
+    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
+    uint32_t present = nav_guard_read(&d->guard, s, reading);
+    nav_guard_forward(mem, d, moved, reading, present, dt_ms, v, cmd);
+}
+
+void nav_guard_forward(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t *moved,
+                       const fx_q16_t *reading, uint32_t present, uint32_t dt_ms, fx_q16_t *v,
+                       nav_command_t *cmd)
+{
     const nav_guard_def_t *g = &d->guard;
     cmd->guard = NAV_GUARD_FREE;
     cmd->v_limit = NAV_NO_ECHO;
@@ -126,8 +135,7 @@ void nav_guard_apply(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t
         mem->n = 0;
         return;
     }
-    fx_q16_t reading[NAV_GUARD_MAX_BEAMS], nearest = NAV_NO_ECHO;
-    uint32_t present = nav_guard_read(g, s, reading);
+    fx_q16_t nearest = NAV_NO_ECHO;
     for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
         nearest = fx_q16_min(nearest, reading[k]);
     }

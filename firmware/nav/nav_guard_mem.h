@@ -21,6 +21,13 @@ uint32_t nav_guard_read(const nav_guard_def_t *g, const nav_sensors_t *s, fx_q16
 /* Beam b's right and left edges (half the widest beam off its axis) as
  * cos, sin, cos, sin in Q1.14. */
 void nav_guard_edges(const nav_guard_def_t *g, const nav_guard_beam_t *b, int32_t edge[4]);
+/* nav_guard_apply and nav_guard_turn on readings already taken by
+ * nav_guard_read (nav_step reads the beams once for both). */
+void nav_guard_forward(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t *moved,
+                       const fx_q16_t *reading, uint32_t present, uint32_t dt_ms, fx_q16_t *v,
+                       nav_command_t *cmd);
+void nav_guard_turn_seen(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q16_t v,
+                         fx_q16_t *w_deg, nav_command_t *cmd);
 /* base + r * dir (dir a cosine or sine in Q1.14), saturated, Q15.16. */
 fx_q16_t nav_along(fx_q16_t base, fx_q16_t r, int32_t dir);
 

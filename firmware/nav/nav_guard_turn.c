@@ -69,18 +69,23 @@ static fx_q16_t nav_sweep_speed(fx_q16_t w_deg, fx_q16_t reach)
     return fx_q16_mul(w_rad, reach) / 2;
 }
 
-void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t *v, fx_q16_t *w_deg,
+void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t v, fx_q16_t *w_deg,
                     nav_command_t *cmd)
 {
-    const nav_guard_def_t *g = &d->guard;
+    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
+    (void)nav_guard_read(&d->guard, s, reading);
+    nav_guard_turn_seen(&d->guard, reading, v, w_deg, cmd);
+}
+
+void nav_guard_turn_seen(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q16_t v,
+                         fx_q16_t *w_deg, nav_command_t *cmd)
+{
     cmd->turn_held = 0;
     fx_q16_t reach = nav_body_reach(g);
     if (g->enabled == 0u || *w_deg == 0 || reach == NAV_GUARD_TURN_MARGIN_M ||
-        fx_q16_abs(*v) >= nav_sweep_speed(*w_deg, reach)) {
+        fx_q16_abs(v) >= nav_sweep_speed(*w_deg, reach)) {
         return;
     }
-    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
-    (void)nav_guard_read(g, s, reading);
     uint8_t blocked = 0;
     for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
         const nav_guard_beam_t *b = &g->beam[k];

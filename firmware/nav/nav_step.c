@@ -1,5 +1,5 @@
 /* nav_step.c: the controller's set-up and its control step. */
-#include "nav.h"
+#include "nav_guard_mem.h"
 
 /* The longest gap between two steps that counts in full; a longer one (a
  * stalled link, a paused simulation) is taken as this long. */
@@ -239,8 +239,10 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     out[0] = 0; /* LinVel and RotVel: fz_eval writes every output */
     out[1] = 0;
     (void)fz_eval(c->def.base[b], &c->work, c->in, out);
-    nav_guard_apply(&c->guard_mem, &c->def, &c->drive, s, dt, &out[0], cmd);
-    nav_guard_turn(&c->def, s, &out[0], &out[1], cmd);
+    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
+    uint32_t present = nav_guard_read(&c->def.guard, s, reading);
+    nav_guard_forward(&c->guard_mem, &c->def, &c->drive, reading, present, dt, &out[0], cmd);
+    nav_guard_turn_seen(&c->def.guard, reading, out[0], &out[1], cmd);
     nav_select_held(&c->sel, &c->def,
                     cmd->guard == NAV_GUARD_LIMITED && cmd->v_limit < NAV_HELD_SPEED,
                     c->goal_bearing_deg);

@@ -324,43 +324,43 @@ static void test_turn_on_the_spot(void **state)
     nav_command_t cmd;
     s.sonar[3] = q16(0.16);
     fx_q16_t w = q16(-30), still = 0, moving = q16(0.2);
-    nav_guard_turn(&d, &s, &still, &w, &cmd);
+    nav_guard_turn(&d, &s, still, &w, &cmd);
     assert_true(w == 0);
     assert_int_equal(cmd.turn_held, 2);
     w = q16(30);
-    nav_guard_turn(&d, &s, &still, &w, &cmd);
+    nav_guard_turn(&d, &s, still, &w, &cmd);
     assert_true(w == q16(30));
     assert_int_equal(cmd.turn_held, 0);
     s.sonar[3] = q16(0.10);
-    nav_guard_turn(&d, &s, &still, &w, &cmd);
+    nav_guard_turn(&d, &s, still, &w, &cmd);
     assert_true(w == 0);
     assert_int_equal(cmd.turn_held, 1);
     /* driving on (an arc, not a turn on the spot), a far reading, no
      * outline, the guard off: free */
     w = q16(-30);
-    nav_guard_turn(&d, &s, &moving, &w, &cmd);
+    nav_guard_turn(&d, &s, moving, &w, &cmd);
     assert_true(w == q16(-30) && moving == q16(0.2));
     /* a tight circle (0.05 m/s at 60 deg/s: a radius of 0.05 m, within
      * half the body's reach with the margin, 0.34 m) sweeps like a turn on
      * the spot */
     fx_q16_t creeping = q16(0.05);
     w = q16(-60);
-    nav_guard_turn(&d, &s, &creeping, &w, &cmd);
+    nav_guard_turn(&d, &s, creeping, &w, &cmd);
     assert_true(w == 0 && creeping == q16(0.05));
     w = q16(-30);
     s.sonar[3] = q16(0.6);
-    nav_guard_turn(&d, &s, &still, &w, &cmd);
+    nav_guard_turn(&d, &s, still, &w, &cmd);
     assert_true(w == q16(-30));
     s.sonar[3] = q16(0.10);
     nav_def_t off = d;
     off.guard.enabled = 0;
-    nav_guard_turn(&off, &s, &still, &w, &cmd);
+    nav_guard_turn(&off, &s, still, &w, &cmd);
     assert_true(w == q16(-30));
     nav_def_t blind = d;
     for (int k = 0; k < NAV_GUARD_SECTORS; k++) {
         blind.guard.body_cm[k] = 0;
     }
-    nav_guard_turn(&blind, &s, &still, &w, &cmd);
+    nav_guard_turn(&blind, &s, still, &w, &cmd);
     assert_true(w == q16(-30));
     assert_int_equal(cmd.turn_held, 0);
     /* in nav_step: the rules turn right on the spot (a wall 0.2 m ahead on
