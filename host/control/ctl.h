@@ -45,7 +45,7 @@ int ctl_nav_def(const hal_robot_desc *robot, const ctl_rules_t *rules, nav_def_t
  * ahead. ctl_nav_def puts it in; set .enabled = 0 for the paper's controller. */
 nav_guard_def_t ctl_guard_def(const hal_robot_desc *robot);
 
-/* What a control step did, in words, for a progress line: "searching the
+/* What a control step did, in words, for a progress line (ctl_loop.c): "searching the
  * other side (N)" when stuck (cmd->searching), "escaping" when following a
  * wall because the guard held it, else what the guard did ("backing off",
  * "turn held", "slowed to V m/s"), else "free"; written into buf. */

@@ -2,7 +2,6 @@
  * description (nav_guard_def_t, firmware/nav/nav.h): its body, its margins,
  * and the beams it watches, the sensors that look most nearly ahead. */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 
 #include "host/control/ctl.h"
@@ -141,22 +140,4 @@ nav_guard_def_t ctl_guard_def(const hal_robot_desc *r)
     g.stop_gap_m = hal_to_q16(r->guard_stop_gap > 0 ? r->guard_stop_gap : 0.2);
     g.backoff_m = hal_to_q16(r->guard_backoff > 0 ? r->guard_backoff : min_range + 0.02);
     return g;
-}
-
-const char *ctl_status_str(const nav_command_t *cmd, char *buf, size_t len)
-{
-    if (cmd->searching > 0) {
-        snprintf(buf, len, "stuck: searching the other side (%u)", (unsigned)cmd->searching);
-    } else if (cmd->escaping) {
-        snprintf(buf, len, "escaping: held by the guard");
-    } else if (cmd->guard == NAV_GUARD_BACKOFF) {
-        snprintf(buf, len, "guard: backing off");
-    } else if (cmd->turn_held != 0) {
-        snprintf(buf, len, "guard: turn %s held", cmd->turn_held == 1 ? "left" : "right");
-    } else if (cmd->guard == NAV_GUARD_LIMITED) {
-        snprintf(buf, len, "guard: slowed to %.2f m/s", (double)cmd->v_limit / 65536.0);
-    } else {
-        snprintf(buf, len, "free");
-    }
-    return buf;
 }

@@ -162,3 +162,21 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
         }
     }
 }
+
+const char *ctl_status_str(const nav_command_t *cmd, char *buf, size_t len)
+{
+    if (cmd->searching > 0) {
+        snprintf(buf, len, "stuck: searching the other side (%u)", (unsigned)cmd->searching);
+    } else if (cmd->escaping) {
+        snprintf(buf, len, "escaping: held by the guard");
+    } else if (cmd->guard == NAV_GUARD_BACKOFF) {
+        snprintf(buf, len, "guard: backing off");
+    } else if (cmd->turn_held != 0) {
+        snprintf(buf, len, "guard: turn %s held", cmd->turn_held == 1 ? "left" : "right");
+    } else if (cmd->guard == NAV_GUARD_LIMITED) {
+        snprintf(buf, len, "guard: slowed to %.2f m/s", (double)cmd->v_limit / 65536.0);
+    } else {
+        snprintf(buf, len, "free");
+    }
+    return buf;
+}

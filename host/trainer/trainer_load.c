@@ -8,21 +8,30 @@
 extern const char fgctl_hand_fcl[];
 extern const unsigned long fgctl_hand_fcl_len;
 
+/* The rules of the file f (read into it by the caller), which becomes the
+ * caller's: both loaders end here. */
+static int adopt(rb_file_t *f, int read_rc, const char *name, ctl_rules_t *rules, rb_file_t **file,
+                 char *err, size_t errlen)
+{
+    if (read_rc != 0 || ctl_rules_from_file(f, name, rules, err, errlen) != 0) {
+        free(f);
+        return -1;
+    }
+    *file = f;
+    return 0;
+}
+
 int trainer_load_hand_rules(ctl_rules_t *rules, rb_file_t **file, char *err, size_t errlen)
 {
     const char *name = "built-in rules/expert-hand.fcl";
-    *file = calloc(1, sizeof **file);
-    if (*file == NULL) {
+    *file = NULL;
+    rb_file_t *f = calloc(1, sizeof *f);
+    if (f == NULL) {
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    if (rb_read_fcl_text(name, fgctl_hand_fcl, fgctl_hand_fcl_len, *file, err, errlen) != 0 ||
-        ctl_rules_from_file(*file, name, rules, err, errlen) != 0) {
-        free(*file);
-        *file = NULL;
-        return -1;
-    }
-    return 0;
+    return adopt(f, rb_read_fcl_text(name, fgctl_hand_fcl, fgctl_hand_fcl_len, f, err, errlen), name,
+                 rules, file, err, errlen);
 }
 
 int trainer_load_rules(const char *path, ctl_rules_t *rules, rb_file_t **file, char *err,
@@ -38,11 +47,5 @@ int trainer_load_rules(const char *path, ctl_rules_t *rules, rb_file_t **file, c
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    if (rb_read_fcl_file(path, f, err, errlen) != 0 ||
-        ctl_rules_from_file(f, path, rules, err, errlen) != 0) {
-        free(f);
-        return -1;
-    }
-    *file = f;
-    return 0;
+    return adopt(f, rb_read_fcl_file(path, f, err, errlen), path, rules, file, err, errlen);
 }
