@@ -32,7 +32,7 @@ trainer: $(BUILD)/bin/trainer
 BINS += trainer
 
 TESTS += tests/e2e/trainer_cli.sh tests/e2e/learned_rules.sh tests/e2e/suite_eval.sh \
-         tests/e2e/guard.sh tests/e2e/revise_rules.sh
+         tests/e2e/guard.sh tests/e2e/revise_rules.sh tests/e2e/leave.sh
 
 # ---- learning (host/trainer/learn*.c, docs/trainer.md) ----
 # Unit tests (cmocka, sanitizers): the reward, start poses, determinism,

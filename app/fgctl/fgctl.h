@@ -34,6 +34,7 @@ typedef struct {
     const char *subclass;   /* --subclass NAME (p2os: the model's factors) */
     int selector;           /* nav_selector_t: --selector distance|bearing */
     int no_guard;           /* --guard off: the paper's controller */
+    int no_leave;           /* --leave off: the paper's selector */
     int quiet;              /* --quiet */
 } fgctl_args_t;
 

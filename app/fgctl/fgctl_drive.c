@@ -38,7 +38,10 @@ static void drive_usage(FILE *f)
             "  --guard on|off     the clearance guard (on): the forward speed is bounded\n"
             "                     so that the robot can stop short of what its sonars and\n"
             "                     IR see ahead, and it backs off from what comes too near;\n"
-            "                     off: the paper's controller\n"
+            "                     off: the paper's controller (with --leave off)\n"
+            "  --leave on|off     the selector's DistBug leave (on): a wall follower goes\n"
+            "                     back to goal seeking where its sonars see the way to\n"
+            "                     the goal free for long enough to beat its memory\n"
             "  --rate HZ          control rate (10)\n"
             "  --time-limit S     give up after S seconds (default: none)\n"
             "  --robot NAME       which robot (simulator)\n"
@@ -79,7 +82,7 @@ static int parse_goal(const char *s, double *x, double *y)
 static int parse_args(int argc, char **argv, fgctl_args_t *a)
 {
     enum { O_GOAL = 256, O_RULES, O_SEL, O_RATE, O_TLIM, O_ROBOT, O_LCM, O_BAUD, O_LOG, O_POSE,
-           O_QUIET, O_HAL, O_SUBCLASS, O_GUARD };
+           O_QUIET, O_HAL, O_SUBCLASS, O_GUARD, O_LEAVE };
     static const struct option opts[] = {
         {"hal", required_argument, NULL, O_HAL},      {"goal", required_argument, NULL, O_GOAL},
         {"rules", required_argument, NULL, O_RULES},  {"selector", required_argument, NULL, O_SEL},
@@ -88,7 +91,7 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
         {"baud", required_argument, NULL, O_BAUD},    {"log", required_argument, NULL, O_LOG},
         {"pose-lcm", required_argument, NULL, O_POSE}, {"quiet", no_argument, NULL, O_QUIET},
         {"subclass", required_argument, NULL, O_SUBCLASS},
-        {"guard", required_argument, NULL, O_GUARD},
+        {"guard", required_argument, NULL, O_GUARD},  {"leave", required_argument, NULL, O_LEAVE},
         {"help", no_argument, NULL, 'h'},             {NULL, 0, NULL, 0},
     };
     memset(a, 0, sizeof *a);
@@ -150,11 +153,14 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
         case O_LOG: a->log_path = optarg; break;
         case O_SUBCLASS: a->subclass = optarg; break;
         case O_GUARD:
-            if (strcmp(optarg, "on") != 0 && strcmp(optarg, "off") != 0) {
-                fprintf(stderr, "fgctl: --guard '%s': expected on or off\n", optarg);
+            if (ctl_parse_on_off("fgctl", "guard", optarg, &a->no_guard) != 0) {
                 return -1;
             }
-            a->no_guard = strcmp(optarg, "off") == 0;
+            break;
+        case O_LEAVE:
+            if (ctl_parse_on_off("fgctl", "leave", optarg, &a->no_leave) != 0) {
+                return -1;
+            }
             break;
         case O_POSE: a->pose_lcm = optarg; break;
         case O_QUIET: a->quiet = 1; break;
@@ -265,6 +271,7 @@ int fgctl_drive(int argc, char **argv)
     } else {
         def.selector = (nav_selector_t)a.selector;
         def.guard.enabled = a.no_guard ? 0 : 1;
+        def.leave_step_m = a.no_leave ? 0 : def.leave_step_m;
         ctl_opts_t o = ctl_default_opts();
         o.goal_x = a.goal_x;
         o.goal_y = a.goal_y;

@@ -66,7 +66,7 @@ typedef struct {
  * Q0.7 (int8_t, 127 = 0.992); a quarter of the widest beam's width (two of
  * them from the axis to an edge) as its cosine and sine in Q1.14 (int16_t).
  * The rest Q15.16 as everywhere. */
-#define NAV_GUARD_MAX_BEAMS 8
+#define NAV_GUARD_MAX_BEAMS 9
 #define NAV_GUARD_IR 0x80u /* in a beam's sensor: an IR index, else a sonar's */
 #define NAV_GUARD_SECTORS 8 /* of the body's outline, 45 degrees each */
 
@@ -127,6 +127,10 @@ typedef struct {
                                         wall following, the distance memory restarted
                                         there, the next bout on the other side and twice
                                         as long (NAV_WALL_TIMEOUT_STEPS); 0: never (the paper) */
+    fx_q16_t leave_step_m;           /* distance selector: BL/BR back to BG when the clear
+                                        way towards the goal would bring the robot this
+                                        much nearer than the memorised distance (DistBug;
+                                        NAV_LEAVE_STEP_M, Q15.16 m); 0: never (the paper) */
     fx_q16_t range_max_m;            /* l_max, the Distance variable's range (sensor range) */
     uint8_t adapt_range;             /* halve l_max in narrow places (1) */
     uint8_t left_group, right_group; /* the groups that detect "narrow" */
@@ -173,7 +177,7 @@ typedef struct {
 } nav_command_t;
 
 /* The wall-following timeout of nav_default_def, in control steps. */
-#define NAV_WALL_TIMEOUT_STEPS 200u
+#define NAV_WALL_TIMEOUT_STEPS 300u
 
 /* The behaviour selector's memory. */
 typedef struct {
@@ -188,6 +192,10 @@ typedef struct {
     uint8_t tries;       /* timeouts since the last progress: the timeout is
                             wall_timeout_steps << tries */
 } nav_select_t;
+
+/* The leave step of nav_default_def: 1.1 m, chosen on the suite's
+ * validation split (docs/guard.md). */
+#define NAV_LEAVE_STEP_M FX_Q16_RATIO(11, 10)
 
 /* The wall-following timeout doubles at most this many times. */
 #define NAV_MAX_TRIES 3u
@@ -264,6 +272,13 @@ nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
  * (the paper's leave rule); held says whether it was held this step. The
  * other selectors are left alone. */
 void nav_select_held(nav_select_t *s, const nav_def_t *d, int held, fx_q16_t bearing_deg);
+
+/* The distance selector's second leave rule, before nav_select_update:
+ * a wall follower whose way towards the goal is clear for free_m (what it
+ * could drive that way before the guard stops it; 0 or less: unknown)
+ * hands back to goal seeking when driving it would end leave_step_m nearer
+ * the goal than the memorised distance (Kamon and Rivlin's DistBug). */
+void nav_select_leave(nav_select_t *s, const nav_def_t *d, fx_q16_t dist, fx_q16_t free_m);
 
 /* The engine inputs from the sensors: in[0] = bearing, in[1..] = group
  * ranges scaled to the nominal Distance range and clamped to it. */

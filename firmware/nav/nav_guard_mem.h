@@ -28,6 +28,14 @@ void nav_guard_forward(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive
                        nav_command_t *cmd);
 void nav_guard_turn_seen(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q16_t v,
                          fx_q16_t *w_deg, nav_command_t *cmd);
+/* How far the robot could drive towards bearing_deg (degrees, Q15.16,
+ * from ahead, anticlockwise) before the guard stops it, m (Q15.16): the
+ * nearest of the readings (a beam's range when it has no echo) of the
+ * watched beams that look that way (nav_guard_free.c), less the front and
+ * the stopping gap; 0 or less when no beam looks that way, or the way is
+ * short. */
+fx_q16_t nav_guard_free_towards(const nav_guard_def_t *g, const fx_q16_t *reading,
+                                uint32_t present, fx_q16_t bearing_deg);
 /* base + r * dir (dir a cosine or sine in Q1.14), saturated, Q15.16. */
 fx_q16_t nav_along(fx_q16_t base, fx_q16_t r, int32_t dir);
 

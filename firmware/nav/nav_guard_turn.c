@@ -11,10 +11,18 @@
  * with the sector anticlockwise of phi. Each watched beam gives three
  * points (its axis and its edges at its reading). The body's outline comes
  * in 8 sectors (body_cm) so that the long rear of a Pioneer blocks only the
- * turn that swings it forward, and its short front not at all. */
+ * turn that swings it forward, and its short front not at all.
+ *
+ * The rear's margin is the wider (NAV_GUARD_REAR_MARGIN_M): two robots
+ * back to back in a crowd each see the other with a side sonar and turn on
+ * the spot away from it, and each rear corner swings into the other's,
+ * which lies in the blind quadrant behind the side (a Pioneer's sonars see
+ * nothing beyond 102 degrees). Measured on validation, that was nearly
+ * every contact left in swaps. */
 #include "nav_guard_mem.h"
 
 #define NAV_GUARD_TURN_MARGIN_M FX_Q16_RATIO(5, 100)
+#define NAV_GUARD_REAR_MARGIN_M FX_Q16_RATIO(10, 100)
 #define NAV_TURN_LEFT 1u
 #define NAV_TURN_RIGHT 2u
 
@@ -31,24 +39,40 @@ static int nav_sector(fx_q16_t deg)
     return (int)(d % NAV_GUARD_SECTORS);
 }
 
+/* Whether sector k is one of the rear three. */
+static int nav_rear_sector(int k)
+{
+    int j = (k + NAV_GUARD_SECTORS) % NAV_GUARD_SECTORS;
+    return j >= 3 && j <= 5;
+}
+
+/* Whether the body's sector k reaches to within the margin of a point at
+ * distance r (m, Q15.16). */
+static int nav_sector_reaches(const nav_guard_def_t *g, int k, fx_q16_t r)
+{
+    fx_q16_t margin = nav_rear_sector(k) ? NAV_GUARD_REAR_MARGIN_M : NAV_GUARD_TURN_MARGIN_M;
+    return nav_body_m(g, k) >= fx_q16_sub(r, margin);
+}
+
 /* The turns a point (x, y) blocks, as NAV_TURN_* bits. */
 static uint8_t nav_turn_blocks(const nav_guard_def_t *g, fx_q16_t x, fx_q16_t y)
 {
-    fx_q16_t reach = fx_q16_sub(fx_q16_hypot(x, y), NAV_GUARD_TURN_MARGIN_M);
+    fx_q16_t r = fx_q16_hypot(x, y);
     int k = nav_sector(fx_atan2_deg(y, x));
     uint8_t blocked = 0;
-    if (nav_body_m(g, k) >= reach) {
+    if (nav_sector_reaches(g, k, r)) {
         return NAV_TURN_LEFT | NAV_TURN_RIGHT;
     }
-    if (nav_body_m(g, k - 1) >= reach) {
+    if (nav_sector_reaches(g, k - 1, r)) {
         blocked |= NAV_TURN_LEFT;
     }
-    if (nav_body_m(g, k + 1) >= reach) {
+    if (nav_sector_reaches(g, k + 1, r)) {
         blocked |= NAV_TURN_RIGHT;
     }
     return blocked;
 }
 
+/* The farthest the body reaches from the axle, with the margin. */
 static fx_q16_t nav_body_reach(const nav_guard_def_t *g)
 {
     fx_q16_t m = 0;
@@ -86,10 +110,12 @@ void nav_guard_turn_seen(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q
         fx_q16_abs(v) >= nav_sweep_speed(*w_deg, reach)) {
         return;
     }
+    /* beyond the rear's wider margin no reading blocks a turn */
+    fx_q16_t blocks_within = fx_q16_add(reach, NAV_GUARD_REAR_MARGIN_M - NAV_GUARD_TURN_MARGIN_M);
     uint8_t blocked = 0;
     for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
         const nav_guard_beam_t *b = &g->beam[k];
-        if (reading[k] == NAV_NO_ECHO || reading[k] > reach) {
+        if (reading[k] == NAV_NO_ECHO || reading[k] > blocks_within) {
             continue;
         }
         int32_t e[4];

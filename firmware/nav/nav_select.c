@@ -38,6 +38,17 @@
  * where it was met (the doubling search of Baeza-Yates, Culberson and
  * Rawlins, "Searching in the plane", 1993). Getting NAV_PROGRESS_M nearer the goal than ever starts
  * both again: it is a new obstacle.
+ *
+ * Leaving where the way to the goal is free (nav_select_leave, distance
+ * selector, leave_step_m > 0): the paper's rule leaves a wall only once
+ * the robot is nearer the goal than where it met it, so a wall follower
+ * passes a door or a wall's end that opens towards the goal and goes on
+ * round the room. DistBug (Kamon and Rivlin, 1997) leaves as soon as the
+ * free range F towards the goal would take the robot step nearer than the
+ * memorised distance, d - F <= mem - step: driving F then beats the
+ * memory, so the leave cannot cycle. F is what the guard's beams that look
+ * towards the goal see (nav_guard_free.c), less the front and the guard's
+ * stopping gap.
  */
 #include "nav.h"
 
@@ -64,6 +75,19 @@ static void nav_progress(nav_select_t *s, fx_q16_t dist)
         s->best_dist = dist;
         s->tries = 0;
         s->flip = 0;
+    }
+}
+
+void nav_select_leave(nav_select_t *s, const nav_def_t *d, fx_q16_t dist, fx_q16_t free_m)
+{
+    if (d->selector != NAV_SEL_DISTANCE || d->leave_step_m <= 0 || s->primed == 0u ||
+        s->active == NAV_BG || free_m <= 0) {
+        return;
+    }
+    if (fx_q16_sub(dist, free_m) <= fx_q16_sub(s->mem_dist, d->leave_step_m)) {
+        s->active = NAV_BG;
+        s->mem_dist = dist;
+        s->wall_steps = 0;
     }
 }
 

@@ -52,6 +52,7 @@ nav_def_t nav_default_def(void)
     d.bearing_exit_deg = FX_Q16_INT(45);
     d.memory_margin_m = FX_Q16_RATIO(5, 100);
     d.wall_timeout_steps = NAV_WALL_TIMEOUT_STEPS;
+    d.leave_step_m = NAV_LEAVE_STEP_M;
     d.range_max_m = FX_Q16_INT(3);
     d.adapt_range = 1;
     d.left_group = 0;
@@ -74,7 +75,7 @@ static nav_status_code_t nav_check(const nav_def_t *d)
         return NAV_ERR_GROUPS;
     }
     if (d->wheel_base_m <= 0 || d->v_max < 0 || d->w_max_deg < 0 || d->wheel_max < 0 ||
-        d->accel_max < 0 || d->range_max_m <= 0 || d->goal_tolerance_m < 0 ||
+        d->accel_max < 0 || d->range_max_m <= 0 || d->goal_tolerance_m < 0 || d->leave_step_m < 0 ||
         d->fixed_base >= NAV_N_BASES) {
         return NAV_ERR_PARAM;
     }
@@ -205,6 +206,17 @@ static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
     cmd->status = why;
 }
 
+/* The selector's DistBug leave on this step's readings. Its own readings,
+ * in a frame of its own (not inlined): an array live across the inference
+ * took the worst-case stack from 512 to 520 bytes. */
+__attribute__((noinline)) static void nav_step_leave(nav_ctrl_t *c, const nav_sensors_t *s)
+{
+    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
+    uint32_t present = nav_guard_read(&c->def.guard, s, reading);
+    nav_select_leave(&c->sel, &c->def, c->goal_dist,
+                     nav_guard_free_towards(&c->def.guard, reading, present, c->goal_bearing_deg));
+}
+
 void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
 {
     uint32_t dt = 0;
@@ -234,6 +246,9 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
         return;
     }
 
+    if (c->sel.active != NAV_BG) { /* only a wall follower leaves */
+        nav_step_leave(c, s);
+    }
     nav_base_t b = nav_select_update(&c->sel, &c->def, c->goal_dist, c->goal_bearing_deg);
     fx_q16_t out[FZ_MAX_OUTPUTS];
     out[0] = 0; /* LinVel and RotVel: fz_eval writes every output */

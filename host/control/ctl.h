@@ -40,6 +40,10 @@ extern const hal_sector ctl_sectors[HAL_N_DEFAULT_GROUPS];
 int ctl_nav_def(const hal_robot_desc *robot, const ctl_rules_t *rules, nav_def_t *out, char *err,
                 size_t errlen);
 
+/* An on|off option's value (ctl_rules.c): 0 with *off set, or -1 after
+ * "PROG: --OPT 'ARG': expected on or off" on stderr. */
+int ctl_parse_on_off(const char *prog, const char *opt, const char *arg, int *off);
+
 /* The clearance guard for this robot (ctl_guard.c), on: its body and
  * margins, and the (at most NAV_GUARD_MAX_BEAMS) sonar and IR beams nearest
  * ahead. ctl_nav_def puts it in; set .enabled = 0 for the paper's controller. */

@@ -105,3 +105,13 @@ int ctl_nav_def(const hal_robot_desc *robot, const ctl_rules_t *rules, nav_def_t
     *out = d;
     return 0;
 }
+
+int ctl_parse_on_off(const char *prog, const char *opt, const char *arg, int *off)
+{
+    if (strcmp(arg, "on") != 0 && strcmp(arg, "off") != 0) {
+        fprintf(stderr, "%s: --%s '%s': expected on or off\n", prog, opt, arg);
+        return -1;
+    }
+    *off = strcmp(arg, "off") == 0;
+    return 0;
+}

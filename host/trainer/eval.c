@@ -260,6 +260,7 @@ static int eval_one(const world_t *w, const clear_index *ci, const ctl_rules_t *
         }
         def.selector = (nav_selector_t)o->selector;
         def.guard.enabled = o->no_guard ? 0 : 1;
+        def.leave_step_m = o->no_leave ? 0 : def.leave_step_m;
         (void)nav_init(&r[i].ctrl, &def);
         nav_set_goal(&r[i].ctrl, hal_to_q16(wr->goal_x), hal_to_q16(wr->goal_y));
         r[i].clearance = INFINITY;

@@ -26,6 +26,7 @@ typedef struct {
     int png_failures_only; /* png_dir: only a simulation in which a robot failed */
     int sonar_model;       /* sim_def's: SIM_SONAR_WORLD (default), _EXACT or _RAYS */
     int no_guard;          /* 1: the clearance guard off (the paper's controller) */
+    int no_leave;          /* 1: the selector's DistBug leave off (the paper's) */
 } eval_opts_t;
 
 eval_opts_t eval_default_opts(void);

@@ -64,7 +64,7 @@ static void eval_usage(FILE *f)
             "                    [--seed-base B] [--selector distance|bearing]\n"
             "                    [--time-limit S] [--json] [--png DIR] [--frames DIR]\n"
             "                    [--frame-every N] [--px-per-m P] [--sonar exact|rays]\n"
-            "                    [--guard on|off] [--paper]\n"
+            "                    [--guard on|off] [--leave on|off] [--paper]\n"
             "       trainer eval --suite NAME|FILE [--split train|validation|test]\n"
             "                    [--family F ...] [--worlds N] [--first K] [--jobs J]\n"
             "                    [--png-failures DIR] [--rules ...] [--seeds N] [--json] ...\n"
@@ -100,8 +100,11 @@ static void eval_usage(FILE *f)
             "                     each world says (exact unless `sensor R sonar exact 0`)\n"
             "  --guard on|off     the clearance guard (on): the forward speed bounded so\n"
             "                     that the robot can stop short of what its sonars see\n"
+            "  --leave on|off     the selector's DistBug leave (on): a wall follower\n"
+            "                     goes back to goal seeking where its sonars see the way\n"
+            "                     to the goal free for long enough to beat its memory\n"
             "  --paper            the paper's controller in the paper's simulator:\n"
-            "                     --guard off --sonar rays, and without --rules the\n"
+            "                     --guard off --leave off --sonar rays, and without --rules the\n"
             "                     hand-written expert rules (rules/expert-hand.fcl, built\n"
             "                     in), not the revised default\n"
             "\n"
@@ -137,7 +140,8 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
         {"frames", required_argument, NULL, 'f'}, {"frame-every", required_argument, NULL, 'F'},
         {"px-per-m", required_argument, NULL, 'P'}, {"help", no_argument, NULL, 'h'},
         {"sonar", required_argument, NULL, 'M'},   {"guard", required_argument, NULL, 'G'},
-        {"paper", no_argument, NULL, 'A'},          TRAINER_SUITE_OPTIONS,
+        {"leave", required_argument, NULL, 'L'},    {"paper", no_argument, NULL, 'A'},
+        TRAINER_SUITE_OPTIONS,
         {NULL, 0, NULL, 0},
     };
     eval_opts_t o = eval_default_opts();
@@ -195,15 +199,19 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
         }
         case 'j': json = 1; break;
         case 'G':
-            if (strcmp(optarg, "on") != 0 && strcmp(optarg, "off") != 0) {
-                fprintf(stderr, "trainer eval: --guard '%s': expected on or off\n", optarg);
+            if (ctl_parse_on_off("trainer eval", "guard", optarg, &o.no_guard) != 0) {
                 return TRAINER_EXIT_USAGE;
             }
-            o.no_guard = strcmp(optarg, "off") == 0;
+            break;
+        case 'L':
+            if (ctl_parse_on_off("trainer eval", "leave", optarg, &o.no_leave) != 0) {
+                return TRAINER_EXIT_USAGE;
+            }
             break;
         case 'A':
             paper = 1;
             o.no_guard = 1;
+            o.no_leave = 1;
             o.sonar_model = SIM_SONAR_RAYS;
             break;
         case 'M':

@@ -58,14 +58,15 @@ for r in reckless random; do
   check "guard off, $r rules, 70 suite runs: at least 60 collisions (got $hit)" $?
 done
 
-# --paper is --guard off --sonar rays, with the hand-written rules unless
-# --rules says otherwise
+# --paper is --guard off --leave off --sonar rays, with the hand-written
+# rules unless --rules says otherwise
+paper="--guard off --leave off --sonar rays"
 a=$(./trainer eval --world u-trap --seeds 2 --paper --json 2>/dev/null)
-b=$(./trainer eval --world u-trap --seeds 2 --guard off --sonar rays --rules rules/expert-hand.fcl --json 2>/dev/null)
-[ -n "$a" ] && [ "$a" = "$b" ]; check "--paper is --guard off --sonar rays with rules/expert-hand.fcl" $?
+b=$(./trainer eval --world u-trap --seeds 2 $paper --rules rules/expert-hand.fcl --json 2>/dev/null)
+[ -n "$a" ] && [ "$a" = "$b" ]; check "--paper is $paper with rules/expert-hand.fcl" $?
 a=$(./trainer eval --world u-trap --seeds 2 --paper --rules rules/learned.fcl --json 2>/dev/null)
-b=$(./trainer eval --world u-trap --seeds 2 --guard off --sonar rays --rules rules/learned.fcl --json 2>/dev/null)
-[ -n "$a" ] && [ "$a" = "$b" ]; check "--paper --rules F is --guard off --sonar rays --rules F" $?
+b=$(./trainer eval --world u-trap --seeds 2 $paper --rules rules/learned.fcl --json 2>/dev/null)
+[ -n "$a" ] && [ "$a" = "$b" ]; check "--paper --rules F is $paper --rules F" $?
 c=$(./trainer eval --world u-trap --seeds 2 --json 2>/dev/null)
 [ "$a" != "$c" ]; check "the default (guard on, exact beam) is not the paper's" $?
 

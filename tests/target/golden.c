@@ -726,8 +726,8 @@ static void nav_seq(uint32_t seq, uint32_t steps)
     if ((seq & 1u) != 0u) { /* the clearance guard on the front sonars 4..11 and IR 2..5 */
         static const int8_t gc[8] = {103, 115, 123, 127, 127, 123, 115, 103};
         static const int8_t gs[8] = {-73, -54, -32, -11, 11, 32, 54, 73};
-        d.guard.n_beams = NAV_GUARD_MAX_BEAMS;
-        for (uint32_t k = 0; k < NAV_GUARD_MAX_BEAMS; k++) {
+        d.guard.n_beams = 8; /* of NAV_GUARD_MAX_BEAMS */
+        for (uint32_t k = 0; k < 8u; k++) {
             d.guard.beam[k].sensor = (uint8_t)(k < 6u ? 4u + k : (NAV_GUARD_IR | (k - 4u)));
             d.guard.beam[k].x_cm = (int8_t)(gc[k] / 6);
             d.guard.beam[k].y_cm = (int8_t)(gs[k] / 6);

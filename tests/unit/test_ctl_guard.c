@@ -33,16 +33,27 @@ static void test_pioneer(void **state)
     assert_true(g.front_m == hal_to_q16(0.185));
 }
 
-/* A Labmate: eight of its 13 sonars within 90 degrees of ahead, the nearest
- * ahead first; an octagon round its axle, 0.38 m to a side and 0.485 m to
- * a corner: the sectors with corners reach farther. */
+/* A Labmate: nine of its 13 sonars within 90 degrees of ahead, the nearest
+ * ahead first, as many on the left as on the right (0, +-15, +-30, +-45,
+ * +-60 degrees: with eight, the ninth of equal heading was left out, and
+ * the Labmate saw 60 degrees to its left and 45 to its right); an octagon
+ * round its axle, 0.38 m to a side and 0.485 m to a corner: the sectors
+ * with corners reach farther. */
 static void test_labmate(void **state)
 {
     (void)state;
     hal_robot_desc r = hal_robot_labmate();
     nav_guard_def_t g = ctl_guard_def(&r);
-    assert_int_equal(g.n_beams, 8);
+    assert_int_equal(g.n_beams, 9);
     assert_int_equal(g.beam[0].cos_q7, 127);
+    int left = 0, right = 0;
+    for (int k = 0; k < g.n_beams; k++) {
+        left += g.beam[k].sin_q7 > 0;
+        right += g.beam[k].sin_q7 < 0;
+        assert_true(g.beam[k].cos_q7 >= 63); /* within 60 degrees of ahead */
+    }
+    assert_int_equal(left, 4);
+    assert_int_equal(right, 4);
     for (int k = 0; k < NAV_GUARD_SECTORS; k++) {
         assert_int_equal(g.body_cm[k], k % 2 == 0 ? 42 : 49);
     }

@@ -5,6 +5,7 @@
 #include "test_util.h"
 
 #include "firmware/nav/nav.h"
+#include "firmware/nav/nav_guard_mem.h"
 #include "firmware/nav/nav_rules.h"
 
 /* Two sonars: 0 straight ahead at (0.17, 0), 1 at 50 degrees at (0.11, 0.12);
@@ -47,6 +48,13 @@ static nav_sensors_t nothing_seen(void)
     }
     s.ir[0] = NAV_NO_ECHO;
     return s;
+}
+
+/* c set up with d and a goal at (gx, gy). */
+static void start(nav_ctrl_t *c, const nav_def_t *d, double gx, double gy)
+{
+    assert_int_equal(nav_init(c, d), NAV_OK);
+    nav_set_goal(c, q16(gx), q16(gy));
 }
 
 /* The bound by hand: a reading r on the forward sonar (axis 127/128, the
@@ -183,8 +191,7 @@ static void test_in_nav_step(void **state)
     nav_def_t d = guarded();
     d.accel_max = q16(100); /* so that one step shows the command */
     nav_ctrl_t c;
-    assert_int_equal(nav_init(&c, &d), NAV_OK);
-    nav_set_goal(&c, q16(10), 0);
+    start(&c, &d, 10, 0);
     nav_sensors_t s = nothing_seen();
     /* the goal straight ahead, and something just ahead that only the IR
      * sees (no group holds it: the rules drive on as in the open) */
@@ -198,8 +205,7 @@ static void test_in_nav_step(void **state)
     assert_int_equal(cmd.escaping, 0);
     fx_q16_t guarded_v = cmd.v;
     d.guard.enabled = 0;
-    assert_int_equal(nav_init(&c, &d), NAV_OK);
-    nav_set_goal(&c, q16(10), 0);
+    start(&c, &d, 10, 0);
     s.t_ms = 0;
     nav_step(&c, &s, &cmd);
     s.t_ms += 100;
@@ -335,6 +341,25 @@ static void test_turn_on_the_spot(void **state)
     nav_guard_turn(&d, &s, still, &w, &cmd);
     assert_true(w == 0);
     assert_int_equal(cmd.turn_held, 1);
+    /* the rear's margin is the wider (0.10 m, not 0.05): 0.20 m on the
+     * left side sonar is 0.347 m from the axle, beyond the rear corner's
+     * 0.28 m with 0.05 m but within it with 0.10 m: a turn to the right,
+     * which swings the rear towards it, stops; a turn to the left, which
+     * swings the front (0.23 m), does not. 0.26 m (0.405 m) stops neither. */
+    s.sonar[3] = q16(0.20);
+    w = q16(-30);
+    nav_guard_turn(&d, &s, still, &w, &cmd);
+    assert_true(w == 0);
+    assert_int_equal(cmd.turn_held, 2);
+    w = q16(30);
+    nav_guard_turn(&d, &s, still, &w, &cmd);
+    assert_true(w == q16(30));
+    s.sonar[3] = q16(0.26);
+    w = q16(-30);
+    nav_guard_turn(&d, &s, still, &w, &cmd);
+    assert_true(w == q16(-30));
+    assert_int_equal(cmd.turn_held, 0);
+    s.sonar[3] = q16(0.10);
     /* driving on (an arc, not a turn on the spot), a far reading, no
      * outline, the guard off: free */
     w = q16(-30);
@@ -368,8 +393,7 @@ static void test_turn_on_the_spot(void **state)
      * the goal to the right), and the rear is in the way: the command
      * neither drives nor turns that way */
     nav_ctrl_t c;
-    assert_int_equal(nav_init(&c, &d), NAV_OK);
-    nav_set_goal(&c, q16(0), q16(-5)); /* the goal to the right */
+    start(&c, &d, 0, -5); /* the goal to the right */
     s.ir[0] = q16(0.2);
     s.sonar[0] = q16(0.3);
     s.sonar[1] = q16(0.25);
@@ -391,9 +415,9 @@ static void test_stuck_says_so(void **state)
     (void)state;
     nav_def_t d = guarded();
     d.wall_timeout_steps = 3;
+    d.leave_step_m = 0; /* the way to the goal is free: it would leave */
     nav_ctrl_t c;
-    assert_int_equal(nav_init(&c, &d), NAV_OK);
-    nav_set_goal(&c, 0, 0);
+    start(&c, &d, 0, 0);
     nav_sensors_t s = nothing_seen();
     nav_command_t cmd;
     static const double x[] = {4.0, 4.1, 4.3, 4.3, 4.3, 4.3};
@@ -418,8 +442,7 @@ static void test_held_escapes(void **state)
     (void)state;
     nav_def_t d = guarded();
     nav_ctrl_t c;
-    assert_int_equal(nav_init(&c, &d), NAV_OK);
-    nav_set_goal(&c, q16(10), q16(1));
+    start(&c, &d, 10, 1);
     nav_sensors_t s = nothing_seen();
     s.ir[0] = q16(0.2);
     nav_command_t cmd;
@@ -438,6 +461,79 @@ static void test_held_escapes(void **state)
     assert_int_equal(cmd.escaping, 1);
 }
 
+/* The free way towards a bearing: the nearest of the beams within three
+ * quarters of a beam (18.75 degrees) of it, or else of the nearest beam on
+ * each side within 37.5 degrees, less the front (0.2) and the stopping gap
+ * (0.2). */
+static void test_free_towards(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
+    nav_sensors_t s = nothing_seen();
+    s.sonar[0] = q16(2.0);
+    uint32_t present = nav_guard_read(&d.guard, &s, reading);
+    /* straight ahead: sonar 0 at 2 m and the IR beam on the same axis,
+     * which vouches for its 0.8 m range only: the nearer */
+    assert_in_range(nav_guard_free_towards(&d.guard, reading, present, q16(5)), q16(0.399),
+                    q16(0.401));
+    s.n_ir = 0;
+    present = nav_guard_read(&d.guard, &s, reading);
+    assert_in_range(nav_guard_free_towards(&d.guard, reading, present, q16(5)), q16(1.599),
+                    q16(1.601));
+    s.sonar[0] = q16(0.3); /* nearer than the front and the gap */
+    present = nav_guard_read(&d.guard, &s, reading);
+    assert_true(nav_guard_free_towards(&d.guard, reading, present, q16(0)) <= 0);
+    /* sonar 1 (axis 50.1 degrees) has no echo: its range, 5 m; it looks
+     * 18.75 degrees either side of its axis */
+    assert_in_range(nav_guard_free_towards(&d.guard, reading, present, q16(45)), q16(4.599),
+                    q16(4.601));
+    assert_in_range(nav_guard_free_towards(&d.guard, reading, present, q16(68)), q16(4.599),
+                    q16(4.601));
+    /* 30 degrees, between sonar 0 (30 off) and sonar 1 (20 off), both
+     * within 37.5: the nearer of the two bounds the wedge */
+    assert_true(nav_guard_free_towards(&d.guard, reading, present, q16(30)) <= 0);
+    s.sonar[0] = q16(1.0);
+    present = nav_guard_read(&d.guard, &s, reading);
+    assert_in_range(nav_guard_free_towards(&d.guard, reading, present, q16(30)), q16(0.599),
+                    q16(0.601));
+    /* 80 degrees: sonar 1 on one side only; behind: nothing looks there */
+    assert_true(nav_guard_free_towards(&d.guard, reading, present, q16(80)) <= 0);
+    assert_true(nav_guard_free_towards(&d.guard, reading, present, q16(-120)) <= 0);
+    /* a robot without sonar 1 */
+    s.n_sonar = 1;
+    present = nav_guard_read(&d.guard, &s, reading);
+    assert_true(nav_guard_free_towards(&d.guard, reading, present, q16(50)) <= 0);
+}
+
+/* In nav_step: a wall follower that sees the way to the goal free goes
+ * back to goal seeking. */
+static void test_leaves_where_free(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    nav_ctrl_t c;
+    start(&c, &d, 6, 0);
+    nav_sensors_t s = nothing_seen();
+    s.n_ir = 0; /* sonars only: the IR would vouch for 0.8 m */
+    nav_command_t cmd;
+    s.sonar[0] = q16(0.5); /* something ahead: goal seeking meets it */
+    nav_step(&c, &s, &cmd);
+    s.t_ms += 100;
+    s.x = q16(-0.2); /* pushed away: the distance grows past the memory */
+    s.theta_deg = q16(90); /* the goal on the right */
+    nav_step(&c, &s, &cmd);
+    assert_int_equal(cmd.base, NAV_BR);
+    s.t_ms += 100;
+    nav_step(&c, &s, &cmd); /* the goal at -90 degrees: no beam looks there */
+    assert_int_equal(cmd.base, NAV_BR);
+    s.t_ms += 100;
+    s.theta_deg = q16(0); /* facing the goal, the way free for 5 m */
+    s.sonar[0] = NAV_NO_ECHO;
+    nav_step(&c, &s, &cmd);
+    assert_int_equal(cmd.base, NAV_BG);
+}
+
 static void test_init_refuses(void **state)
 {
     (void)state;
@@ -450,6 +546,9 @@ static void test_init_refuses(void **state)
     assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
     d = guarded();
     d.guard.cos_step_q14 = 0;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    d = guarded();
+    d.leave_step_m = -1;
     assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
     assert_int_equal(nav_default_def().guard.enabled, 1);
     assert_int_equal(nav_default_def().guard.n_beams, 0);
@@ -464,6 +563,7 @@ int main(void)
         cmocka_unit_test(test_memory),             cmocka_unit_test(test_turn_on_the_spot),
         cmocka_unit_test(test_stuck_says_so),
         cmocka_unit_test(test_held_escapes),
+        cmocka_unit_test(test_free_towards),       cmocka_unit_test(test_leaves_where_free),
         cmocka_unit_test(test_init_refuses),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

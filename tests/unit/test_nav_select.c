@@ -156,6 +156,37 @@ static void test_held_by_the_guard(void **state)
     assert_int_equal(b.escaping, 0);
 }
 
+static void test_distbug_leave(void **state)
+{
+    (void)state;
+    nav_def_t d = nav_default_def();
+    assert_int_equal(d.leave_step_m, NAV_LEAVE_STEP_M);
+    nav_select_t s = {0};
+    assert_int_equal(nav_select_update(&s, &d, q16(5.0), q16(60)), NAV_BG);
+    assert_int_equal(nav_select_update(&s, &d, q16(5.2), q16(60)), NAV_BL); /* memory 5.0 */
+    /* 5.2 - 1.2 = 4.0 > 5.0 - 1.1: the free way would not beat the memory */
+    nav_select_leave(&s, &d, q16(5.2), q16(1.2));
+    assert_int_equal(s.active, NAV_BL);
+    nav_select_leave(&s, &d, q16(5.2), 0); /* no beam towards the goal */
+    assert_int_equal(s.active, NAV_BL);
+    d.leave_step_m = 0; /* off: the paper's selector */
+    nav_select_leave(&s, &d, q16(5.2), q16(5.0));
+    assert_int_equal(s.active, NAV_BL);
+    d.leave_step_m = NAV_LEAVE_STEP_M;
+    d.selector = NAV_SEL_BEARING; /* only the distance selector leaves so */
+    nav_select_leave(&s, &d, q16(5.2), q16(5.0));
+    assert_int_equal(s.active, NAV_BL);
+    d.selector = NAV_SEL_DISTANCE;
+    /* 5.2 - 1.4 = 3.8 <= 5.0 - 1.1: it leaves, the memory restarts there */
+    nav_select_leave(&s, &d, q16(5.2), q16(1.4));
+    assert_int_equal(s.active, NAV_BG);
+    assert_int_equal(s.mem_dist, q16(5.2));
+    assert_int_equal(nav_select_update(&s, &d, q16(5.1), q16(0)), NAV_BG);
+    /* goal seeking is left alone */
+    nav_select_leave(&s, &d, q16(5.1), q16(5.0));
+    assert_int_equal(s.active, NAV_BG);
+}
+
 static void test_bearing(void **state)
 {
     (void)state;
@@ -186,6 +217,7 @@ int main(void)
         cmocka_unit_test(test_distance_memory_paper),
         cmocka_unit_test(test_wall_timeout),
         cmocka_unit_test(test_held_by_the_guard),
+        cmocka_unit_test(test_distbug_leave),
         cmocka_unit_test(test_bearing),
         cmocka_unit_test(test_fixed),
     };
