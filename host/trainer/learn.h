@@ -33,6 +33,7 @@
 
 #include "firmware/lcs/lcs.h"
 #include "host/control/ctl.h"
+#include "host/trainer/learn_suite.h"
 #include "host/rules/rb.h"
 #include "host/simulator/world.h"
 
@@ -43,14 +44,22 @@
 /* The most episodes of a run. */
 #define LEARN_MAX_EPISODES 100000000u
 
+/* Where a run's episodes take their worlds (learn_env_t.gen). */
+enum { LEARN_GEN_NONE = 0, LEARN_GEN_WORLDS = 1, LEARN_GEN_SUITE = 2 };
+
 /* What a run learns from: shared, read-only while runs use it. */
 typedef struct {
     const world_t *world;             /* the training world; with gen, its first */
     char world_spec[LEARN_SPEC_MAX];  /* a built-in name, a file path, or gen:A-B */
-    int gen;                          /* 1: every episode its own generated world,
-                                         gen-K, K drawn from gen_first..gen_last
-                                         (learn_episode_world) */
+    int gen;                          /* LEARN_GEN_NONE: the world itself;
+                                         LEARN_GEN_WORLDS: every episode its own
+                                         generated world gen-K, K drawn from
+                                         gen_first..gen_last (learn_episode_world);
+                                         LEARN_GEN_SUITE: a train world of one of the
+                                         suite families fam[0..n_fam-1] (learn_suite.h,
+                                         learn_episode_suite_world) */
     uint32_t gen_first, gen_last;
+    int n_fam, fam[LEARN_SUITE_MAX_FAMILIES];
     uint64_t world_hash;              /* learn_hash of world_to_string(world) */
     int robot;                        /* the robot that learns (0: the first) */
     const rb_file_t *rules;           /* BG, BL, BR: the variables, the bases not learned, the seed */
@@ -332,6 +341,10 @@ void learn_episode_end(learn_episode_t *e);
  * gen_first..gen_last by (seed, index) alone, so that a run, its checks and
  * a resumed run see the same worlds. */
 uint32_t learn_episode_world(const learn_env_t *env, uint32_t seed, uint32_t index);
+/* With LEARN_GEN_SUITE: the family (suite.h index) and the train-split seed of the
+ * world of episode index of the run seeded seed. */
+void learn_episode_suite_world(const learn_env_t *env, uint32_t seed, uint32_t index, int *family,
+                               uint32_t *world_seed);
 
 /* A whole episode with fixed rules, no learning. */
 typedef struct {

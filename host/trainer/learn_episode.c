@@ -9,6 +9,7 @@
 #include "host/simulator/sim.h"
 #include "host/simulator/world_gen.h"
 #include "host/trainer/learn.h"
+#include "host/trainer/learn_suite.h"
 
 uint64_t learn_mix64(uint64_t *x)
 {
@@ -162,16 +163,38 @@ uint32_t learn_episode_world(const learn_env_t *env, uint32_t seed, uint32_t ind
     return (uint32_t)(env->gen_first + episode_key(seed, index, SALT_WORLD) % span);
 }
 
+void learn_episode_suite_world(const learn_env_t *env, uint32_t seed, uint32_t index, int *family,
+                               uint32_t *world_seed)
+{
+    uint64_t k = episode_key(seed, index, SALT_WORLD);
+    int n = env->n_fam > 0 ? env->n_fam : 1;
+    *family = env->fam[k % (uint64_t)n];
+    *world_seed = suite_seed(SUITE_TRAIN, (uint32_t)((k / (uint64_t)n) % LEARN_SUITE_TRAIN_WORLDS));
+}
+
+/* Episode index's world made in scratch (LEARN_GEN_WORLDS or _SUITE). */
+static int episode_world(const learn_env_t *env, uint32_t seed, uint32_t index, world_t *scratch,
+                         char *err, size_t errlen)
+{
+    world_free(scratch);
+    if (env->gen == LEARN_GEN_SUITE) {
+        int family;
+        uint32_t ws;
+        learn_episode_suite_world(env, seed, index, &family, &ws);
+        return suite_world(scratch, family, ws, err, errlen);
+    }
+    world_gen_def gd = world_gen_default_def();
+    return world_gen(scratch, &gd, learn_episode_world(env, seed, index), err, errlen);
+}
+
 int learn_episode_begin(learn_episode_t *e, uint32_t seed, uint32_t index, uint64_t sim_seed,
                         char *err, size_t errlen)
 {
     learn_episode_end(e);
     learn_env_t genv; /* with gen: env with this episode's world */
     const learn_env_t *env = e->env;
-    if (env->gen) {
-        world_gen_def gd = world_gen_default_def();
-        world_free(e->scratch);
-        if (world_gen(e->scratch, &gd, learn_episode_world(env, seed, index), err, errlen) != 0) {
+    if (env->gen != LEARN_GEN_NONE) {
+        if (episode_world(env, seed, index, e->scratch, err, errlen) != 0) {
             return -1;
         }
         genv = *env;
@@ -196,7 +219,20 @@ int learn_episode_begin(learn_episode_t *e, uint32_t seed, uint32_t index, uint6
         learn_episode_end(e);
         return fail(err, errlen, "the robot could not be put at its start");
     }
-    if (nav_init(&e->ctrl, e->nav) != NAV_OK) {
+    /* The suite's families mix robot models (a Labmate in clutter-lm): the
+     * controller is set up for this episode's robot, the learned table the
+     * same. A generated world's robot is always the first's. */
+    nav_def_t own;
+    const nav_def_t *nd = e->nav;
+    if (env->gen == LEARN_GEN_SUITE) {
+        nav_base_t b = e->def->base;
+        if (learn_nav_def(env, b, e->nav->base[b], &own, err, errlen) != 0) {
+            learn_episode_end(e);
+            return -1;
+        }
+        nd = &own;
+    }
+    if (nav_init(&e->ctrl, nd) != NAV_OK) {
         learn_episode_end(e);
         return fail(err, errlen, "the controller could not be set up");
     }

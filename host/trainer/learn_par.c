@@ -1,5 +1,5 @@
 /* learn_par.c: runs in parallel (pthreads), the progress line, and the
- * evaluation of learned controllers. */
+ * evaluation of learned controllers on the suite's validation split. */
 #include <errno.h>
 #include <pthread.h>
 #include <signal.h>
@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "host/trainer/eval_suite.h"
 #include "host/trainer/learn_par.h"
 
 double learn_now(void)
@@ -21,27 +22,33 @@ int learn_eval_rules(const ctl_rules_t *rules, int seeds, learn_eval_t *out, cha
                      size_t errlen)
 {
     memset(out, 0, sizeof *out);
+    suite_def suite;
+    if (suite_builtin(&suite, "nav", err, errlen) != 0) {
+        return -1;
+    }
+    eval_suite_opts_t so;
+    memset(&so, 0, sizeof so);
+    so.suite = &suite;
+    so.split = SUITE_VALIDATION;
+    so.max_worlds = LEARN_EVAL_WORLDS;
+    so.jobs = 1; /* runs are evaluated on their own threads already */
+    for (int i = 0; i < suite.n; i++) {
+        so.keep[i] = 1;
+    }
     eval_opts_t o = eval_default_opts();
     o.seeds = seeds;
-    for (int i = 0; world_builtin_names[i] != NULL; i++) {
-        const char *name = world_builtin_names[i];
-        if (!world_builtin_is_test(name) || out->n == LEARN_EVAL_MAX_WORLDS) {
-            continue;
-        }
-        world_t w;
-        world_init(&w);
-        int rc = world_builtin(&w, name, err, errlen);
-        if (rc == 0) {
-            rc = eval_world(&w, name, rules, &o, &out->world[out->n], err, errlen);
-        }
-        world_free(&w);
-        if (rc != 0) {
-            return -1;
-        }
-        out->n++;
+    eval_suite_result_t *r = malloc(sizeof *r);
+    if (r == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
     }
-    out->overall = eval_overall(out->world, out->n);
-    return 0;
+    int rc = eval_suite(&so, &o, rules, r, err, errlen);
+    for (int i = 0; rc == 0 && i < r->n && out->n < LEARN_EVAL_MAX_WORLDS; i++) {
+        out->world[out->n++] = r->result[i];
+    }
+    out->overall = r->overall;
+    free(r);
+    return rc == 0 ? 0 : -1;
 }
 
 int learn_eval_better(const learn_eval_t *a, const learn_eval_t *b)

@@ -1,7 +1,7 @@
 /*
  * learn_par.h: several learning runs at once (threads, one run each, J at a
  * time), the progress line, and the evaluation of learned controllers on
- * the built-in test worlds.
+ * the benchmark suite's validation split (the test split chooses nothing).
  */
 #ifndef LEARN_PAR_H
 #define LEARN_PAR_H
@@ -14,17 +14,20 @@
 #include "host/trainer/learn.h"
 #include "host/trainer/learn_pop.h"
 
-#define LEARN_EVAL_MAX_WORLDS 16
+#define LEARN_EVAL_MAX_WORLDS 16 /* rows: the suite's families */
+#define LEARN_EVAL_WORLDS 5      /* validation worlds of each family */
 
-/* Successes of a controller on the test worlds (selector on). */
+/* A controller's figures (selector on) per family of the validation
+ * sample, and overall. */
 typedef struct {
     int n;
     eval_result_t world[LEARN_EVAL_MAX_WORLDS];
     eval_result_t overall;
 } learn_eval_t;
 
-/* Score a controller on every built-in test world (not the train-* or val-* ones),
- * seeds simulations each. 0, or -1 with err. */
+/* Score a controller on the first LEARN_EVAL_WORLDS validation worlds of
+ * each family of the suite nav (docs/suite.md), seeds simulations each. 0,
+ * or -1 with err. */
 int learn_eval_rules(const ctl_rules_t *rules, int seeds, learn_eval_t *out, char *err,
                      size_t errlen);
 /* Whether a is better than b: more successes, then fewer collisions, then

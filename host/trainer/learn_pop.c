@@ -11,6 +11,7 @@
 #include "host/rules/rb_util.h"
 #include "host/simulator/world_gen.h"
 #include "host/trainer/learn_pop.h"
+#include "host/trainer/learn_suite.h"
 
 uint8_t learn_pop_width(uint8_t n_terms)
 {
@@ -761,8 +762,13 @@ static int rd_all(rd_t *r, learn_pop_t *p)
         return -1;
     }
     uint32_t gen_first, gen_last;
+    int fam[LEARN_SUITE_MAX_FAMILIES], n_fam;
     if (world_gen_parse_range(p->world, &gen_first, &gen_last) < 0) {
         return rd_fail(r, "world '%s': not a range of generated worlds; " WORLD_GEN_RANGE_EXPECTED,
+                       p->world);
+    }
+    if (learn_suite_parse(p->world, fam, &n_fam) < 0) {
+        return rd_fail(r, "world '%s': not suite:FAMILY,... of single-robot suite families",
                        p->world);
     }
     if (rd_hex(r, "world_hash", &p->world_hash) != 0 ||

@@ -14,6 +14,7 @@
 #include "host/trainer/learn.h"
 #include "host/trainer/learn_par.h"
 #include "host/trainer/learn_pop.h"
+#include "host/trainer/learn_suite.h"
 #include "host/trainer/learn_vote.h"
 #include "host/trainer/trainer.h"
 #include "host/trainer/trainer_opts.h"
@@ -37,14 +38,21 @@ static void learn_usage(FILE *f)
         "episodes in the simulator with the behaviour selector off (the learned base\n"
         "drives); writes the controller (BG, BL and BR: the learned base replaced, the\n"
         "others from --init's file or the expert rules) and the whole population, then\n"
-        "compares the controller (selector on) with the expert rules on the built-in\n"
-        "test worlds. Progress is one line on stderr. See docs/trainer.md.\n"
+        "compares the controller (selector on) with the expert rules on a sample of\n"
+        "the benchmark suite's validation split. Progress is one line on stderr. See\n"
+        "docs/trainer.md.\n"
         "\n"
         "What to learn:\n"
         "  --base BG|BL|BR        the rule base (BG); it picks the training world\n"
         "  --world FILE|NAME      training world (train-bg, train-bl, train-br by base)\n"
         "                         gen:A-B: every episode its own generated world gen-K,\n"
-        "                         K drawn from A..B (docs/world-format.md)\n"
+        "                         K drawn from A..B (docs/world-format.md);\n"
+        "                         suite:FAMILY,...: every episode a train world of one of\n"
+        "                         those single-robot suite families (docs/suite.md)\n"
+        "  --suite NAME|FILE      learn on the suite's train split: --world suite: with its\n"
+        "                         families that exercise the base (BG: doors, posts,\n"
+        "                         clutter, clutter-lm, traps; BL, BR: walls, corridors,\n"
+        "                         doors, traps)\n"
         "  --robot NAME           the world's robot that learns (the first)\n"
         "  --init FILE.fcl        start from this file's block of the base; its other\n"
         "                         blocks go into the output (default: random messages,\n"
@@ -117,7 +125,8 @@ static void learn_usage(FILE *f)
         "  --keep-runs            also write every run's files as OUT-sSEED.fcl/.pop\n"
         "  -o, --out FILE.fcl     the controller (learned-BASE.fcl)\n"
         "  --pop FILE             the population (OUT with .pop for .fcl)\n"
-        "  --eval-seeds N         simulations per test world in the evaluation (3; 0: none)\n"
+        "  --eval-seeds N         simulations per world in the evaluation, on the first 5\n"
+        "                         validation worlds of each suite family (3; 0: none)\n"
         "  --save-every N         also save both files every N episodes (0: at the end)\n"
         "  --log FILE             a learning log, one tab-separated row per episode:\n"
         "                         episode steps reward success collision mean_strength\n"
@@ -254,7 +263,7 @@ static int checkpoint(void *user, int i, learn_run_t *run)
 
 static void print_eval(const learn_eval_t *ex, const learn_eval_t *le, const learn_eval_t *ra)
 {
-    printf("%-12s %5s  %-14s %-14s%s\n", "world", "runs", "expert", "learned",
+    printf("%-12s %5s  %-14s %-14s%s\n", "family", "runs", "expert", "learned",
            ra != NULL ? " random" : "");
     for (int i = 0; i <= le->n; i++) {
         const eval_result_t *a = i < le->n ? &ex->world[i] : &ex->overall;
@@ -271,10 +280,9 @@ static void print_eval(const learn_eval_t *ex, const learn_eval_t *le, const lea
     }
 }
 
-/* Whether run a is better than run b: by the evaluation when both have
- * one, else (or on a tie) by their best checks. With --check val, by the
- * checks alone: the evaluation is on the test worlds, which must not choose
- * (it is still printed). */
+/* Whether run a is better than run b: by the evaluation (the suite's
+ * validation worlds) when both have one, else (or on a tie) by their best
+ * checks. With --check val, by those checks alone, as they chose. */
 static int run_better(const learn_job_t *a, const learn_job_t *b, const learn_def_t *d)
 {
     if (!d->check_val && a->evaluated && b->evaluated) {
@@ -326,6 +334,25 @@ static int vote_runs(const learn_job_t *jobs, int n, nav_base_t base, int eval_s
     return 0;
 }
 
+/* --suite NAME|FILE: the spec of its families that exercise base into out;
+ * 0, or -1 after a message (a bad suite, --world given as well). */
+static int suite_world_spec(const char *arg, const char *world, nav_base_t base, char *out,
+                            size_t len)
+{
+    char err[256];
+    suite_def s;
+    if (world != NULL) {
+        fprintf(stderr, "trainer: --suite and --world both say where to learn; give one\n");
+        return -1;
+    }
+    if (suite_load_arg(&s, arg, err, sizeof err) != 0 ||
+        learn_suite_spec(base, &s, out, len, err, sizeof err) != 0) {
+        fprintf(stderr, "trainer: --suite %s: %s\n", arg, err);
+        return -1;
+    }
+    return 0;
+}
+
 /* ---- the command ---------------------------------------------------------- */
 
 enum {
@@ -337,7 +364,7 @@ enum {
     O_SIGMA, O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM, O_PMR, O_REPLACE,
     O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN, O_RUNS, O_KEEP, O_POP_OUT, O_EVAL_SEEDS,
     O_SAVE_EVERY, O_STOP_AFTER, O_CHECK_EVERY, O_CHECK_EPISODES, O_CHECK, O_KEEP_LAST, O_SHAPING,
-    O_DISCOUNT, O_LEARNER, O_COMBINE, O_LAST
+    O_DISCOUNT, O_LEARNER, O_COMBINE, O_SUITE, O_LAST
 };
 
 int trainer_learn(int argc, char **argv)
@@ -377,6 +404,7 @@ int trainer_learn(int argc, char **argv)
         {"keep-runs", no_argument, NULL, O_KEEP},
         {"pop", required_argument, NULL, O_POP_OUT},
         {"eval-seeds", required_argument, NULL, O_EVAL_SEEDS},
+        {"suite", required_argument, NULL, O_SUITE},
         {"save-every", required_argument, NULL, O_SAVE_EVERY},
         {"stop-after", required_argument, NULL, O_STOP_AFTER},
         {"check-every", required_argument, NULL, O_CHECK_EVERY},
@@ -427,7 +455,7 @@ int trainer_learn(int argc, char **argv)
     }
     /* --jobs: 0, the cores, when not given. --base is the first pass's. */
     trainer_common_t co = {.base = base, .seed = 1, .jobs = 0, .jobs_max = 1024};
-    const char *robot = NULL, *pop_in = NULL, *pop_out = NULL;
+    const char *robot = NULL, *pop_in = NULL, *pop_out = NULL, *suite_arg = NULL;
     unsigned long long u = 0, runs = 1, eval_seeds = 3, save_every = 0;
     unsigned long long stop_after = 0;
     double x = 0, y = 0, sigma = -1;
@@ -578,6 +606,7 @@ int trainer_learn(int argc, char **argv)
         case O_KEEP: keep = 1; break;
         case O_POP_OUT: pop_out = optarg; break;
         case O_EVAL_SEEDS: bad = count("--eval-seeds", optarg, 0, 1000, &eval_seeds); break;
+        case O_SUITE: suite_arg = optarg; break;
         case O_SAVE_EVERY: bad = count("--save-every", optarg, 0, LEARN_MAX_EPISODES, &save_every); break;
         case O_STOP_AFTER: {
             char *end;
@@ -675,6 +704,12 @@ int trainer_learn(int argc, char **argv)
                 UINT32_MAX);
         return TRAINER_EXIT_USAGE;
     }
+    char suite_spec[LEARN_SPEC_MAX];
+    if (suite_arg != NULL && suite_world_spec(suite_arg, world_spec, (nav_base_t)base, suite_spec,
+                                              sizeof suite_spec) != 0) {
+        return TRAINER_EXIT_USAGE;
+    }
+    world_spec = suite_arg != NULL ? suite_spec : world_spec;
     if ((world_spec != NULL && recordable("--world", world_spec) != 0) ||
         (init != NULL && recordable("--init", init) != 0)) {
         return TRAINER_EXIT_USAGE;
@@ -978,9 +1013,10 @@ int trainer_learn(int argc, char **argv)
         if (learn_eval_rules(&er, (int)eval_seeds, &ex, err, sizeof err) != 0) {
             fprintf(stderr, "trainer: %s\n", err);
         } else {
-            printf("\nthe controller with the selector on, %llu seed%s per built-in test world: "
-                   "successes (runs with a collision)\n",
-                   eval_seeds, eval_seeds == 1 ? "" : "s");
+            printf("\nthe controller with the selector on, on the suite's validation split "
+                   "(the first %d worlds of each family, %llu seed%s each; the test split "
+                   "chooses nothing): successes (runs with a collision)\n",
+                   LEARN_EVAL_WORLDS, eval_seeds, eval_seeds == 1 ? "" : "s");
             print_eval(&ex, voted != NULL ? &veval : &bj->eval, NULL);
         }
     }

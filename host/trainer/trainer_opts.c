@@ -9,6 +9,7 @@
 
 #include "host/rules/rb_util.h"
 #include "host/simulator/world_gen.h"
+#include "host/trainer/learn_suite.h"
 #include "host/trainer/trainer_opts.h"
 
 /* The default rule file as text (build/gen/default_fcl.c, tools/embed-text). */
@@ -73,10 +74,16 @@ int trainer_opt_common(const char *prog, int c, const char *arg, trainer_common_
         return o->base < 0 ? trainer_opt_bad(prog, "--base", arg, "BG, BL or BR") : 1;
     case TRAINER_OPT_WORLD: {
         uint32_t a, b;
+        int fam[LEARN_SUITE_MAX_FAMILIES], n;
         if (world_gen_parse_range(arg, &a, &b) < 0) {
             return trainer_opt_bad(prog, "--world", arg,
                                    "a world file, a built-in name, gen-SEED, or a range gen:N "
                                    "(gen-1 .. gen-N) or gen:A-B (gen-A .. gen-B, A <= B)");
+        }
+        if (learn_suite_parse(arg, fam, &n) < 0) {
+            return trainer_opt_bad(prog, "--world", arg,
+                                   "suite:FAMILY,... with single-robot suite families, each "
+                                   "once (docs/suite.md)");
         }
         o->world = arg;
         return 1;
@@ -209,15 +216,23 @@ int trainer_load_world(const char *spec, const char *robot, trainer_inputs_t *in
      * (the robot, the hash, the checks' shape) */
     uint32_t first = 0, last = 0;
     int range = world_gen_parse_range(spec, &first, &last);
-    in->env.gen = range == 1;
+    int suite = learn_suite_parse(spec, in->env.fam, &in->env.n_fam);
+    in->env.gen = range == 1   ? LEARN_GEN_WORLDS
+                   : suite == 1 ? LEARN_GEN_SUITE
+                                : LEARN_GEN_NONE;
     in->env.gen_first = first;
     in->env.gen_last = last;
-    if (range < 0) {
-        snprintf(err, errlen, "world '%s': not a range of generated worlds; "
-                 WORLD_GEN_RANGE_EXPECTED, spec); /* callers check first; a last guard */
+    if (range < 0 || suite < 0) { /* callers check first; a last guard */
+        snprintf(err, errlen, range < 0 ? "world '%s': not a range of generated worlds; "
+                 WORLD_GEN_RANGE_EXPECTED : "world '%s': not suite:FAMILY,... of single-robot "
+                 "suite families", spec);
         return -1;
     }
-    if (range == 1) {
+    if (suite == 1) { /* the first family's first train world stands for them */
+        if (suite_world(&in->world, in->env.fam[0], suite_seed(SUITE_TRAIN, 0), err, errlen) != 0) {
+            return -1;
+        }
+    } else if (range == 1) {
         world_gen_def gd = world_gen_default_def();
         if (world_gen(&in->world, &gd, first, err, errlen) != 0) {
             return -1;

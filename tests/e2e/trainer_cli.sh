@@ -152,5 +152,14 @@ check "a population file's malformed range: exit 1, the file's line named" $?
 [ $rc -eq 1 ] && grep -q "gen-01" "$tmp/err"; check "gen-01 is no generated name (a missing file): exit 1" $?
 ./trainer --help | grep -q 'Exit codes'; check "help" $?
 
+# The comparison the trainer ends with is on the suite's validation split
+# (it chooses the run of --runs N): every family a row, no test world.
+./trainer --episodes 2 --check-every 0 --eval-seeds 1 --quiet -o "$tmp/ev.fcl" >"$tmp/ev.out" 2>&1
+rc=$?
+rows=$(grep -cE '^(doors|posts|walls|corridors|traps|clutter|clutter-lm|head-on|junction|swap|overtake) ' "$tmp/ev.out")
+[ $rc -eq 0 ] && grep -q "on the suite's validation split" "$tmp/ev.out" && [ "$rows" = 11 ] &&
+  ! grep -qE '^(open|cluttered|narrow|u-trap|crossing) ' "$tmp/ev.out"
+check "the closing comparison: the suite's validation split, 11 families (got $rows rows)" $?
+
 echo "trainer-cli: $pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -325,5 +325,29 @@ cmp -s "$tmp/full/x.fcl" "$tmp/d1.fcl" && cmp -s "$tmp/full/x.pop" "$tmp/d1.pop"
 check "the old files are left in place" $?
 check "no temporary files left behind" "$(is "$(ls -A "$tmp/full" | wc -l)" 2)"
 
+# ---- --suite: every episode a train world of the base's suite families ----
+$T --base BG --suite nav --episodes 30 --time-limit 30 $Q -o "$tmp/su1.fcl" >/dev/null 2>&1
+check "--suite nav: BG learns, exit 0" "$(is $? 0)"
+$T --base BG --suite nav --episodes 30 --time-limit 30 $Q -o "$tmp/su2.fcl" >/dev/null 2>&1
+cmp -s "$tmp/su1.fcl" "$tmp/su2.fcl" && cmp -s "$tmp/su1.pop" "$tmp/su2.pop"
+check "--suite: the same seed, the same files" $?
+check "--suite nav, BG: the population names its families" \
+  "$(is "$(grep '^world ' "$tmp/su1.pop")" "world suite:doors,posts,clutter,clutter-lm,traps")"
+$T --base BL --suite single --episodes 2 --time-limit 20 $Q -o "$tmp/sul.fcl" >/dev/null 2>&1
+check "--suite single, BL: walls, corridors, doors, traps" \
+  "$(is "$(grep '^world ' "$tmp/sul.pop")" "world suite:walls,corridors,doors,traps")"
+$T --population "$tmp/su1.pop" --episodes 40 $Q -o "$tmp/su3.fcl" >/dev/null 2>&1
+check "--suite: a run resumes from its population" \
+  "$(is "$(grep '^episodes ' "$tmp/su3.pop")" "episodes 40")"
+for bad in "--suite nope" "--suite multi" "--suite nav --world open" "--world suite:swap" \
+           "--world suite:doors,doors" "--world suite:"; do
+  # shellcheck disable=SC2086 # the words of $bad
+  $T $bad --episodes 1 $Q -o "$tmp/subad.fcl" >/dev/null 2>&1
+  check "refused with exit 2: $bad" "$(is $? 2)"
+done
+$T --world suite:swap --episodes 1 $Q -o "$tmp/subad.fcl" >/dev/null 2>"$tmp/su.err"
+grep -q "trainer: --world 'suite:swap': expected suite:FAMILY,... with single-robot suite families" "$tmp/su.err"
+check "--world suite:swap: the message says what a suite spec is" $?
+
 echo "trainer-learn: $pass passed, $fail failed"
 [ $fail -eq 0 ]

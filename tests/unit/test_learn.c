@@ -14,6 +14,7 @@
 #include "host/simulator/sim.h"
 #include "host/simulator/world_gen.h"
 #include "host/trainer/eval.h"
+#include "host/trainer/learn_suite.h"
 
 #define Q(x) ((fx_q16_t)lround((x) * 65536.0))
 
@@ -147,7 +148,7 @@ static void test_generated_worlds(void **state)
 {
     (void)state;
     test_env_t *t = test_env_new("gen-100");
-    t->env.gen = 1;
+    t->env.gen = LEARN_GEN_WORLDS;
     t->env.gen_first = 100;
     t->env.gen_last = 199;
     snprintf(t->env.world_spec, sizeof t->env.world_spec, "gen:100-199");
@@ -202,6 +203,77 @@ static void test_generated_worlds(void **state)
         assert_int_equal(learn_episode_run(&e, 5, i, learn_sim_seed(5, i), NULL, &b, err, sizeof err), 0);
         assert_true(a.reward == b.reward && a.steps == b.steps && a.success == b.success);
     }
+    world_free(&scratch);
+    test_env_free(t);
+}
+
+/* The suite's train split as training worlds (learn_suite.h): the spec's
+ * families, each drawn; train seeds only; a function of (seed, index); the
+ * episode's world is that suite world; bad specs refused. */
+static void test_suite_worlds(void **state)
+{
+    (void)state;
+    int fam[LEARN_SUITE_MAX_FAMILIES], n = 0;
+    assert_int_equal(learn_suite_parse("suite:doors,posts", fam, &n), 1);
+    assert_int_equal(n, 2);
+    assert_int_equal(fam[0], suite_family_find("doors"));
+    assert_int_equal(learn_suite_parse("open", fam, &n), 0);
+    assert_int_equal(learn_suite_parse("suite:", fam, &n), -1);
+    assert_int_equal(learn_suite_parse("suite:doors,", fam, &n), -1);
+    assert_int_equal(learn_suite_parse("suite:doors,doors", fam, &n), -1);
+    assert_int_equal(learn_suite_parse("suite:swap", fam, &n), -1); /* several robots */
+    assert_int_equal(learn_suite_parse("suite:lobby", fam, &n), -1);
+    test_env_t *t = test_env_new("doors-1");
+    t->env.gen = LEARN_GEN_SUITE;
+    assert_int_equal(learn_suite_parse("suite:doors,posts", t->env.fam, &t->env.n_fam), 1);
+    int drawn[2] = {0, 0};
+    for (uint32_t i = 0; i < 200; i++) {
+        int f, g;
+        uint32_t ws, wt;
+        learn_episode_suite_world(&t->env, 5, i, &f, &ws);
+        learn_episode_suite_world(&t->env, 5, i, &g, &wt);
+        assert_true(f == g && ws == wt);
+        assert_int_equal(suite_split_of(ws), SUITE_TRAIN);
+        drawn[f == t->env.fam[0] ? 0 : 1]++;
+        assert_true(f == t->env.fam[0] || f == t->env.fam[1]);
+    }
+    assert_true(drawn[0] > 60 && drawn[1] > 60);
+    learn_def_t d = test_def(NAV_BG, 1);
+    char err[RB_ERR_MAX];
+    const rb_block_t *bg = rb_find_block_const(&t->rules, "BG");
+    nav_def_t nav;
+    assert_int_equal(learn_nav_def(&t->env, NAV_BG, &bg->engine, &nav, err, sizeof err), 0);
+    world_t scratch;
+    world_init(&scratch);
+    assert_int_equal(world_copy(&scratch, &t->world), 0);
+    learn_episode_t e = {.env = &t->env, .def = &d, .nav = &nav, .scratch = &scratch};
+    for (uint32_t i = 0; i < 4; i++) {
+        int f;
+        uint32_t ws;
+        learn_episode_suite_world(&t->env, 5, i, &f, &ws);
+        assert_int_equal(learn_episode_begin(&e, 5, i, learn_sim_seed(5, i), err, sizeof err), 0);
+        char name[WORLD_NAME_MAX];
+        snprintf(name, sizeof name, "%s-%u", suite_family_name(f), ws);
+        assert_string_equal(scratch.name, name);
+        learn_episode_end(&e);
+    }
+    /* a Labmate's episode (clutter-lm) runs the controller set up for a
+     * Labmate, not for the Pioneer of the first world */
+    assert_int_equal(learn_suite_parse("suite:doors,clutter-lm", t->env.fam, &t->env.n_fam), 1);
+    int lm = 0, pioneer = 0;
+    for (uint32_t i = 0; i < 40 && (lm == 0 || pioneer == 0); i++) {
+        int f;
+        uint32_t ws;
+        learn_episode_suite_world(&t->env, 5, i, &f, &ws);
+        assert_int_equal(learn_episode_begin(&e, 5, i, learn_sim_seed(5, i), err, sizeof err), 0);
+        fx_q16_t want = hal_to_q16(scratch.robot[0].desc.wheel_base);
+        assert_true(e.ctrl.def.wheel_base_m == want);
+        lm += f == suite_family_find("clutter-lm");
+        pioneer += f == suite_family_find("doors");
+        learn_episode_end(&e);
+    }
+    assert_true(lm > 0 && pioneer > 0);
+    assert_true(hal_robot_labmate().wheel_base != hal_robot_pioneer2dx().wheel_base);
     world_free(&scratch);
     test_env_free(t);
 }
@@ -561,6 +633,7 @@ int main(void)
         cmocka_unit_test(test_start_pose),
         cmocka_unit_test(test_episode_runner),
         cmocka_unit_test(test_generated_worlds),
+        cmocka_unit_test(test_suite_worlds),
         cmocka_unit_test(test_same_seed_same_run),
         cmocka_unit_test(test_resume_mid_episode),
         cmocka_unit_test(test_rules_file),
