@@ -7,7 +7,9 @@
 #include "host/rules/rb_util.h" /* rb_write_atomic: temporary file, fsync, rename */
 #include "host/trainer/eval.h"
 #include "host/trainer/learn.h"
+#include "host/trainer/eval_suite.h"
 #include "host/trainer/learn_pop.h"
+#include "host/trainer/learn_suite.h"
 
 struct learn_run {
     const learn_env_t *env;
@@ -326,19 +328,88 @@ void learn_publish(learn_run_t *r)
                           memory_order_relaxed);
 }
 
+/* The nav suite's families that exercise the base, as eval_suite keeps
+ * them; their count, or -1 with err. */
+static int check_families(nav_base_t base, suite_def *nav, eval_suite_opts_t *so, char *err,
+                          size_t errlen)
+{
+    char spec[LEARN_SPEC_MAX];
+    int fam[LEARN_SUITE_MAX_FAMILIES], n = 0;
+    if (suite_builtin(nav, "nav", err, errlen) != 0 ||
+        learn_suite_spec(base, nav, spec, sizeof spec, err, errlen) != 0 ||
+        learn_suite_parse(spec, fam, &n) != 1) {
+        return -1;
+    }
+    memset(so, 0, sizeof *so);
+    so->suite = nav;
+    so->split = SUITE_VALIDATION;
+    so->jobs = 1; /* runs are checked on their own threads already */
+    for (int i = 0; i < nav->n; i++) {
+        for (int k = 0; k < n; k++) {
+            so->keep[i] |= nav->family[i] == fam[k];
+        }
+    }
+    return n;
+}
+
+const char *learn_check_name(learn_check_t c)
+{
+    return c == LEARN_CHECK_SUITE ? "suite" : c == LEARN_CHECK_VAL ? "val" : "train";
+}
+
 uint32_t learn_check_runs(const learn_def_t *def)
 {
     uint32_t n = 0;
-    while (def->check_val && world_builtin_val_names[n] != NULL) {
+    if (def->check == LEARN_CHECK_SUITE) {
+        suite_def nav;
+        eval_suite_opts_t so;
+        char err[128];
+        int k = check_families(def->base, &nav, &so, err, sizeof err);
+        n = k > 0 ? (uint32_t)k : 0u;
+    }
+    while (def->check == LEARN_CHECK_VAL && world_builtin_val_names[n] != NULL) {
         n++;
     }
-    return def->check_episodes * (def->check_val ? n : 1u);
+    return def->check_episodes * (def->check == LEARN_CHECK_TRAIN ? 1u : n);
+}
+
+/* A check's reward for the whole controller's figures res. */
+static int64_t check_reward(const eval_result_t *res)
+{
+    return -((int64_t)res->collisions * LEARN_VAL_COLLISION +
+             llround(res->time_s * res->successes * 1000.0));
+}
+
+/* The suite check (LEARN_CHECK_SUITE): cr on validation worlds
+ * LEARN_EVAL_WORLDS + 1 .. + check_episodes of the base's families. */
+static int suite_check(learn_run_t *r, const ctl_rules_t *cr, uint32_t *succ, int64_t *reward)
+{
+    suite_def nav;
+    eval_suite_opts_t so;
+    if (check_families(r->def.base, &nav, &so, r->err, sizeof r->err) < 0) {
+        return -1;
+    }
+    so.first_world = LEARN_EVAL_WORLDS;
+    so.max_worlds = r->def.check_episodes;
+    eval_opts_t o = eval_default_opts();
+    o.seeds = 1;
+    o.control_dt = r->def.control_dt;
+    eval_suite_result_t *res = malloc(sizeof *res);
+    if (res == NULL) {
+        snprintf(r->err, sizeof r->err, "out of memory");
+        return -1;
+    }
+    int rc = eval_suite(&so, &o, cr, res, r->err, sizeof r->err);
+    *succ = rc == 0 ? (uint32_t)res->overall.successes : 0u;
+    *reward = rc == 0 ? check_reward(&res->overall) : 0;
+    free(res);
+    return rc == 0 ? 0 : -1;
 }
 
 /* A validation check: the whole controller (the rule file's bases, this
  * one replaced by the rules as they would be written now), selector on, as
- * `trainer eval` runs it, check_episodes seeds on every validation world.
- * Successes count; the reward that breaks ties is minus the runs with a
+ * `trainer eval` runs it, check_episodes seeds on every built-in validation
+ * world, or the suite check (suite_check). Successes count; the reward that breaks ties is minus the runs with a
  * collision, then minus the total time to the goal (ms), so that of rules
  * that succeed as often the safer, then the faster, are kept. */
 static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
@@ -348,6 +419,9 @@ static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
         return -1;
     }
     cr.base[r->def.base] = &r->check.engine;
+    if (r->def.check == LEARN_CHECK_SUITE) {
+        return suite_check(r, &cr, succ, reward);
+    }
     eval_opts_t o = eval_default_opts();
     o.seeds = (int)r->def.check_episodes;
     o.control_dt = r->def.control_dt;
@@ -366,8 +440,7 @@ static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
             return -1;
         }
         *succ += (uint32_t)res.successes;
-        *reward -= (int64_t)res.collisions * LEARN_VAL_COLLISION +
-                   llround(res.time_s * res.successes * 1000.0);
+        *reward += check_reward(&res);
     }
     return 0;
 }
@@ -378,7 +451,7 @@ int learn_check_beats(const learn_def_t *def, uint32_t succ, int64_t reward,
     if (!best->have) {
         return 1;
     }
-    if (def->base == NAV_BG || def->check_val) {
+    if (def->base == NAV_BG || def->check != LEARN_CHECK_TRAIN) {
         return succ > best->successes || (succ == best->successes && reward > best->reward);
     }
     return reward > best->reward || (reward == best->reward && succ > best->successes);
@@ -398,7 +471,7 @@ static void keep_if_better(learn_run_t *r, uint32_t succ, int64_t reward)
 
 /* The check: the rules as they would be written now (lcs_extract), with no
  * learning, on check_episodes fixed starts of the training world (or, with
- * check_val, val_check); the best by (successes, reward) is kept. */
+ * a whole-controller check, val_check); the best by (successes, reward) is kept. */
 static int run_check(learn_run_t *r)
 {
     lcs_status_t ls = lcs_table_init(&r->lcs, &r->check, r->check_in, r->check_out, FZ_MAX_RULES);
@@ -406,7 +479,7 @@ static int run_check(learn_run_t *r)
         snprintf(r->err, sizeof r->err, "the classifier system: %s", lcs_status_str(ls));
         return -1;
     }
-    if (r->def.check_val) {
+    if (r->def.check != LEARN_CHECK_TRAIN) {
         uint32_t succ = 0;
         int64_t reward = 0;
         if (val_check(r, &succ, &reward) != 0) {

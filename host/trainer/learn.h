@@ -67,6 +67,24 @@ typedef struct {
     uint64_t rules_hash;              /* learn_hash of the file's text */
 } learn_env_t;
 
+/* The closing comparison's validation worlds of each suite family, the
+ * first ones (learn_par.h); a suite check takes the next ones. */
+#define LEARN_EVAL_WORLDS 5
+
+/* What a check runs: the base alone on the training world (train), or the
+ * whole controller, selector on, on the built-in validation worlds (val) or
+ * on the suite's validation split (suite: worlds LEARN_EVAL_WORLDS + 1 ..
+ * LEARN_EVAL_WORLDS + check_episodes of each family that exercises the base,
+ * after those the closing comparison runs on). */
+typedef enum {
+    LEARN_CHECK_TRAIN = 0,
+    LEARN_CHECK_VAL = 1,
+    LEARN_CHECK_SUITE = 2,
+} learn_check_t;
+
+/* "train", "val" or "suite" (the --check option's words). */
+const char *learn_check_name(learn_check_t c);
+
 /* Everything that decides a run besides the seed: the classifier system's
  * parameters and how episodes are run and rewarded. All of it is saved in
  * the population file. */
@@ -82,15 +100,15 @@ typedef struct {
     fx_q16_t danger_m;      /* shaping: the danger zone, ahead (0.8 m; beside: half) */
     lcs_reward_def_t reward;
     uint32_t check_every;   /* check the rules every this many episodes (BG 100, BL/BR 50; 0 off) */
-    uint32_t check_episodes;/* on this many fixed starts (10); --check val: seeds per world */
-    int check_val;          /* 0: check on the training world, the base alone; 1: the whole
-                               controller, selector on, on the validation worlds (0) */
+    uint32_t check_episodes;/* on this many fixed starts (10); --check val: seeds per world;
+                               --check suite: worlds per family */
+    learn_check_t check;    /* what a check runs (LEARN_CHECK_TRAIN) */
     int keep_best;          /* write the best rules checked, not the last (1) */
     int scratch;            /* random messages, not the rule file's block (used by learn_new) */
 } learn_def_t;
 
 /* The runs of one check: check_episodes, times the validation worlds with
- * check_val. */
+ * LEARN_CHECK_VAL, or the families with LEARN_CHECK_SUITE. */
 uint32_t learn_check_runs(const learn_def_t *def);
 /* A validation check's reward: minus this per run with a collision, minus
  * the milliseconds to the goal of the successful runs (less than this in
@@ -106,7 +124,7 @@ typedef struct {
     int have;
     uint32_t episode;    /* checked after this many episodes */
     uint32_t successes;  /* of check_episodes */
-    int64_t reward;      /* Q15.16, over the check episodes; with check_val, minus
+    int64_t reward;      /* Q15.16, over the check episodes; checking the whole controller, minus
                             LEARN_VAL_COLLISION per run with a collision, minus the ms
                             to the goal */
     uint8_t rule_out[FZ_MAX_RULES * FZ_MAX_OUTPUTS]; /* one message per antecedent */

@@ -15,7 +15,6 @@
 #include "host/trainer/learn_pop.h"
 
 #define LEARN_EVAL_MAX_WORLDS 16 /* rows: the suite's families */
-#define LEARN_EVAL_WORLDS 5      /* validation worlds of each family */
 
 /* A controller's figures (selector on) per family of the validation
  * sample, and overall. */

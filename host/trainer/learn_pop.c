@@ -163,7 +163,7 @@ int learn_pop_write(FILE *f, const learn_pop_t *p, const rb_block_t *names)
     fprintf(f, "speed_weight %.6f\n", q16d(e->reward.speed_weight));
     fprintf(f, "check_every %" PRIu32 "\n", e->check_every);
     fprintf(f, "check_episodes %" PRIu32 "\n", e->check_episodes);
-    fprintf(f, "check %s\n", e->check_val ? "val" : "train");
+    fprintf(f, "check %s\n", learn_check_name(e->check));
     fprintf(f, "keep_best %d\n", e->keep_best ? 1 : 0);
     fprintf(f, "episode %" PRIu32 "  # episodes completed\n", p->stats.episode);
     fprintf(f, "episode_step %" PRIu32 "  # steps of the next one done\n", p->stats.episode_step);
@@ -438,6 +438,21 @@ static int rd_word(rd_t *r, const char *kw, const char *a, const char *b, int *o
         return rd_fail(r, "%s '%s': expected %s or %s", kw, r->tok[1], a, b);
     }
     return 0;
+}
+
+/* check train | val | suite */
+static int rd_check(rd_t *r, learn_check_t *out)
+{
+    if (rd_kw(r, "check", 1, "train") != 0) {
+        return -1;
+    }
+    for (int k = LEARN_CHECK_TRAIN; k <= LEARN_CHECK_SUITE; k++) {
+        if (strcmp(r->tok[1], learn_check_name((learn_check_t)k)) == 0) {
+            *out = (learn_check_t)k;
+            return 0;
+        }
+    }
+    return rd_fail(r, "check '%s': expected train, val or suite", r->tok[1]);
 }
 
 /* payment match_set | none | bucket GAMMA */
@@ -797,7 +812,7 @@ static int rd_all(rd_t *r, learn_pop_t *p)
         rd_q16(r, "speed_weight", -1000, 1000, &e->reward.speed_weight) != 0 ||
         rd_u32(r, "check_every", 0, LEARN_MAX_EPISODES, &e->check_every) != 0 ||
         rd_u32(r, "check_episodes", 0, 100000, &e->check_episodes) != 0 ||
-        rd_word(r, "check", "train", "val", &e->check_val) != 0 ||
+        rd_check(r, &e->check) != 0 ||
         rd_u32(r, "keep_best", 0, 1, &v) != 0) {
         return -1;
     }

@@ -70,10 +70,14 @@ static void learn_usage(FILE *f)
         "                         BL/BR 0.5,20)\n"
         "  --check-every N        every N episodes, run the rules as they would be written\n"
         "                         on fixed starts, without learning (BG 100, BL/BR 50; 0 off)\n"
-        "  --check-episodes N     that many starts (10); --check val: seeds a world\n"
-        "  --check train|val      check the base alone on the training world (train), or\n"
-        "                         the whole controller, selector on, on the validation\n"
-        "                         worlds val-doors, val-posts, val-trap, val-bend (val)\n"
+        "  --check-episodes N     that many starts (10); --check val: seeds a world;\n"
+        "                         --check suite: worlds of each family\n"
+        "  --check train|val|suite  check the base alone on the training world (train),\n"
+        "                         or the whole controller, selector on, on the built-in\n"
+        "                         validation worlds val-doors, val-posts, val-trap,\n"
+        "                         val-bend (val), or on the suite's validation split\n"
+        "                         (suite: the families that exercise the base, the\n"
+        "                         worlds after the 5 the closing comparison runs on)\n"
         "  --keep-last            write the last rules, not the best checked\n"
         "\n"
         "Reward (lcs_reward, docs/lcs.md; shaping: docs/trainer.md):\n"
@@ -285,7 +289,7 @@ static void print_eval(const learn_eval_t *ex, const learn_eval_t *le, const lea
  * checks. With --check val, by those checks alone, as they chose. */
 static int run_better(const learn_job_t *a, const learn_job_t *b, const learn_def_t *d)
 {
-    if (!d->check_val && a->evaluated && b->evaluated) {
+    if (d->check == LEARN_CHECK_TRAIN && a->evaluated && b->evaluated) {
         if (learn_eval_better(&a->eval, &b->eval)) {
             return 1;
         }
@@ -522,11 +526,14 @@ int trainer_learn(int argc, char **argv)
             d.check_episodes = (uint32_t)u;
             break;
         case O_CHECK:
-            if (strcmp(optarg, "train") == 0 || strcmp(optarg, "val") == 0) {
-                d.check_val = optarg[0] == 'v';
-            } else {
-                bad = bad_opt("--check", optarg, "train or val");
+            bad = 1;
+            for (int k = LEARN_CHECK_TRAIN; k <= LEARN_CHECK_SUITE && bad; k++) {
+                if (strcmp(optarg, learn_check_name((learn_check_t)k)) == 0) {
+                    d.check = (learn_check_t)k;
+                    bad = 0;
+                }
             }
+            bad = bad ? bad_opt("--check", optarg, "train, val or suite") : 0;
             break;
         case O_KEEP_LAST: d.keep_best = 0; break;
         case O_DANGER: bad = q16_opt("--danger", optarg, 0, 100, &d.danger_m); break;
@@ -984,11 +991,14 @@ int trainer_learn(int argc, char **argv)
            bj->wall_s, bj->wall_s > 0 ? (double)st->steps / bj->wall_s : 0.0);
     const learn_best_t *lb = learn_best(bj->run);
     if (d.keep_best && lb->have && voted == NULL) {
-        if (d.check_val) {
+        if (d.check != LEARN_CHECK_TRAIN) {
             printf("the rules written are the best checked: after episode %u, %u of %u runs "
-                   "of the whole controller on the validation worlds reached the goal\n",
+                   "of the whole controller on %s reached the goal\n",
                    (unsigned)lb->episode, (unsigned)lb->successes,
-                   (unsigned)learn_check_runs(&d));
+                   (unsigned)learn_check_runs(&d),
+                   d.check == LEARN_CHECK_SUITE
+                       ? "the suite's validation split (its worlds after those compared below)"
+                       : "the validation worlds");
         } else {
             printf("the rules written are the best checked: after episode %u, %u of %u check "
                    "episodes %s\n",

@@ -74,6 +74,18 @@ sed 's/^check val$/check maybe/' "$tmp/v.pop" >"$tmp/bad.pop"
 $T --population "$tmp/bad.pop" $Q -o "$tmp/x.fcl" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] && grep -q "bad.pop:[0-9]*: check 'maybe'" "$tmp/err"
 check "a population with a bad check line: exit 1, file:line:" $?
+# ---- --check suite: the whole controller on the suite's validation split ----
+$T --episodes 4 --time-limit 30 --seed 7 --check suite --check-every 2 --check-episodes 1 \
+   --quiet --eval-seeds 0 -o "$tmp/s.fcl" >"$tmp/s.out" 2>"$tmp/err"
+check "--check suite exits 0" $?
+grep -q "of 5 runs of the whole controller on the suite's validation split" "$tmp/s.out"
+check "--check suite: the summary says what was checked (5 families, 1 world each)" $?
+grep -q '^check suite$' "$tmp/s.pop"; check "--check suite is saved in the population" $?
+$T --episodes 2 --time-limit 30 --seed 7 --check suite --check-every 2 --check-episodes 1 $Q \
+   -o "$tmp/s2.fcl" >/dev/null 2>&1
+$T --population "$tmp/s2.pop" --episodes 4 $Q -o "$tmp/s3.fcl" >/dev/null 2>&1
+cmp -s "$tmp/s3.fcl" "$tmp/s.fcl" && cmp -s "$tmp/s3.pop" "$tmp/s.pop"
+check "--check suite: resumed = uninterrupted" $?
 # --runs with --check val: the validation checks choose, not the test-world evaluation.
 # (From the expert's rules, seeds 4-6: on this build the test worlds would
 # choose seed 4 and the validation worlds choose seed 6.)

@@ -14,6 +14,7 @@
 #include "host/simulator/sim.h"
 #include "host/simulator/world_gen.h"
 #include "host/trainer/eval.h"
+#include "host/trainer/eval_suite.h"
 #include "host/trainer/learn_suite.h"
 
 #define Q(x) ((fx_q16_t)lround((x) * 65536.0))
@@ -512,11 +513,6 @@ static void test_bad_setup(void **state)
     test_env_free(t);
 }
 
-/* --check val: a check scores the whole controller on the validation worlds
- * exactly as `trainer eval` does. With the GA off and every classifier
- * seeded from the expert's rules, the checked rules are the expert's, so the
- * check's successes are eval_world's on those worlds; random messages score
- * fewer. */
 /* --learner td: the settings, the optimistic strength, k resolved to every
  * message of the base. */
 static void test_td_learner(void **state)
@@ -568,12 +564,17 @@ static void test_td_learner(void **state)
     test_env_free(t);
 }
 
+/* --check val: a check scores the whole controller on the validation worlds
+ * exactly as `trainer eval` does. With the GA off and every classifier
+ * seeded from the expert's rules, the checked rules are the expert's, so the
+ * check's successes are eval_world's on those worlds; random messages score
+ * fewer. */
 static void test_validation_check(void **state)
 {
     (void)state;
     test_env_t *t = test_env_new("train-bg");
     learn_def_t d = test_def(NAV_BG, 1);
-    d.check_val = 1;
+    d.check = LEARN_CHECK_VAL;
     d.check_every = 1;
     d.check_episodes = 1;
     d.scratch = 0;
@@ -624,6 +625,67 @@ static void test_validation_check(void **state)
     test_env_free(t);
 }
 
+/* --check suite: the whole controller on the suite's validation split, the
+ * base's families, the worlds after the closing comparison's: with the
+ * expert's rules checked, the check's successes are eval_suite's there. */
+static void test_suite_check(void **state)
+{
+    (void)state;
+    test_env_t *t = test_env_new("train-bg");
+    learn_def_t d = test_def(NAV_BG, 1);
+    d.check = LEARN_CHECK_SUITE;
+    d.check_every = 1;
+    d.check_episodes = 2;
+    d.scratch = 0;
+    d.lcs.n_gen = 0;
+    d.lcs.ga_after_collision = 0;
+    d.lcs.no_progress_steps = 0;
+    assert_int_equal(learn_check_runs(&d), 10u); /* doors, posts, clutter, clutter-lm, traps */
+    learn_run_t *r = run_steps(&t->env, &d, 1, 0);
+    const learn_best_t *b = learn_best(r);
+    assert_true(b->have);
+
+    ctl_rules_t expert;
+    char err[RB_ERR_MAX];
+    assert_int_equal(ctl_rules_from_file(&t->rules, "expert", &expert, err, sizeof err), 0);
+    suite_def nav;
+    assert_int_equal(suite_builtin(&nav, "nav", err, sizeof err), 0);
+    eval_suite_opts_t so;
+    memset(&so, 0, sizeof so);
+    so.suite = &nav;
+    so.split = SUITE_VALIDATION;
+    so.first_world = LEARN_EVAL_WORLDS;
+    so.max_worlds = 2;
+    so.jobs = 1;
+    static const char *const bg[] = {"doors", "posts", "clutter", "clutter-lm", "traps"};
+    for (int i = 0; i < nav.n; i++) {
+        for (int k = 0; k < 5; k++) {
+            so.keep[i] |= nav.family[i] == suite_family_find(bg[k]);
+        }
+    }
+    eval_opts_t o = eval_default_opts();
+    o.seeds = 1;
+    eval_suite_result_t *res = malloc(sizeof *res);
+    assert_non_null(res);
+    assert_int_equal(eval_suite(&so, &o, &expert, res, err, sizeof err), 0);
+    assert_int_equal(res->overall.runs, 10);
+    assert_true(res->overall.successes > 0);
+    assert_int_equal(b->successes, (uint32_t)res->overall.successes);
+    /* the tie-break pins the worlds: the time to the goal */
+    assert_true(b->reward == -((int64_t)res->overall.collisions * LEARN_VAL_COLLISION +
+                               llround(res->overall.time_s * res->overall.successes * 1000.0)));
+    free(res);
+    char *text = test_pop_text(r);
+    assert_non_null(strstr(text, "\ncheck suite\n"));
+    free(text);
+    learn_free(r);
+
+    learn_def_t w = d;
+    w.base = NAV_BL; /* walls, corridors, doors, traps */
+    assert_int_equal(learn_check_runs(&w), 8u);
+    test_env_free(t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -640,6 +702,7 @@ int main(void)
         cmocka_unit_test(test_every_base_runs),
         cmocka_unit_test(test_bad_setup),
         cmocka_unit_test(test_validation_check),
+        cmocka_unit_test(test_suite_check),
         cmocka_unit_test(test_td_learner),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
