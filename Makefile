@@ -71,6 +71,21 @@ $(FW_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(FW_SRCS))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
+# The atomic writer (host/io, aw_ prefix): every file a host program
+# writes goes through it. Here, not in a fragment, because programs of
+# every fragment link it, after their own libraries (it needs only libc).
+AW_SRCS := host/io/aw.c host/io/aw_path.c
+AW_HOST_LIB := $(BUILD)/host/libaw.a
+AW_SAN_LIB := $(BUILD)/san/libaw.a
+$(patsubst %.c,$(BUILD)/host/%.o,$(AW_SRCS)) $(patsubst %.c,$(BUILD)/san/%.o,$(AW_SRCS)): \
+    CFLAGS_COMMON += -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+$(AW_HOST_LIB): $(patsubst %.c,$(BUILD)/host/%.o,$(AW_SRCS))
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+$(AW_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(AW_SRCS))
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+
 # `make sim` and `make test` install what the build needs first: here,
 # before the fragments are read, because they ask pkg-config for the flags
 # of installed packages (mk/render.mk, mk/labmate.mk) as they are read.
