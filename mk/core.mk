@@ -60,9 +60,9 @@ FGCTL_SRCS := $(wildcard app/fgctl/*.c)
 FGCTL_OBJS := $(patsubst %.c,$(BUILD)/host/%.o,$(FGCTL_SRCS)) \
               $(BUILD)/host/$(DEFAULT_FCL_C:.c=.o) $(DEFAULT_RULES_HOST_O)
 FGCTL_LIBS = $(CTL_HOST_LIB) $(FGCTL_EXTRA_LIBS) $(BUILD)/host/libhal.a $(BUILD)/host/librules.a \
-             $(FW_HOST_LIB)
+             $(FW_HOST_LIB) $(AW_HOST_LIB)
 $(BUILD)/bin/fgctl: $(FGCTL_OBJS) $(CTL_HOST_LIB) $(BUILD)/host/libhal.a $(BUILD)/host/librules.a \
-                    $(FW_HOST_LIB)
+                    $(FW_HOST_LIB) $(AW_HOST_LIB)
 	@mkdir -p $(@D)
 	$(FGCTL_LINK) -o $@ $(FGCTL_OBJS) $(FGCTL_LIBS) $(FGCTL_EXTRA_LDLIBS) -lm
 FGCTL_LINK ?= $(CC)
@@ -74,28 +74,30 @@ BINS += fgctl
 TESTS += tests/e2e/fgctl_infer.sh
 
 # The expert file's own test needs the rule reader too.
-$(BUILD)/tests/test_expert: $(BUILD)/san/tests/unit/test_expert.o $(DEFAULT_RULES_SAN_O) $(BUILD)/san/librules.a $(FW_SAN_LIB)
+$(BUILD)/tests/test_expert: $(BUILD)/san/tests/unit/test_expert.o $(DEFAULT_RULES_SAN_O) $(BUILD)/san/librules.a $(FW_SAN_LIB) \
+                           $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
 TESTS += $(BUILD)/tests/test_expert
 
 # The control loop against the in-process simulator.
 $(BUILD)/tests/test_ctl_sim: $(BUILD)/san/tests/unit/test_ctl_sim.o $(CTL_SAN_LIB) $(DEFAULT_RULES_SAN_O) \
-                             $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB)
+                             $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB) \
+                             $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lm
 TESTS += $(BUILD)/tests/test_ctl_sim
 
 # The control loop's timing counters on a scripted backend with its own clock.
 $(BUILD)/tests/test_ctl_loop: $(BUILD)/san/tests/unit/test_ctl_loop.o $(CTL_SAN_LIB) $(DEFAULT_RULES_SAN_O) \
-                              $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB)
+                              $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
 TESTS += $(BUILD)/tests/test_ctl_loop
 
 # The guard's configuration from robot descriptions.
 $(BUILD)/tests/test_ctl_guard: $(BUILD)/san/tests/unit/test_ctl_guard.o $(CTL_SAN_LIB) $(DEFAULT_RULES_SAN_O) \
-                               $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB)
+                               $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
 TESTS += $(BUILD)/tests/test_ctl_guard

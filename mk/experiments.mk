@@ -9,7 +9,7 @@
 
 PLOT_BIN := $(BUILD)/bin/fgplot
 $(BUILD)/host/host/plot/plot.o: CFLAGS_COMMON += $(CAIRO_CFLAGS)
-$(PLOT_BIN): $(BUILD)/host/host/plot/plot.o
+$(PLOT_BIN): $(BUILD)/host/host/plot/plot.o $(AW_HOST_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(CAIRO_LIBS) -lm
 

@@ -51,7 +51,7 @@ TESTS += $(LABMATE_UNIT_BINS)
 # The controller's sensor groups for the Labmate (host/control's ctl_sectors).
 $(BUILD)/tests/test_labmate_groups: $(BUILD)/san/tests/unit/test_labmate_groups.o $(CTL_SAN_LIB) \
                                     $(DEFAULT_RULES_SAN_O) $(BUILD)/san/librules.a \
-                                    $(BUILD)/san/libhal.a $(FW_SAN_LIB)
+                                    $(BUILD)/san/libhal.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
 TESTS += $(BUILD)/tests/test_labmate_groups
@@ -59,7 +59,7 @@ TESTS += $(BUILD)/tests/test_labmate_groups
 # The emulated Labmate against the PC's engine, in simulated time.
 $(BUILD)/tests/test_labmate_emu: $(BUILD)/san/tests/unit/test_labmate_emu.o \
                                  $(BUILD)/san/host/simulator/sim_labmate.o $(LABMATE_SAN_LIB) \
-                                 $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a
+                                 $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(LABMATE_LDLIBS) -lbox2d -lm
 TESTS += $(BUILD)/tests/test_labmate_emu
@@ -68,7 +68,7 @@ TESTS += $(BUILD)/tests/test_labmate_emu
 # (a thread runs the emulator as ./sim --labmate does).
 $(BUILD)/tests/test_labmate_hal: $(BUILD)/san/tests/unit/test_labmate_hal.o \
                                  $(BUILD)/san/host/simulator/sim_labmate.o $(LABMATE_SAN_LIB) \
-                                 $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a
+                                 $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(LABMATE_LDLIBS) -lbox2d -lpthread -lm
 TESTS += $(BUILD)/tests/test_labmate_hal

@@ -76,7 +76,7 @@ $(BUILD)/bin/fgctl: $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
 # loop's and the core's (for the fuzzy controller over memq).
 LCM_TEST_LIBS := $(SIMSERVE_SAN_LIB) $(HALSIM_SAN_LIB) $(LCMTYPES_SAN_LIB) \
                  $(BUILD)/san/libctl.a $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a \
-                 $(BUILD)/san/librules.a $(DEFAULT_RULES_SAN_O) $(FW_SAN_LIB)
+                 $(BUILD)/san/librules.a $(DEFAULT_RULES_SAN_O) $(FW_SAN_LIB) $(AW_SAN_LIB)
 LCM_TESTS := test_lcm_msg test_lcm_session test_lcm_lockstep test_lcm_realtime
 LCM_TEST_BINS := $(addprefix $(BUILD)/san/tests/unit/,$(LCM_TESTS))
 $(LCM_TEST_BINS): $(BUILD)/san/tests/unit/%: $(BUILD)/san/tests/unit/%.o $(LCM_TEST_LIBS)
@@ -100,7 +100,7 @@ TESTS += $(LCM_E2E)
 # ---- benchmark: frames/s over memq (in-process) and udpm (a namespace) ----
 LCM_BENCH := $(BUILD)/host/tests/lcm_bench
 $(LCM_BENCH): $(BUILD)/host/tests/unit/test_lcm_bench.o $(SIMSERVE_HOST_LIB) $(HALSIM_HOST_LIB) \
-              $(LCMTYPES_HOST_LIB) $(BUILD)/host/libsim.a $(BUILD)/host/libhal.a $(FW_HOST_LIB)
+              $(LCMTYPES_HOST_LIB) $(BUILD)/host/libsim.a $(BUILD)/host/libhal.a $(FW_HOST_LIB) $(AW_HOST_LIB)
 	@mkdir -p $(@D)
 	$(CXX) -o $@ $^ $(SIM_LDLIBS) $(LCM_LDLIBS)
 tests/e2e/sim_lcm_bench.sh: $(LCM_BENCH) $(LCM_CLIENT)

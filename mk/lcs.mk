@@ -17,7 +17,7 @@ $(LCS_TEST_BINS): $(BUILD)/tests/test_%: $(BUILD)/san/tests/unit/test_%.o $(DEFA
 # The learned tables through the host's FCL writer and reader: needs the
 # rule library too (named by path: mk/rules.mk comes after this file).
 LCS_FCL_TEST := $(BUILD)/tests/test_lcs_fcl
-$(LCS_FCL_TEST): $(BUILD)/san/tests/unit/test_lcs_fcl.o $(BUILD)/san/librules.a $(FW_SAN_LIB)
+$(LCS_FCL_TEST): $(BUILD)/san/tests/unit/test_lcs_fcl.o $(BUILD)/san/librules.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
 TESTS += $(LCS_FCL_TEST)

@@ -58,18 +58,19 @@ P2OS_TESTS := $(filter-out $(BUILD)/tests/test_p2os_conn,$(P2OS_TEST_BINS)) test
 tests/e2e/p2os_conn.sh: $(BUILD)/tests/test_p2os_conn
 
 $(BUILD)/tests/test_p2os_packet $(BUILD)/tests/test_p2os_sip: $(BUILD)/tests/%: \
-    $(BUILD)/san/tests/unit/%.o $(P2OS_SAN_LIB) $(BUILD)/san/libhal.a $(FW_SAN_LIB)
+    $(BUILD)/san/tests/unit/%.o $(P2OS_SAN_LIB) $(BUILD)/san/libhal.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
 
 $(BUILD)/tests/test_p2os_conn: $(BUILD)/san/tests/unit/test_p2os_conn.o $(P2OS_EMU_SAN_OBJS) \
     $(P2OS_SAN_LIB) $(BUILD)/san/libctl.a $(DEFAULT_RULES_SAN_O) $(BUILD)/san/libsim.a \
-    $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB)
+    $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lpthread -lm
 
 $(BUILD)/tests/test_p2os_log: $(BUILD)/san/tests/unit/test_p2os_log.o $(P2OS_SAN_LIB) \
-    $(BUILD)/san/libhalsim.a $(BUILD)/san/liblcmtypes.a $(BUILD)/san/libhal.a $(FW_SAN_LIB)
+    $(BUILD)/san/libhalsim.a $(BUILD)/san/liblcmtypes.a $(BUILD)/san/libhal.a $(FW_SAN_LIB) \
+    $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka $(LCM_LDLIBS) -lm
 
@@ -79,13 +80,13 @@ $(BUILD)/tests/test_p2os_log: $(BUILD)/san/tests/unit/test_p2os_log.o $(P2OS_SAN
 P2OS_MOTION_TEST := $(BUILD)/tests/test_p2os_motion
 $(P2OS_MOTION_TEST): $(BUILD)/san/tests/unit/test_p2os_motion.o \
     $(BUILD)/san/host/simulator/sim_p2os_motion.o $(BUILD)/san/host/simulator/sim_p2os_cmdtab.o \
-    $(P2OS_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(FW_SAN_LIB)
+    $(P2OS_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lm
 P2OS_TESTS += $(P2OS_MOTION_TEST)
 # test_p2os_emu: the emulator on a fake clock, the test its client on the pty.
 $(BUILD)/tests/test_p2os_emu: $(BUILD)/san/tests/unit/test_p2os_emu.o $(P2OS_EMU_SAN_OBJS) \
-    $(P2OS_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(FW_SAN_LIB)
+    $(P2OS_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lpthread -lm
 P2OS_TESTS += $(BUILD)/tests/test_p2os_emu
@@ -98,7 +99,7 @@ TESTS += $(P2OS_TESTS)
 # the subclasses MobileSim showed, an unknown one, a TCP reset right after
 # accept (tests/e2e/p2os_fake.py plays those robots).
 P2OS_PROBE := $(BUILD)/tests/p2os_probe
-$(P2OS_PROBE): $(BUILD)/san/tests/e2e/p2os_probe.o $(P2OS_SAN_LIB)
+$(P2OS_PROBE): $(BUILD)/san/tests/e2e/p2os_probe.o $(P2OS_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lm
 P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh \

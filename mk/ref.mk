@@ -14,8 +14,8 @@
 # librules.a is named by path: mk/rules.mk is read after this file.
 
 REF_FL_LIBS := -lfuzzylite
-REF_RULES_SAN_LIB := $(BUILD)/san/librules.a
-REF_RULES_HOST_LIB := $(BUILD)/host/librules.a
+REF_RULES_SAN_LIB := $(BUILD)/san/librules.a $(AW_SAN_LIB)
+REF_RULES_HOST_LIB := $(BUILD)/host/librules.a $(AW_HOST_LIB)
 
 $(BUILD)/tests/test_vs_fuzzylite: $(BUILD)/san/tests/unit/test_vs_fuzzylite.o \
     $(BUILD)/san/tests/ref/fl_ref.o $(REF_RULES_SAN_LIB) $(FW_SAN_LIB)

@@ -35,7 +35,7 @@ $(RENDER_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(RENDER_SRCS))
 # ---- tests (cmocka, sanitizers) ----
 # test_render also runs ./sim png's command function (with sim_cmd_world.o
 # for sim_load_world_arg).
-RENDER_TEST_LIBS := $(RENDER_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a
+RENDER_TEST_LIBS := $(RENDER_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(AW_SAN_LIB)
 $(BUILD)/tests/test_path: $(BUILD)/san/tests/unit/test_path.o $(RENDER_TEST_LIBS)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(RENDER_LDLIBS) $(SIM_LDLIBS)

@@ -19,7 +19,7 @@ $(RULES_SAN_LIB): $(RULES_SAN_OBJS)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
-$(FCLC): $(BUILD)/host/host/rules/fclc_main.o $(RULES_HOST_LIB) $(FW_HOST_LIB)
+$(FCLC): $(BUILD)/host/host/rules/fclc_main.o $(RULES_HOST_LIB) $(FW_HOST_LIB) $(AW_HOST_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_COMMON) $^ -o $@
 
@@ -53,7 +53,7 @@ $(BUILD)/arm/gen/rules/%.o: $(BUILD)/gen/rules/%.c
 # Tests (sanitizers), run from the repository root.
 RULES_TEST_NAMES := test_rb_read test_rb_write test_rb_fll test_rb_c
 RULES_TESTS := $(patsubst %,$(BUILD)/tests/%,$(RULES_TEST_NAMES))
-RULES_TEST_LIBS := $(RULES_SAN_LIB) $(FW_SAN_LIB)
+RULES_TEST_LIBS := $(RULES_SAN_LIB) $(FW_SAN_LIB) $(AW_SAN_LIB)
 
 $(BUILD)/san/tests/unit/test_rb_c.o: $(BUILD)/gen/rules/nav_tables.h
 $(BUILD)/san/tests/unit/test_rb_c.o: CFLAGS_COMMON += -DFCLC_PATH='"$(FCLC)"'
@@ -75,7 +75,7 @@ RULES_FUZZ_CC ?= clang
 RULES_FUZZ_FLAGS := -std=c11 -g -O1 $(WARN) -I. -I$(BUILD)/gen -D_POSIX_C_SOURCE=200809L \
                     -D_DEFAULT_SOURCE -fsanitize=fuzzer-no-link,address,undefined \
                     -fno-sanitize-recover=all
-RULES_FUZZ_SRCS := $(filter firmware/fixed/% firmware/fuzzy/%,$(FW_SRCS)) $(RULES_SRCS) tests/fuzz/fuzz_fcl.c
+RULES_FUZZ_SRCS := $(filter firmware/fixed/% firmware/fuzzy/%,$(FW_SRCS)) $(RULES_SRCS) $(AW_SRCS) tests/fuzz/fuzz_fcl.c
 RULES_FUZZ_OBJS := $(patsubst %.c,$(BUILD)/fuzz/rules/%.o,$(RULES_FUZZ_SRCS))
 
 $(BUILD)/fuzz/rules/%.o: %.c

@@ -69,7 +69,8 @@ $(SIM_SAN_LIB): $(call sim_objs,$(BUILD)/san,$(SIM_LIB_SRCS))
 	rm -f $@ && ar rcs $@ $^
 
 SIM_BIN := $(BUILD)/host/host/simulator/sim
-$(SIM_BIN): $(call sim_objs,$(BUILD)/host,$(SIM_MAIN_SRCS)) $(SIM_SERVE_LIBS) $(RENDER_HOST_LIB) $(SIM_HOST_LIB) $(HAL_HOST_LIB)
+$(SIM_BIN): $(call sim_objs,$(BUILD)/host,$(SIM_MAIN_SRCS)) $(SIM_SERVE_LIBS) $(RENDER_HOST_LIB) $(SIM_HOST_LIB) $(HAL_HOST_LIB) \
+            $(AW_HOST_LIB)
 	@mkdir -p $(@D)
 	$(CXX) -o $@ $^ $(SIM_LDLIBS) $(SIM_SERVE_LDLIBS) $(RENDER_LDLIBS)
 sim: $(SIM_BIN)
@@ -79,21 +80,21 @@ BINS += sim
 # ---- tests (cmocka, sanitizers; test_sim_cli runs ./sim, which make test builds) ----
 SIM_TESTS := test_world test_sensors test_sim test_sim_hal test_sim_cli
 SIM_TEST_BINS := $(addprefix $(BUILD)/tests/,$(SIM_TESTS))
-$(SIM_TEST_BINS): $(BUILD)/tests/%: $(BUILD)/san/tests/unit/%.o $(SIM_SAN_LIB) $(HAL_SAN_LIB)
+$(SIM_TEST_BINS): $(BUILD)/tests/%: $(BUILD)/san/tests/unit/%.o $(SIM_SAN_LIB) $(HAL_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(SIM_LDLIBS)
 TESTS += $(SIM_TEST_BINS)
 
 # ---- benchmark ----
 SIM_BENCH := $(BUILD)/host/bench/bench_sim
-$(SIM_BENCH): $(BUILD)/host/bench/bench_sim.o $(SIM_HOST_LIB) $(HAL_HOST_LIB)
+$(SIM_BENCH): $(BUILD)/host/bench/bench_sim.o $(SIM_HOST_LIB) $(HAL_HOST_LIB) $(AW_HOST_LIB)
 	@mkdir -p $(@D)
 	$(CXX) -o $@ $^ $(SIM_LDLIBS)
 BENCHES += $(SIM_BENCH)
 
 # ---- the world parser's libFuzzer target (make fuzz) ----
 SIM_FUZZ_SRCS := hal/hal_robot.c hal/hal_nav.c $(filter-out %.cpp,$(filter host/simulator/world% host/simulator/geom.c host/simulator/sim_params.c,$(SIM_LIB_SRCS))) \
-                 $(filter firmware/fixed/%,$(FW_SRCS)) tests/fuzz/fuzz_world.c
+                 $(filter firmware/fixed/%,$(FW_SRCS)) $(AW_SRCS) tests/fuzz/fuzz_world.c
 SIM_FUZZ_OBJS := $(patsubst %.c,$(BUILD)/fuzz/sim/%.o,$(SIM_FUZZ_SRCS))
 $(BUILD)/fuzz/sim/%.o: %.c
 	@mkdir -p $(@D)

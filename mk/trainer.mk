@@ -19,9 +19,11 @@ HAND_FCL_SAN_O := $(BUILD)/san/$(HAND_FCL_C:.c=.o)
 
 # The libraries every trainer binary links, in link order.
 TRAINER_LINK_HOST = $(TRAINER_HOST_LIB) $(CTL_HOST_LIB) $(DEFAULT_RULES_HOST_O) $(DEFAULT_FCL_HOST_O) $(HAND_FCL_HOST_O) \
-                    $(RENDER_HOST_LIB) $(SIM_HOST_LIB) $(HAL_HOST_LIB) $(RULES_HOST_LIB) $(FW_HOST_LIB)
+                    $(RENDER_HOST_LIB) $(SIM_HOST_LIB) $(HAL_HOST_LIB) $(RULES_HOST_LIB) $(FW_HOST_LIB) \
+                    $(AW_HOST_LIB)
 TRAINER_LINK_SAN = $(TRAINER_SAN_LIB) $(CTL_SAN_LIB) $(DEFAULT_RULES_SAN_O) $(DEFAULT_FCL_SAN_O) $(HAND_FCL_SAN_O) \
-                   $(RENDER_SAN_LIB) $(SIM_SAN_LIB) $(HAL_SAN_LIB) $(RULES_SAN_LIB) $(FW_SAN_LIB)
+                   $(RENDER_SAN_LIB) $(SIM_SAN_LIB) $(HAL_SAN_LIB) $(RULES_SAN_LIB) $(FW_SAN_LIB) \
+                   $(AW_SAN_LIB)
 TRAINER_LDLIBS = $(SIM_LDLIBS) $(RENDER_LDLIBS) -lpthread -lm
 
 $(BUILD)/bin/trainer: $(BUILD)/host/host/trainer/trainer_main.o $(TRAINER_LINK_HOST)

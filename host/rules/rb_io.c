@@ -1,12 +1,9 @@
-/* rb_io.c: whole-file reads and atomic writes (temporary file in the same
- * directory, fsync, rename). */
+/* rb_io.c: whole-file reads, and atomic writes through host/io's writer. */
 #include <errno.h>
-#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
+#include "host/io/aw.h"
 #include "rb.h"
 #include "rb_util.h"
 
@@ -65,95 +62,23 @@ int rb_slurp(const char *path, char **buf, size_t *len, char *err, size_t errlen
     return 0;
 }
 
-/* dir of path, into d (with trailing '/'), or "" for the current dir. */
-static int rb_dir_of(const char *path, char *d, size_t dn)
-{
-    const char *slash = strrchr(path, '/');
-    size_t k = slash == NULL ? 0 : (size_t)(slash - path) + 1;
-    if (k + 1 > dn) {
-        return -1;
-    }
-    memcpy(d, path, k);
-    d[k] = '\0';
-    return 0;
-}
-
+/* The atomic writer (host/io/aw.h) decides how path is written; an emit
+ * that fails without a write error means tables it would not print. */
 int rb_write_atomic(const char *path, rb_emit_fn emit, const void *ctx, char *err,
                     size_t errlen)
 {
-    char dir[4096];
-    if (path == NULL || *path == '\0' || rb_dir_of(path, dir, sizeof dir) != 0) {
-        rb_errf(err, errlen, "%s: bad output path", path == NULL ? "(null)" : path);
+    aw_t *w = aw_open(path, err, errlen);
+    if (w == NULL) {
         return -1;
     }
-    /* A device or pipe (/dev/null, /dev/stdout, a FIFO) is written in
-     * place: renaming a file over it would replace it. */
-    struct stat st;
-    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
-        if (S_ISDIR(st.st_mode)) {
-            rb_errf(err, errlen, "%s: is a directory", path);
-            return -1;
+    if (emit(ctx, aw_file(w)) != 0) {
+        if (aw_error(w) != 0) {
+            rb_errf(err, errlen, "%s: write failed: %s", path, strerror(aw_error(w)));
+        } else {
+            rb_errf(err, errlen, "%s: cannot write the output (invalid tables)", path);
         }
-        FILE *d = fopen(path, "w");
-        if (d == NULL) {
-            rb_errf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-            return -1;
-        }
-        int bad = emit(ctx, d) != 0 || fflush(d) != 0 || ferror(d);
-        if (fclose(d) != 0 || bad) {
-            rb_errf(err, errlen, "%s: write error", path);
-            return -1;
-        }
-        return 0;
-    }
-    const char *base = path + strlen(dir);
-    char tmp[4096 + 64];
-    int n = snprintf(tmp, sizeof tmp, "%s.%s.tmp.XXXXXX", dir, base);
-    if (n < 0 || (size_t)n >= sizeof tmp) {
-        rb_errf(err, errlen, "%s: output path too long", path);
+        aw_abort(w);
         return -1;
     }
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        rb_errf(err, errlen, "%s: cannot create a temporary file: %s", path, strerror(errno));
-        return -1;
-    }
-    (void)fchmod(fd, 0644);
-    FILE *f = fdopen(fd, "w");
-    if (f == NULL) {
-        rb_errf(err, errlen, "%s: %s", path, strerror(errno));
-        close(fd);
-        unlink(tmp);
-        return -1;
-    }
-    if (emit(ctx, f) != 0) {
-        rb_errf(err, errlen, "%s: cannot write the output (invalid tables)", path);
-        fclose(f);
-        unlink(tmp);
-        return -1;
-    }
-    if (fflush(f) != 0 || ferror(f) || fsync(fileno(f)) != 0) {
-        rb_errf(err, errlen, "%s: write error: %s", path, strerror(errno));
-        fclose(f);
-        unlink(tmp);
-        return -1;
-    }
-    if (fclose(f) != 0) {
-        rb_errf(err, errlen, "%s: write error: %s", path, strerror(errno));
-        unlink(tmp);
-        return -1;
-    }
-    if (rename(tmp, path) != 0) {
-        rb_errf(err, errlen, "%s: cannot rename the temporary file into place: %s", path,
-                strerror(errno));
-        unlink(tmp);
-        return -1;
-    }
-    /* Make the rename itself durable; failure here loses nothing written. */
-    int dfd = open(dir[0] != '\0' ? dir : ".", O_RDONLY | O_DIRECTORY);
-    if (dfd >= 0) {
-        (void)fsync(dfd);
-        close(dfd);
-    }
-    return 0;
+    return aw_commit(w, err, errlen);
 }

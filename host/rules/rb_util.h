@@ -39,9 +39,10 @@ int rb_is_name(const char *s);
  * 0, or -1 with err "path: why". */
 int rb_slurp(const char *path, char **buf, size_t *len, char *err, size_t errlen);
 
-/* Write path atomically: emit(ctx, tmp) into a temporary file in the same
- * directory, flush, fsync, rename over path. emit returns 0 or -1. On any
- * failure the temporary file is removed and -1 returned with err set. */
+/* Write path with the atomic writer (host/io/aw.h: a regular file through a
+ * temporary file, fsync and rename; a device, FIFO or "-" in place; a link
+ * followed): emit(ctx, f) returns 0 or -1. On any failure nothing is
+ * replaced, -1 is returned with err "PATH: why". */
 typedef int (*rb_emit_fn)(const void *ctx, FILE *out);
 int rb_write_atomic(const char *path, rb_emit_fn emit, const void *ctx, char *err,
                     size_t errlen);

@@ -191,7 +191,7 @@ static void test_save_atomic(void **state)
     assert_int_equal(count_tmp_files(dir), 0);
     /* A directory that does not exist. */
     assert_int_equal(rb_save_fcl(f, "build/test-tmp/rb_write/no/such/dir/x.fcl", err, sizeof err), -1);
-    assert_non_null(strstr(err, "x.fcl: cannot create a temporary file"));
+    assert_non_null(strstr(err, "x.fcl: cannot create the file: no directory"));
     /* The path is a directory: the rename fails, the temporary file goes. */
     char sub[600];
     snprintf(sub, sizeof sub, "%s/adir", dir);
