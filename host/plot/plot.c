@@ -27,7 +27,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
+
+#include "host/io/aw.h"
 
 #define MAX_COLS 32
 #define MAX_ROWS 256
@@ -440,25 +441,24 @@ static cairo_status_t write_cb(void *closure, const unsigned char *data, unsigne
                                                          : CAIRO_STATUS_WRITE_ERROR;
 }
 
-/* Write the surface to path atomically: temp file, fsync, rename. */
+/* Write the surface to path with the atomic writer (host/io/aw.h). */
 static int save_png(cairo_surface_t *s, const char *path)
 {
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
-        fprintf(stderr, "%s:0: path too long\n", path);
+    char err[4200];
+    aw_t *w = aw_open(path, err, sizeof err);
+    if (w == NULL) {
+        fprintf(stderr, "%s\n", err);
         return 3;
     }
-    FILE *f = fopen(tmp, "wb");
-    if (f == NULL) {
-        fprintf(stderr, "%s:0: cannot write: %s\n", path, strerror(errno));
+    if (cairo_surface_write_to_png_stream(s, write_cb, aw_file(w)) != CAIRO_STATUS_SUCCESS) {
+        int e = aw_error(w);
+        fprintf(stderr, "%s: %s%s\n", path, e != 0 ? "write failed: " : "cannot encode the PNG",
+                e != 0 ? strerror(e) : "");
+        aw_abort(w);
         return 3;
     }
-    int bad = cairo_surface_write_to_png_stream(s, write_cb, f) != CAIRO_STATUS_SUCCESS;
-    bad |= fflush(f) != 0 || fsync(fileno(f)) != 0;
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        fprintf(stderr, "%s:0: cannot write: %s\n", path, strerror(errno));
-        unlink(tmp);
+    if (aw_commit(w, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
         return 3;
     }
     return 0;

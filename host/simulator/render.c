@@ -1,5 +1,6 @@
 /* render.c: pictures of worlds and runs with cairo (see render.h). */
 #include "host/simulator/render.h"
+#include "host/io/aw.h"
 
 #include <cairo.h>
 #include <errno.h>
@@ -651,8 +652,10 @@ static void draw_overlays(render_t *r)
     }
 }
 
+/* libpng's bytes, gathered in big pieces for the atomic writer's stream
+ * (which keeps the errno of a failed write). */
 typedef struct {
-    int fd;
+    FILE *f;
     int err;
     size_t n;
     unsigned char buf[65536];
@@ -660,17 +663,9 @@ typedef struct {
 
 static int flush_out(png_out *o)
 {
-    size_t done = 0;
-    while (done < o->n) {
-        ssize_t k = write(o->fd, o->buf + done, o->n - done);
-        if (k < 0) {
-            if (errno == EINTR) {
-                continue;
-            }
-            o->err = errno;
-            return -1;
-        }
-        done += (size_t)k;
+    if (o->n > 0 && fwrite(o->buf, 1, o->n, o->f) != o->n) {
+        o->err = errno;
+        return -1;
     }
     o->n = 0;
     return 0;
@@ -760,51 +755,29 @@ static int save_png(render_t *r, const char *path, int fast, char *err, size_t e
     }
     draw_overlays(r);
     cairo_surface_flush(r->frame);
-    size_t n = strlen(path);
-    char *tmp = malloc(n + 16);
     png_out *o = malloc(sizeof *o);
-    if (!tmp || !o) {
-        free(tmp);
-        free(o);
-        set_err(err, err_len, "%s:0: out of memory; expected to write the file", path);
+    if (!o) {
+        set_err(err, err_len, "%s: out of memory; expected to write the file", path);
         return -1;
     }
-    snprintf(tmp, n + 16, "%s.tmpXXXXXX", path);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        set_err(err, err_len,
-                "%s:0: cannot create a temporary file (%s); expected a writable directory", path,
-                strerror(errno));
-        free(tmp);
+    aw_t *w = aw_open(path, err, err_len);
+    if (!w) {
         free(o);
         return -1;
     }
-    (void)fchmod(fd, 0644); /* mkstemp makes 0600; a picture is for everyone */
-    o->fd = fd;
+    o->f = aw_file(w);
     o->err = 0;
     o->n = 0;
     int rc = 0;
     if (write_png(r->frame, o, fast) != 0 || flush_out(o) != 0) {
+        /* the writer's errno when the stream failed; libpng's own otherwise */
+        int e = aw_error(w) != 0 ? aw_error(w) : o->err;
+        set_err(err, err_len, "%s: write failed: %s", path, strerror(e != 0 ? e : EIO));
+        aw_abort(w);
         rc = -1;
+    } else {
+        rc = aw_commit(w, err, err_len);
     }
-    if (rc == 0 && fsync(fd) != 0) {
-        o->err = errno;
-        rc = -1;
-    }
-    if (close(fd) != 0 && rc == 0) {
-        o->err = errno;
-        rc = -1;
-    }
-    if (rc == 0 && rename(tmp, path) != 0) {
-        o->err = errno;
-        rc = -1;
-    }
-    if (rc != 0) {
-        unlink(tmp);
-        set_err(err, err_len, "%s:0: cannot write (%s); expected a writable file", path,
-                strerror(o->err));
-    }
-    free(tmp);
     free(o);
     return rc;
 }

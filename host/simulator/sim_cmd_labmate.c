@@ -22,8 +22,6 @@
 #include "host/simulator/sim_cmds.h"
 #include "host/simulator/sim_labmate.h"
 
-enum { SIM_EXIT_IO = 3 };
-
 static volatile sig_atomic_t lm_quit, lm_toggle_hb, lm_toggle_passive;
 
 static void on_quit(int sig)

@@ -22,10 +22,10 @@ static void help(void)
            "robot's circumscribed radius (--radius R: that radius for every robot instead),\n"
            "and prints each path's length. NAME is a built-in world (sim --list-worlds);\n"
            "anything else is a file. --px-per-m defaults to 40 (%g..%g). The PNG is written\n"
-           "atomically.\n\n"
+           "atomically (a device, FIFO or - in place; a symbolic link to its target).\n\n"
            "exit codes: 0 the picture was written (also when a robot has no path), 1 bad\n"
-           "input (a world that does not parse or validate, a file that cannot be written),\n"
-           "2 usage.\n",
+           "input (a world that does not parse or validate), 2 usage, 3 the picture could\n"
+           "not be written.\n",
            usage, RENDER_MIN_SCALE, RENDER_MAX_SCALE);
 }
 
@@ -153,5 +153,5 @@ int sim_cmd_png(int argc, char **argv)
     free(xy);
     render_end(r);
     world_free(&w);
-    return rc == 0 ? SIM_EXIT_OK : SIM_EXIT_INPUT;
+    return rc == 0 ? SIM_EXIT_OK : SIM_EXIT_IO;
 }

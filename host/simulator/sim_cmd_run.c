@@ -127,7 +127,8 @@ int sim_cmd_run(int argc, char **argv)
                "the goal\n",
                sim_distance(s, i), sim_collisions(s, i), p.x, p.y, p.theta * 180.0 / M_PI, gd);
     }
-    int rc = render_run_end(&rr, s) == 0 ? SIM_EXIT_OK : SIM_EXIT_INPUT;
+    /* --png and --frames: the pictures that could not be written */
+    int rc = render_run_end(&rr, s) == 0 ? SIM_EXIT_OK : SIM_EXIT_IO;
     free(t_goal);
     sim_destroy(s);
     world_free(&w);

@@ -52,19 +52,11 @@ int sim_cmd_write_world(int argc, char **argv)
         fprintf(stderr, "sim: %s\n", err);
         return SIM_EXIT_INPUT;
     }
-    int rc;
-    if (strcmp(out, "-") == 0) {
-        rc = world_write(&w, stdout) == 0 && fflush(stdout) == 0 ? 0 : -1;
-        if (rc != 0) {
-            snprintf(err, sizeof err, "<stdout>:0: cannot write; expected a writable stdout");
-        }
-    } else {
-        rc = world_save(&w, out, err, sizeof err);
-    }
+    int rc = world_save(&w, out, err, sizeof err); /* "-": standard output */
     world_free(&w);
     if (rc != 0) {
         fprintf(stderr, "sim: %s\n", err);
-        return SIM_EXIT_INPUT;
+        return SIM_EXIT_IO;
     }
     return SIM_EXIT_OK;
 }

@@ -1,8 +1,9 @@
 /*
  * sim_cmds.h: the ./sim subcommands. Each is a function taking the
  * arguments after its name (argv[0] is the subcommand's name) and returning
- * the exit code: 0 ok, 1 bad input (a world that does not parse, a file
- * that cannot be written), 2 usage. sim_main.c dispatches through a table;
+ * the exit code: 0 ok, 1 bad input (a world that does not parse), 2 usage,
+ * 3 an output file that cannot be written (host/io/aw.h reports every
+ * write, flush and close error). sim_main.c dispatches through a table;
  * a new subcommand (serve, ...) is a new file plus one table entry.
  */
 #ifndef SIM_CMDS_H
@@ -12,7 +13,7 @@
 
 #include "host/simulator/world.h"
 
-enum { SIM_EXIT_OK = 0, SIM_EXIT_INPUT = 1, SIM_EXIT_USAGE = 2 };
+enum { SIM_EXIT_OK = 0, SIM_EXIT_INPUT = 1, SIM_EXIT_USAGE = 2, SIM_EXIT_IO = 3 };
 
 int sim_cmd_list_worlds(int argc, char **argv); /* sim_cmd_world.c */
 int sim_cmd_write_world(int argc, char **argv); /* sim_cmd_world.c */

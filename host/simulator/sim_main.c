@@ -40,7 +40,10 @@ static void help(FILE *f)
                "1, --steps to 3000 control steps, --dt to 0.1 s. NAME is a built-in world\n"
                "(--list-worlds); anything else is a file.\n\n"
                "exit codes: 0 ok, 1 bad input (a world that does not parse or validate, a file\n"
-               "that cannot be read or written), 2 usage.\n");
+               "that cannot be read), 2 usage, 3 an output file (-o, --png, --frames) that\n"
+               "cannot be written. Outputs are written atomically (a temporary file renamed\n"
+               "into place); a device, FIFO or - (standard output) in place; a symbolic link\n"
+               "is followed to its target.\n");
 }
 
 int main(int argc, char **argv)

@@ -98,8 +98,9 @@ int world_validate(const world_t *w, const char *fname, char *err, size_t err_le
  * malloc'd string the caller frees, NULL when out of memory). */
 int world_write(const world_t *w, FILE *f);
 char *world_to_string(const world_t *w);
-/* Write to path atomically: a temporary file in the same directory,
- * fsync, rename. */
+/* Write to path with the atomic writer (host/io/aw.h: a temporary file,
+ * fsync, rename; a device, FIFO or "-" in place; a link followed). 0, or
+ * -1 with err "PATH: what failed: why". */
 int world_save(const world_t *w, const char *path, char *err, size_t err_len);
 
 /* Building worlds in code (each returns 0, or -1 when out of memory or

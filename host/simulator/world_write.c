@@ -1,16 +1,15 @@
 /*
- * world_write.c: world_t -> the world text format, and the atomic save.
+ * world_write.c: world_t -> the world text format, and the save (through
+ * the atomic writer, host/io/aw.h).
  * Numbers are written in the shortest form that reads back to the same
  * double; a robot's sensor and pose settings are written only where they
  * differ from its model's defaults.
  */
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
+#include "host/io/aw.h"
 #include "host/simulator/world.h"
 
 static const char *num(char *buf, double v)
@@ -263,55 +262,12 @@ char *world_to_string(const world_t *w)
     return buf;
 }
 
+static int emit_world(const void *ctx, FILE *f)
+{
+    return world_write(ctx, f);
+}
+
 int world_save(const world_t *w, const char *path, char *err, size_t err_len)
 {
-    size_t n = strlen(path);
-    char *tmp = malloc(n + 16);
-    if (!tmp) {
-        if (err && err_len) {
-            snprintf(err, err_len, "%s:0: out of memory; expected to write the file", path);
-        }
-        return -1;
-    }
-    snprintf(tmp, n + 16, "%s.tmpXXXXXX", path);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        if (err && err_len) {
-            snprintf(err, err_len, "%s:0: cannot create a temporary file (%s); expected a "
-                                   "writable directory",
-                     path, strerror(errno));
-        }
-        free(tmp);
-        return -1;
-    }
-    (void)fchmod(fd, 0644); /* mkstemp makes 0600; a world file is for everyone to read */
-    FILE *f = fdopen(fd, "w");
-    int rc = f ? world_write(w, f) : -1;
-    if (f && fflush(f) != 0) {
-        rc = -1;
-    }
-    if (f && rc == 0 && fsync(fileno(f)) != 0) {
-        rc = -1;
-    }
-    int saved = errno;
-    if (f) {
-        if (fclose(f) != 0) {
-            rc = -1;
-        }
-    } else {
-        close(fd);
-    }
-    if (rc == 0 && rename(tmp, path) != 0) {
-        saved = errno;
-        rc = -1;
-    }
-    if (rc != 0) {
-        unlink(tmp);
-        if (err && err_len) {
-            snprintf(err, err_len, "%s:0: cannot write (%s); expected a writable file", path,
-                     strerror(saved));
-        }
-    }
-    free(tmp);
-    return rc;
+    return aw_write(path, emit_world, w, err, err_len);
 }

@@ -342,13 +342,12 @@ static void test_unwritable(void **state)
     /* no such directory: nothing can be created */
     snprintf(p, sizeof p, "%s/no-such-dir/x.png", dir);
     assert_int_equal(render_save_png(r, p, err, sizeof err), -1);
-    assert_non_null(strstr(err, "no-such-dir/x.png:0: cannot create a temporary file"));
-    assert_non_null(strstr(err, "expected a writable directory"));
-    /* the name is a directory: the rename fails, the temporary file goes */
+    assert_non_null(strstr(err, "no-such-dir/x.png: cannot create the file: no directory"));
+    /* the name is a directory: refused, nothing made */
     snprintf(p, sizeof p, "%s/adir", dir);
     assert_int_equal(mkdir(p, 0755), 0);
     assert_int_equal(render_save_png(r, p, err, sizeof err), -1);
-    assert_non_null(strstr(err, "adir:0: cannot write"));
+    assert_non_null(strstr(err, "adir: is a directory; expected a file"));
     assert_int_equal(count_entries(dir), 1); /* only adir */
     assert_int_equal(count_entries(p), 0);
     rmdir(p);
@@ -532,7 +531,7 @@ static void test_sim_png_command(void **state)
     const char *no_world[] = {"png", "--world", "no-such-world", "-o", out};
     assert_int_equal(png_cmd(5, no_world), SIM_EXIT_INPUT);
     const char *unwritable[] = {"png", "--world", "u-trap", "-o", missing};
-    assert_int_equal(png_cmd(5, unwritable), SIM_EXIT_INPUT);
+    assert_int_equal(png_cmd(5, unwritable), SIM_EXIT_IO);
     assert_int_equal(access(out, F_OK), -1);
 
     const char *ok[] = {"png", "--world", "u-trap", "-o", out, "--px-per-m", "20"};

@@ -1,6 +1,6 @@
 /*
  * test_sim_cli.c: ./sim's command line: --help, the documented exit codes
- * (0 ok, 1 bad input, 2 usage), --list-worlds, --write-world (atomic) and
+ * (0 ok, 1 bad input, 2 usage, 3 an output not written), --list-worlds, --write-world (atomic) and
  * --check-world round trip, run on a built-in world and on a file. Runs
  * the binary at $SIM_BIN, else ./sim (make test builds it first).
  */
@@ -104,7 +104,10 @@ static void test_list_write_check(void **state)
     assert_non_null(strstr(out, "builtin:gen-042:0: no such built-in world"));
     assert_int_equal(sim("--write-world nowhere -o %s/n.world", dir), 1);
     assert_non_null(strstr(out, "no such built-in world"));
-    assert_int_equal(sim("--write-world open -o %s/no/dir/x.world", dir), 1);
+    assert_int_equal(sim("--write-world open -o %s/no/dir/x.world", dir), 3);
+    assert_non_null(strstr(out, "x.world: cannot create the file: no directory"));
+    assert_int_equal(sim("--write-world open -o /dev/full"), 3);
+    assert_non_null(strstr(out, "/dev/full: write failed: No space left on device"));
     assert_int_equal(sim("--check-world %s/missing.world", dir), 1);
     assert_non_null(strstr(out, "missing.world:0: cannot open"));
     char path[256];

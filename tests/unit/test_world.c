@@ -370,7 +370,7 @@ static void test_save_and_load(void **state)
     assert_non_null(strstr(err, "/nonexistent/x.world:0: cannot open"));
     snprintf(path, sizeof path, "%s/no/such/dir.world", dir);
     assert_int_equal(world_save(&a, path, err, sizeof err), -1);
-    assert_non_null(strstr(err, "cannot create a temporary file"));
+    assert_non_null(strstr(err, "dir.world: cannot create the file: no directory"));
     world_free(&a);
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     assert_int_equal(system(cmd), 0);
