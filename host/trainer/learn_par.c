@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "host/io/aw.h"
 #include "host/trainer/eval_suite.h"
 #include "host/trainer/learn_par.h"
 
@@ -76,57 +77,47 @@ static int take(pool_t *p)
     return i;
 }
 
-/* The learning log of job i: opened as NAME.tmp, renamed to NAME at the end. */
+/* The learning log of job i, through the atomic writer (host/io/aw.h): it
+ * appears under its name, whole, when the run ends. */
 typedef struct {
+    aw_t *w;
     FILE *f;
-    char name[4200], tmp[4210];
 } job_log_t;
 
 static int log_open(learn_batch_t *b, int i, job_log_t *lg, char *err, size_t errlen)
 {
+    lg->w = NULL;
     lg->f = NULL;
     if (b->log_path == NULL) {
         return 0;
     }
+    char name[4200];
     if (b->n_jobs > 1) {
-        snprintf(lg->name, sizeof lg->name, "%s.%u", b->log_path, (unsigned)b->jobs[i].seed);
+        snprintf(name, sizeof name, "%s.%u", b->log_path, (unsigned)b->jobs[i].seed);
     } else {
-        snprintf(lg->name, sizeof lg->name, "%s", b->log_path);
+        snprintf(name, sizeof name, "%s", b->log_path);
     }
-    snprintf(lg->tmp, sizeof lg->tmp, "%s.tmp", lg->name);
-    lg->f = fopen(lg->tmp, "w");
-    if (lg->f == NULL || fputs(LEARN_LOG_HEADER, lg->f) == EOF) {
-        snprintf(err, errlen, "%.400s: cannot write: %s", lg->tmp, strerror(errno));
-        if (lg->f != NULL) {
-            fclose(lg->f);
-            remove(lg->tmp);
-            lg->f = NULL;
-        }
+    lg->w = aw_open(name, err, errlen);
+    if (lg->w == NULL) {
         return -1;
     }
+    lg->f = aw_file(lg->w);
+    fputs(LEARN_LOG_HEADER, lg->f);
     return 0;
 }
 
-/* Flush, fsync, close and rename; on failure the temporary file is removed
- * (an older log of that name is left in place). */
+/* Flush, fsync, rename; on failure the temporary file is removed (an older
+ * log of that name is left in place). err may be NULL (an earlier error
+ * is the one reported). */
 static int log_close(job_log_t *lg, char *err, size_t errlen)
 {
-    if (lg->f == NULL) {
+    if (lg->w == NULL) {
         return 0;
     }
-    int bad = fflush(lg->f) != 0 || ferror(lg->f) || fsync(fileno(lg->f)) != 0;
-    int e = errno;
-    bad |= fclose(lg->f) != 0;
+    int rc = aw_commit(lg->w, err, errlen);
+    lg->w = NULL;
     lg->f = NULL;
-    if (!bad && rename(lg->tmp, lg->name) == 0) {
-        return 0;
-    }
-    if (!bad) {
-        e = errno;
-    }
-    snprintf(err, errlen, "%.400s: cannot write the learning log: %s", lg->name, strerror(e));
-    remove(lg->tmp);
-    return -1;
+    return rc;
 }
 
 static void one_job(learn_batch_t *b, int i)

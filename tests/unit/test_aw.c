@@ -269,24 +269,20 @@ static void test_dev_null(void **st)
     assert_true(S_ISCHR(s.st_mode));
 }
 
-/* The bug this writer fixes: renaming a temporary over /dev/full replaced
- * the device node (as root) and the error went unseen. */
-static void test_dev_full(void **st)
+/* ENOSPC from a full device, short and long writes; the node left alone. */
+static void check_full(const char *path)
 {
-    (void)st;
-    char err[512];
+    char err[512], want[400];
     struct stat before, after;
-    assert_int_equal(lstat("/dev/full", &before), 0);
+    assert_int_equal(lstat(path, &before), 0);
     assert_true(S_ISCHR(before.st_mode));
-    aw_t *w = aw_open("/dev/full", err, sizeof err);
+    aw_t *w = aw_open(path, err, sizeof err);
     assert_non_null(w);
     fputs("a short line stays in the buffer\n", aw_file(w));
     assert_int_equal(aw_commit(w, err, sizeof err), -1);
-    char want[300];
-    snprintf(want, sizeof want, "/dev/full: write failed: %s", strerror(ENOSPC));
+    snprintf(want, sizeof want, "%s: write failed: %s", path, strerror(ENOSPC));
     assert_string_equal(err, want);
-    /* A long write fails inside the stream: reported the same. */
-    w = aw_open("/dev/full", err, sizeof err);
+    w = aw_open(path, err, sizeof err); /* a long write fails inside the stream */
     assert_non_null(w);
     for (int i = 0; i < 100000; i++) {
         fputs("0123456789\n", aw_file(w));
@@ -294,10 +290,25 @@ static void test_dev_full(void **st)
     assert_int_equal(aw_error(w), ENOSPC);
     assert_int_equal(aw_commit(w, err, sizeof err), -1);
     assert_string_equal(err, want);
-    assert_int_equal(lstat("/dev/full", &after), 0);
+    assert_int_equal(lstat(path, &after), 0);
     assert_true(S_ISCHR(after.st_mode));
     assert_true(after.st_rdev == before.st_rdev);
     assert_true(after.st_ino == before.st_ino);
+}
+
+/* The bug this writer fixes: renaming a temporary over /dev/full replaced
+ * the device node (as root) and the error went unseen. A node of our own
+ * first (as root), so that a writer that still renames breaks only that. */
+static void test_dev_full(void **st)
+{
+    (void)st;
+    char p[300];
+    at(p, sizeof p, "full");
+    if (mknod(p, S_IFCHR | 0666, makedev(1, 7)) == 0) {
+        check_full(p);
+        unlink(p);
+    }
+    check_full("/dev/full");
 }
 
 static void test_stdout(void **st)
