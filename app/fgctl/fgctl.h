@@ -36,11 +36,15 @@ typedef struct {
     int no_guard;           /* --guard off: the paper's controller */
     int no_leave;           /* --leave off: the paper's selector */
     int quiet;              /* --quiet */
+    int *output_failed;     /* a backend sets *output_failed = 1 when an output
+                               file (--log) could not be written at the close */
 } fgctl_args_t;
 
-/* A backend of `fgctl --hal`: make *h from the arguments (not yet open).
- * goal_from_robot, when not NULL, gives a goal the robot's side knows
- * (the simulator's world file) for runs without --goal. */
+/* A backend of `fgctl --hal`: make *h from the arguments (not yet open):
+ * 0, FGCTL_EXIT_IO when an output file (--log) cannot be created, another
+ * non-zero value for a bad argument. goal_from_robot, when not NULL, gives
+ * a goal the robot's side knows (the simulator's world file) for runs
+ * without --goal. */
 typedef struct {
     const char *name;
     const char *usage; /* one line for --help */

@@ -63,8 +63,11 @@ static void drive_usage(FILE *f)
             "Waiting for readings not yet due is not counted, nor the wait that ended\n"
             "a link gap (a time the robot fell silent and motion was stopped).\n"
             "Exit codes: 0 at the goal, 1 bad input (rules; a robot of a model fgctl\n"
-            "does not know), 2 bad command line, 4 robot link failed or lost,\n"
-            "5 stopped by a signal, 6 time limit.\n");
+            "does not know), 2 bad command line, 3 the --log file could not be created\n"
+            "or written (instead of 0, 5 or 6), 4 robot link failed or lost,\n"
+            "5 stopped by a signal, 6 time limit. The log is written atomically (a\n"
+            "temporary file renamed into place at the end; a device, FIFO or - in\n"
+            "place; a symbolic link to its target).\n");
 }
 
 static int parse_goal(const char *s, double *x, double *y)
@@ -233,10 +236,13 @@ int fgctl_drive(int argc, char **argv)
     }
 
     hal_t hal = {NULL, NULL};
-    if (be->create(&a, &hal, err, sizeof err) != 0) {
+    int output_failed = 0;
+    a.output_failed = &output_failed;
+    int crc = be->create(&a, &hal, err, sizeof err);
+    if (crc != 0) {
         fprintf(stderr, "fgctl: --hal %s: %s\n", a.hal, err);
         free(file);
-        return FGCTL_EXIT_USAGE;
+        return crc == FGCTL_EXIT_IO ? FGCTL_EXIT_IO : FGCTL_EXIT_USAGE;
     }
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -293,7 +299,12 @@ int fgctl_drive(int argc, char **argv)
         rc = exit_code(r);
     }
     hal_stop(&hal);
-    hal_close(&hal);
+    hal_close(&hal); /* closes --log: output_failed when it could not be written */
     free(file);
+    /* A run that ended as asked (goal, signal, time limit) but lost its log
+     * says so; a failed run keeps the code that says why it failed. */
+    if (output_failed && (rc == FGCTL_EXIT_OK || rc == FGCTL_EXIT_SIGNAL || rc == FGCTL_EXIT_TIME)) {
+        rc = FGCTL_EXIT_IO;
+    }
     return rc;
 }

@@ -32,6 +32,7 @@
 typedef struct {
     hal_t inner;
     p2os_runlog *log;
+    int *output_failed; /* fgctl's: set when the log could not be written */
     p2os_posein *pose;
     const char *pose_channel;
     int quiet;
@@ -102,6 +103,9 @@ static void g_close(void *p)
         uint64_t n = p2os_runlog_events(g->log);
         if (p2os_runlog_close(g->log, e, sizeof e) != 0) {
             fprintf(stderr, "fgctl: %s\n", e);
+            if (g->output_failed != NULL) {
+                *g->output_failed = 1;
+            }
         } else if (!g->quiet) {
             fprintf(stderr, "fgctl: p2os: %llu events logged\n", (unsigned long long)n);
         }
@@ -264,13 +268,14 @@ static int p2os_create(const fgctl_args_t *a, hal_t *h, char *err, size_t errlen
             return -1;
         }
     }
+    g->output_failed = a->output_failed;
     if (a->log_path != NULL) {
         g->log = p2os_runlog_open(a->log_path, err, errlen);
         if (g->log == NULL) {
             p2os_posein_close(g->pose);
             hal_close(&g->inner);
             free(g);
-            return -1;
+            return FGCTL_EXIT_IO;
         }
     }
     h->ops = &glue_ops;

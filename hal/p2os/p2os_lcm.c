@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "hal/p2os/p2os_io.h"
+#include "host/io/aw.h"
 #include "hal/p2os/p2os_sip.h"
 #include "hal/sim/hal_sim.h"
 #include "lcmtypes/fgctl_cmd_t.h"
@@ -21,9 +22,10 @@
 #define SESSION "p2os"
 
 struct p2os_runlog {
+    aw_t *w;            /* the atomic writer (host/io/aw.h) under the log */
+    lcm_eventlog_t elog; /* LCM's writer over aw_file(w): f and the event count */
     lcm_eventlog_t *log;
     char path[1024];
-    char tmp[1100];
     char robot[HAL_NAME_MAX];
     int64_t seq;
     int64_t client_id;
@@ -60,13 +62,18 @@ p2os_runlog *p2os_runlog_open(const char *path, char *err, size_t errlen)
         return NULL;
     }
     snprintf(l->path, sizeof l->path, "%s", path);
-    snprintf(l->tmp, sizeof l->tmp, "%s.tmp-%ld", path, (long)getpid());
-    l->log = lcm_eventlog_create(l->tmp, "w");
-    if (l->log == NULL) {
-        put_err(err, errlen, "%s: cannot create the log: %s", path, strerror(errno));
+    /* Not lcm_eventlog_create: its fopen would write a file in place, seen
+     * half made; the writer renames the finished log into place. */
+    char why[1400];
+    l->w = aw_open(path, why, sizeof why);
+    if (l->w == NULL) {
+        put_err(err, errlen, "cannot create the log: %s%s", why, "");
         free(l);
         return NULL;
     }
+    l->elog.f = aw_file(l->w);
+    l->elog.eventcount = 0;
+    l->log = &l->elog;
     snprintf(l->robot, sizeof l->robot, "p2os");
     l->client_id = (int64_t)getpid();
     return l;
@@ -83,15 +90,16 @@ static int write_event(p2os_runlog *l, const char *kind, void *buf, int len)
     ev.channellen = (int32_t)strlen(ch);
     ev.data = buf;
     ev.datalen = len;
-    if (lcm_eventlog_write_event(l->log, &ev) != 0) {
+    /* The flush keeps what has been recorded (in the temporary file) if
+     * fgctl is killed, and shows a failing disk at once. */
+    if (lcm_eventlog_write_event(l->log, &ev) != 0 || fflush(l->log->f) != 0) {
         if (!l->failed) {
-            snprintf(l->why, sizeof l->why, "%s: write failed: %s", l->path, strerror(errno));
+            int e = aw_error(l->w) != 0 ? aw_error(l->w) : errno;
+            snprintf(l->why, sizeof l->why, "%s: write failed: %s", l->path, strerror(e));
         }
         l->failed = 1;
         return -1;
     }
-    /* Keep what has been recorded if the run is cut short. */
-    fflush(l->log->f);
     l->events++;
     return 0;
 }
@@ -192,21 +200,14 @@ int p2os_runlog_close(p2os_runlog *l, char *err, size_t errlen)
         return 0;
     }
     int rc = 0;
-    if (fflush(l->log->f) != 0 || fsync(fileno(l->log->f)) != 0) {
-        if (!l->failed) {
-            snprintf(l->why, sizeof l->why, "%s: cannot flush the log: %s", l->path, strerror(errno));
-        }
-        l->failed = 1;
-    }
-    lcm_eventlog_destroy(l->log);
     if (l->events == 0 && !l->failed) {
-        (void)unlink(l->tmp); /* nothing was recorded (the robot never answered) */
+        aw_abort(l->w); /* nothing was recorded (the robot never answered) */
     } else if (l->failed) {
-        put_err(err, errlen, "%s%s", l->why, " (the partial log is left in its .tmp file)");
+        aw_abort(l->w);
+        put_err(err, errlen, "%s%s", l->why, " (no log written)");
         rc = -1;
-    } else if (rename(l->tmp, l->path) != 0) {
-        put_err(err, errlen, "%s: cannot rename the finished log into place: %s", l->path,
-                strerror(errno));
+    } else if (aw_commit(l->w, l->why, sizeof l->why) != 0) {
+        put_err(err, errlen, "%s%s", l->why, " (no log written)");
         rc = -1;
     }
     free(l);

@@ -10,9 +10,12 @@
  * FGCTL_FRAME_<robot> and every command it sends as fgctl.cmd_t on
  * FGCTL_CMD_<robot> (hal_stop as a zero command with FLAG_STOP), in the
  * session "p2os". Event timestamps are the wall clock (us since 1970).
- * The file is written as PATH.tmp-PID and renamed to PATH, after fsync, by
- * p2os_runlog_close (a run cut short leaves the .tmp file; a log without
- * a single event, as when the robot never answered, is removed).
+ * The file goes through the atomic writer (host/io/aw.h): a temporary file
+ * beside PATH, renamed to PATH after fsync by p2os_runlog_close (a device,
+ * FIFO or - is written in place, a link followed). A log without a single
+ * event, as when the robot never answered, is not written; nor is one that
+ * failed to write (the error says why). A process killed before the close
+ * leaves the temporary file, .PATH.tmp.XXXXXX.
  *
  * The external pose: fgctl.frame_t messages on CHANNEL of which only the
  * pose is used (pose_source, x, y, theta, pose_cov); a localiser publishes

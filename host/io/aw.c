@@ -43,8 +43,9 @@ static void aw_errf(char *err, size_t errlen, const char *fmt, ...)
 static int aw_fail(const aw_t *w, char *err, size_t errlen, const char *what, int e)
 {
     int link = strcmp(w->path, w->target) != 0;
-    aw_errf(err, errlen, "%s%s%s: %s: %s", w->path, link ? " -> " : "", link ? w->target : "",
-            what, strerror(e != 0 ? e : EIO));
+    const char *name = strcmp(w->path, "-") == 0 ? "- (standard output)" : w->path;
+    aw_errf(err, errlen, "%s%s%s: %s: %s", name, link ? " -> " : "", link ? w->target : "", what,
+            strerror(e != 0 ? e : EIO));
     return -1;
 }
 

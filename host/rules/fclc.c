@@ -217,14 +217,8 @@ static int fclc_run(const fclc_args_t *a, rb_file_t *f)
     } else {
         fclc_default_prefix(a->input, job.prefix);
     }
-    if (to_stdout) {
-        if (fclc_emit(&job, stdout) != 0 || fflush(stdout) != 0) {
-            fprintf(stderr, "%s: write error on standard output\n", a->prog);
-            return FCLC_IO;
-        }
-        return FCLC_OK;
-    }
-    if (rb_write_atomic(a->output, fclc_emit, &job, err, sizeof err) != 0) {
+    /* "-" too: the atomic writer writes standard output in place. */
+    if (rb_write_atomic(to_stdout ? "-" : a->output, fclc_emit, &job, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return FCLC_IO;
     }

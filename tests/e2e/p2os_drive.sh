@@ -64,7 +64,7 @@ stop_sim
 check "the emulator exits 0 on SIGTERM" $?
 grep -q '^p2os: r1 collisions 0 at goal yes' "$tmp/sim.out"
 check "no collision, at the goal (emulator: $(grep collisions "$tmp/sim.out"))" $?
-[ -f "$tmp/run.lcmlog" ] && ! ls "$tmp"/run.lcmlog.tmp-* >/dev/null 2>&1
+[ -f "$tmp/run.lcmlog" ] && ! ls "$tmp"/.run.lcmlog.tmp.* >/dev/null 2>&1
 check "the log is in place, no temporary left" $?
 
 # The log read back: every event decodes.

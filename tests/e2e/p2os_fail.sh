@@ -143,8 +143,8 @@ rc=$?
 check "nobody on the TCP port: exit 4 (got $rc)" $?
 timeout 20 ./fgctl --hal p2os /dev/ttyS0 --goal 1,0 --log /nonexistent/dir/x.lcmlog 2>"$tmp/err10"
 rc=$?
-[ "$rc" = 2 ] && grep -q 'cannot create the log' "$tmp/err10"
-check "a log that cannot be created: exit 2 before any robot (got $rc)" $?
+[ "$rc" = 3 ] && grep -q 'cannot create the log: /nonexistent/dir/x.lcmlog: cannot create the file: no directory' "$tmp/err10"
+check "a log that cannot be created: exit 3 before any robot (got $rc)" $?
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -21,6 +21,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 #include <cmocka.h>
 
@@ -117,11 +119,11 @@ static void test_log_roundtrip(void **st)
     (void)st;
     char path[400], tmp[420];
     snprintf(path, sizeof path, "%s/run.lcmlog", dir);
+    snprintf(tmp, sizeof tmp, "ls %s/.run.lcmlog.tmp.* >/dev/null 2>&1", dir);
     char err[512];
     p2os_runlog *l = p2os_runlog_open(path, err, sizeof err);
     assert_non_null(l);
-    snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
-    assert_int_equal(access(tmp, F_OK), 0);  /* written aside... */
+    assert_int_equal(system(tmp), 0); /* written aside (host/io/aw.h)... */
     assert_int_not_equal(access(path, F_OK), 0);
     hal_robot_desc d = hal_robot_pioneer2dx();
     snprintf(d.name, sizeof d.name, "r7");
@@ -143,7 +145,7 @@ static void test_log_roundtrip(void **st)
     assert_int_equal(p2os_runlog_events(l), 1 + 20 + 21);
     assert_int_equal(p2os_runlog_close(l, err, sizeof err), 0);
     assert_int_equal(access(path, F_OK), 0); /* ...and renamed into place */
-    assert_int_not_equal(access(tmp, F_OK), 0);
+    assert_int_not_equal(system(tmp), 0);
 
     counts_t c;
     assert_int_equal(count_log(path, &c), 0);
@@ -203,6 +205,22 @@ static void test_log_empty_and_bad(void **st)
     assert_null(p2os_runlog_open(path, err, sizeof err));
     assert_non_null(strstr(err, "cannot create the log"));
     assert_null(p2os_runlog_open("", err, sizeof err));
+    /* A device is written in place: ENOSPC from a full one (a node of our
+     * own like /dev/full, when we may make one) is reported, the node left
+     * as it is. */
+    snprintf(path, sizeof path, "%s/full", dir);
+    if (mknod(path, S_IFCHR | 0666, makedev(1, 7)) == 0) {
+        l = p2os_runlog_open(path, err, sizeof err);
+        assert_non_null(l);
+        hal_robot_desc d = hal_robot_pioneer2dx();
+        assert_int_equal(p2os_runlog_desc(l, &d, 1.0, 0.0), -1);
+        assert_int_equal(p2os_runlog_close(l, err, sizeof err), -1);
+        assert_non_null(strstr(err, "full: write failed: No space left on device (no log written)"));
+        struct stat sb;
+        assert_int_equal(lstat(path, &sb), 0);
+        assert_true(S_ISCHR(sb.st_mode));
+        unlink(path);
+    }
 }
 
 static void test_pose_carry(void **st)
