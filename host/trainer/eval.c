@@ -94,19 +94,20 @@ static int eval_png(const world_t *w, sim_t *s, eval_robot_t *r, int n, uint64_t
              sim_time(s));
     render_caption(pic, caption);
     snprintf(path, sizeof path, "%s/%s.png", dir, w->name);
-    int rc = render_save_png(pic, path, err, errlen);
+    int rc = render_save_png(pic, path, err, errlen) == 0 ? 0 : EVAL_ERR_IO;
     render_end(pic);
     return rc;
 }
 
-/* A directory for pictures: made when missing; 0, or -1 with err. */
+/* A directory for pictures: made when missing; 0, or with err EVAL_ERR_IO
+ * (it cannot be made) or -1 (the name is a file: a wrong argument). */
 static int eval_mkdir(const char *dir, char *err, size_t errlen)
 {
     struct stat sb;
     if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
         snprintf(err, errlen, "%s:0: cannot create the directory (%s); expected a writable place "
                  "for the pictures", dir, strerror(errno));
-        return -1;
+        return EVAL_ERR_IO;
     }
     if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
         snprintf(err, errlen, "%s:0: not a directory; expected a directory for the pictures", dir);
@@ -126,7 +127,7 @@ static int eval_frame(render_t *pic, const world_t *w, sim_t *s, const eval_robo
     snprintf(caption, sizeof caption, "%s, seed %llu, t = %.1f s", w->name,
              (unsigned long long)seed, sim_time(s));
     render_caption(pic, caption);
-    return render_save_frame(pic, dir, index, err, errlen);
+    return render_save_frame(pic, dir, index, err, errlen) == 0 ? 0 : EVAL_ERR_IO;
 }
 
 /* How one robot's run ended. */
@@ -278,13 +279,13 @@ static int eval_one(const world_t *w, const clear_index *ci, const ctl_rules_t *
     int frame = 0, steps = 0, every = o->frame_every > 0 ? o->frame_every : 10;
     if (frames_dir != NULL) {
         snprintf(fdir, sizeof fdir, "%s/%s", frames_dir, w->name);
-        pic = (eval_mkdir(frames_dir, err, errlen) == 0 && eval_mkdir(fdir, err, errlen) == 0)
-                  ? render_begin(w, o->px_per_m > 0 ? o->px_per_m : 40.0, err, errlen)
-                  : NULL;
+        int dirs = eval_mkdir(frames_dir, err, errlen);
+        dirs = dirs == 0 ? eval_mkdir(fdir, err, errlen) : dirs;
+        pic = dirs == 0 ? render_begin(w, o->px_per_m > 0 ? o->px_per_m : 40.0, err, errlen) : NULL;
         if (pic == NULL) {
             free(r);
             sim_destroy(s);
-            return -1;
+            return dirs == 0 ? -1 : dirs;
         }
     }
     int remaining = n;
@@ -412,10 +413,11 @@ int eval_world_robots(const world_t *w, const char *name, const ctl_rules_t *rul
     for (int k = 1; k <= o->seeds; k++) {
         const char *png = (k == 1) ? o->png_dir : NULL;
         const char *frames = (k == 1) ? o->frames_dir : NULL;
-        if (eval_one(w, ci, rules, o, o->seed_base + (uint64_t)k, png, frames, out,
-                     m > 0 ? robots : NULL, m, err, errlen) != 0) {
+        int rc = eval_one(w, ci, rules, o, o->seed_base + (uint64_t)k, png, frames, out,
+                          m > 0 ? robots : NULL, m, err, errlen);
+        if (rc != 0) {
             clear_free(ci);
-            return -1;
+            return rc; /* -1, or EVAL_ERR_IO */
         }
     }
     clear_free(ci);

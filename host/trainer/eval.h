@@ -52,7 +52,13 @@ typedef struct {
 /* Runs that neither reached the goal nor collided: they ran out of time. */
 int eval_timeouts(const eval_result_t *r);
 
-/* Score rules on one world; name labels the result. 0, or -1 with err. */
+/* What eval_world and eval_world_robots return when the pictures or frames
+ * (--png, --frames, --png-failures) could not be written: the programs
+ * exit 3 for it, 1 for the other errors (-1). */
+#define EVAL_ERR_IO (-2)
+
+/* Score rules on one world; name labels the result. 0, or -1 or
+ * EVAL_ERR_IO with err. */
 int eval_world(const world_t *w, const char *name, const ctl_rules_t *rules,
                const eval_opts_t *o, eval_result_t *out, char *err, size_t errlen);
 

@@ -150,8 +150,9 @@ static int draw_failures(const eval_suite_opts_t *so, pool_t *p, eval_suite_resu
             continue;
         }
         job_t again = *j;
-        if (score_world(p, &again, &o, err, n) != 0) {
-            return -1;
+        int rc = score_world(p, &again, &o, err, n);
+        if (rc != 0) {
+            return rc; /* EVAL_ERR_IO: a picture not written */
         }
         drawn[j->slot]++;
         out->pictures++;

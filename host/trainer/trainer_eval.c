@@ -125,7 +125,9 @@ static void eval_usage(FILE *f)
             "  --seeds N          simulations per world (1 with --suite)\n"
             "\n"
             "Exit codes: 0 done, 1 bad rule file, world or suite file, 2 bad command line\n"
-            "(an unknown suite, family or split among them).\n",
+            "(an unknown suite, family or split among them), 3 a picture or frame could\n"
+            "not be written (each is written atomically: a temporary file renamed into\n"
+            "place).\n",
             EVAL_MAX_WORLDS, EVAL_SUITE_PNG_PER_FAMILY);
 }
 
@@ -304,11 +306,14 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
     for (int i = 0; i < n_worlds && rc == TRAINER_EXIT_OK; i++) {
         world_t w;
         world_init(&w);
-        if (world_load_arg(&w, wl->name[i], err, sizeof err) != 0 ||
-            eval_world_robots(&w, w.name, &rules, &o, &res[i], scratch, WORLD_MAX_ROBOTS,
-                              &n_rob[i], err, sizeof err) != 0) {
+        int erc = world_load_arg(&w, wl->name[i], err, sizeof err);
+        if (erc == 0) {
+            erc = eval_world_robots(&w, w.name, &rules, &o, &res[i], scratch, WORLD_MAX_ROBOTS,
+                                    &n_rob[i], err, sizeof err);
+        }
+        if (erc != 0) {
             fprintf(stderr, "%s\n", err);
-            rc = TRAINER_EXIT_INPUT;
+            rc = erc == EVAL_ERR_IO ? TRAINER_EXIT_IO : TRAINER_EXIT_INPUT;
         } else {
             eval_result_t *more = realloc(rob, (n_rob_all + (size_t)n_rob[i] + 1) * sizeof *rob);
             if (more == NULL) {

@@ -118,10 +118,11 @@ int trainer_suite_run(const trainer_suite_args_t *a, eval_opts_t *o, const ctl_r
     }
     eval_suite_result_t *res = malloc(sizeof *res);
     char err[512];
-    if (res == NULL || eval_suite(&so, o, rules, res, err, sizeof err) != 0) {
+    int erc = res == NULL ? -1 : eval_suite(&so, o, rules, res, err, sizeof err);
+    if (erc != 0) {
         fprintf(stderr, "trainer eval: %s\n", res == NULL ? "out of memory" : err);
         free(res);
-        return TRAINER_EXIT_INPUT;
+        return erc == EVAL_ERR_IO ? TRAINER_EXIT_IO : TRAINER_EXIT_INPUT;
     }
     if (json) {
         eval_suite_print_json(stdout, &so, res);

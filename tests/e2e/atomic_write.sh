@@ -2,7 +2,8 @@
 # tests/e2e/atomic_write.sh: the programs' outputs through the atomic writer
 # (host/io/aw.h). ./sim png -o /dev/full exits 3 with ENOSPC and leaves the
 # device node alone (it used to rename a PNG over it, as root, and exit 0);
-# so do --write-world, fgplot and fgctl --log (a run with the p2os emulator).
+# so do --write-world, fgplot, trainer eval --png and fgctl --log (a run
+# with the p2os emulator).
 # Outputs through a symbolic link land in its target, the link left a link;
 # a FIFO and - are written in place. The full device is tried on a node of
 # our own first (c 1 7, as root), and /dev/full only when that one survived.
@@ -79,6 +80,16 @@ check "the FIFO is still a FIFO and the reader got the world" $?
 cmp -s "$tmp/dash.world" "$tmp/open.world"; check "-o - writes standard output" $?
 "$FCLC" rules/expert.fcl -o - --prefix nav_x >"$tmp/dash.c"
 cmp -s "$tmp/dash.c" "$tmp/direct.c"; check "fclc -o - writes the same tables to standard output" $?
+
+# ---- trainer eval --png: WORLD.png a link to a full device, exit 3 ----
+if [ -c "$tmp/full" ] && is_full "$tmp/full"; then
+  mkdir "$tmp/png" && ln -s ../full "$tmp/png/open.png"
+  ./trainer eval --world open --png "$tmp/png" >/dev/null 2>"$tmp/err"; rc=$?
+  check "trainer eval --png on a full device: exit 3 (got $rc)" "$([ $rc = 3 ]; echo $?)"
+  grep -q "open.png: write failed: No space left on device" "$tmp/err"
+  check "trainer eval says the picture failed" $?
+  [ -L "$tmp/png/open.png" ] && is_full "$tmp/full"; check "the link and the device are left" $?
+fi
 
 # ---- fgctl --log on a full device: the run ends (time limit), exit 3 ----
 if [ -c "$tmp/full" ] && is_full "$tmp/full"; then
