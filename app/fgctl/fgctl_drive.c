@@ -303,7 +303,8 @@ int fgctl_drive(int argc, char **argv)
     free(file);
     /* A run that ended as asked (goal, signal, time limit) but lost its log
      * says so; a failed run keeps the code that says why it failed. */
-    if (output_failed && (rc == FGCTL_EXIT_OK || rc == FGCTL_EXIT_SIGNAL || rc == FGCTL_EXIT_TIME)) {
+    int ended = rc == FGCTL_EXIT_OK || rc == FGCTL_EXIT_SIGNAL || rc == FGCTL_EXIT_TIME;
+    if (output_failed && ended) {
         rc = FGCTL_EXIT_IO;
     }
     return rc;

@@ -215,7 +215,8 @@ static void test_log_empty_and_bad(void **st)
         hal_robot_desc d = hal_robot_pioneer2dx();
         assert_int_equal(p2os_runlog_desc(l, &d, 1.0, 0.0), -1);
         assert_int_equal(p2os_runlog_close(l, err, sizeof err), -1);
-        assert_non_null(strstr(err, "full: write failed: No space left on device (no log written)"));
+        assert_non_null(
+            strstr(err, "full: write failed: No space left on device (no log written)"));
         struct stat sb;
         assert_int_equal(lstat(path, &sb), 0);
         assert_true(S_ISCHR(sb.st_mode));
