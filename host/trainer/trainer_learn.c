@@ -44,7 +44,8 @@ static void learn_usage(FILE *f)
         "\n"
         "What to learn:\n"
         "  --base BG|BL|BR        the rule base (BG); it picks the training world\n"
-        "  --world FILE|NAME      training world (train-bg, train-bl, train-br by base)\n"
+        "  --world FILE|NAME      training world (BG: the suite nav's train split, as\n"
+        "                         --suite nav; BL: train-bl; BR: train-br)\n"
         "                         gen:A-B: every episode its own generated world gen-K,\n"
         "                         K drawn from A..B (docs/world-format.md);\n"
         "                         suite:FAMILY,...: every episode a train world of one of\n"
@@ -77,7 +78,8 @@ static void learn_usage(FILE *f)
         "                         validation worlds val-doors, val-posts, val-trap,\n"
         "                         val-bend (val), or on the suite's validation split\n"
         "                         (suite: the families that exercise the base, the\n"
-        "                         worlds after the 5 the closing comparison runs on)\n"
+        "                         worlds after the 5 the closing comparison runs on);\n"
+        "                         BG suite, BL and BR train\n"
         "  --keep-last            write the last rules, not the best checked\n"
         "\n"
         "Reward (lcs_reward, docs/lcs.md; shaping: docs/trainer.md):\n"
@@ -454,6 +456,9 @@ int trainer_learn(int argc, char **argv)
         }
     }
     learn_def_t d = learn_default_def((nav_base_t)base);
+    if (base == NAV_BG) {
+        d.check = LEARN_CHECK_SUITE; /* docs/trainer.md: chosen on validation, seeds 1-6 */
+    }
     if (td) {
         learn_def_td(&d); /* the options below change it further */
     }
@@ -710,6 +715,9 @@ int trainer_learn(int argc, char **argv)
         fprintf(stderr, "trainer: --seed %llu with --runs %llu: the seeds pass %u\n", seed, runs,
                 UINT32_MAX);
         return TRAINER_EXIT_USAGE;
+    }
+    if (base == NAV_BG && suite_arg == NULL && world_spec == NULL && pop_in == NULL) {
+        suite_arg = "nav"; /* BG's default: the suite's train split (docs/trainer.md) */
     }
     char suite_spec[LEARN_SPEC_MAX];
     if (suite_arg != NULL && suite_world_spec(suite_arg, world_spec, (nav_base_t)base, suite_spec,

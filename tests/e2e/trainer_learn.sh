@@ -28,7 +28,9 @@ for b in BG BL BR; do
   check "$b: fgctl infer runs the learned block" $?
   grep -q "^base $b$" "$tmp/$b.pop"; check "$b: the population names its base" $?
 done
-grep -q '^learned BG in train-bg' "$tmp/BG.out"; check "the summary names the base and the world" $?
+grep -q '^learned BG in suite:doors,posts,clutter,clutter-lm,traps ' "$tmp/BG.out"
+check "the summary names the base and the world (BG: the suite's train split by default)" $?
+grep -q '^learned BL in train-bl ' "$tmp/BL.out"; check "BL's default world is train-bl" $?
 
 # ---- determinism ----
 $T --episodes 6 --time-limit 30 --seed 7 $Q -o "$tmp/d1.fcl" >/dev/null 2>&1
@@ -62,7 +64,9 @@ check "--check val exits 0" $?
 grep -q 'runs of the whole controller on the validation worlds' "$tmp/v.out"
 check "--check val: the summary says what was checked" $?
 grep -q '^check val$' "$tmp/v.pop"; check "--check val is saved in the population" $?
-grep -q '^check train$' "$tmp/u.pop"; check "the default check is saved as train" $?
+grep -q '^check suite$' "$tmp/u.pop"; check "BG's default check is saved as suite" $?
+grep -q '^world suite:doors,posts,clutter,clutter-lm,traps$' "$tmp/u.pop"
+check "BG's default world is saved as the suite's families" $?
 $T --episodes 2 --time-limit 30 --seed 7 --check val --check-every 2 --check-episodes 1 $Q \
    -o "$tmp/v2.fcl" >/dev/null 2>&1
 $T --population "$tmp/v2.pop" --episodes 4 $Q -o "$tmp/v3.fcl" >/dev/null 2>&1
