@@ -336,7 +336,7 @@ static int check_families(nav_base_t base, suite_def *nav, eval_suite_opts_t *so
     char spec[LEARN_SPEC_MAX];
     int fam[LEARN_SUITE_MAX_FAMILIES], n = 0;
     if (suite_builtin(nav, "nav", err, errlen) != 0 ||
-        learn_suite_spec(base, nav, spec, sizeof spec, err, errlen) != 0 ||
+        learn_suite_spec(base, nav, 0, spec, sizeof spec, err, errlen) != 0 ||
         learn_suite_parse(spec, fam, &n) != 1) {
         return -1;
     }

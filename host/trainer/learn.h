@@ -332,6 +332,10 @@ typedef struct {
     world_t *scratch;
     /* the episode (read-only for the caller) */
     struct sim *sim;          /* NULL between episodes */
+    int robot;                /* the learning robot's index in the episode's world */
+    int n_robots;             /* the world's robots: the others are peers */
+    nav_ctrl_t *peer;         /* [n_robots] (the learner's slot unused), or NULL */
+    uint8_t *peer_done;       /* [n_robots]: a peer at its goal or halted stands */
     nav_ctrl_t ctrl;
     uint32_t step;            /* control steps run, a halting one too */
     uint32_t max_steps;       /* learn_max_steps(def) */
@@ -343,8 +347,11 @@ typedef struct {
  * sim_seed, the robot at learn_start_pose(env, def, seed, index), the
  * controller set up from nav with the world's goal. With env->gen the world
  * is gen-learn_episode_world(env, seed, index), made in e->scratch (which
- * it replaces), its start and goal those of the generated world. 0, or -1
- * with err (the episode ended). */
+ * it replaces), its start and goal those of the generated world. In a
+ * suite world of several robots (self-play) the learner is one of them,
+ * drawn from (seed, index), and every other robot drives to its own goal
+ * with the same rules, as they are at each step (the table nav's base
+ * points at), from its world start. 0, or -1 with err (the episode ended). */
 int learn_episode_begin(learn_episode_t *e, uint32_t seed, uint32_t index, uint64_t sim_seed,
                         char *err, size_t errlen);
 /* One control step with the rules nav points at now: 0 when it ran (*x is

@@ -4,6 +4,7 @@
  * classifier learner (learn.c: its episodes and checks) and by
  * `./trainer pitt` (pitt.c). */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "host/simulator/sim.h"
@@ -24,7 +25,7 @@ static double unit01(uint64_t *x)
     return (double)(learn_mix64(x) >> 11) / 9007199254740992.0;
 }
 
-enum { SALT_POSE = 0x51, SALT_SIM = 0x5e, SALT_WORLD = 0x57 };
+enum { SALT_POSE = 0x51, SALT_SIM = 0x5e, SALT_WORLD = 0x57, SALT_ROBOT = 0x52 };
 
 static uint64_t episode_key(uint32_t seed, uint32_t e, uint32_t salt)
 {
@@ -115,14 +116,20 @@ static int fail(char *err, size_t errlen, const char *what)
 }
 
 /* The sensors of the learning robot in the episode's simulation now. */
-static int read_sensors(const learn_episode_t *e, nav_sensors_t *s, char *err, size_t errlen)
+static int robot_sensors(const learn_episode_t *e, int robot, nav_sensors_t *s, char *err,
+                         size_t errlen)
 {
     hal_frame f;
-    const hal_robot_desc *d = sim_robot_desc(e->sim, e->env->robot);
-    if (sim_frame(e->sim, e->env->robot, &f) != HAL_OK || hal_frame_to_nav(&f, d, s) != HAL_OK) {
+    const hal_robot_desc *d = sim_robot_desc(e->sim, robot);
+    if (sim_frame(e->sim, robot, &f) != HAL_OK || hal_frame_to_nav(&f, d, s) != HAL_OK) {
         return fail(err, errlen, "the robot's frame does not fit the controller");
     }
     return 0;
+}
+
+static int read_sensors(const learn_episode_t *e, nav_sensors_t *s, char *err, size_t errlen)
+{
+    return robot_sensors(e, e->robot, s, err, errlen);
 }
 
 /* The nearest reading for the danger zone: the side groups' readings count
@@ -145,7 +152,7 @@ static fx_q16_t nearest(const nav_def_t *d, const nav_sensors_t *s)
 /* The goal's distance (m) and bearing from the heading (degrees), truth. */
 static double goal_dist(const learn_episode_t *e, fx_q16_t *bearing_deg)
 {
-    sim_pose p = sim_truth_pose(e->sim, e->env->robot);
+    sim_pose p = sim_truth_pose(e->sim, e->robot);
     double b = (atan2(e->goal_y - p.y, e->goal_x - p.x) - p.theta) * 180.0 / M_PI;
     b = fmod(b, 360.0);
     if (b > 180.0) {
@@ -187,6 +194,62 @@ static int episode_world(const learn_env_t *env, uint32_t seed, uint32_t index, 
     return world_gen(scratch, &gd, learn_episode_world(env, seed, index), err, errlen);
 }
 
+/* The other robots of the episode's world (env->robot learns), each
+ * driving to its goal from its world start with the learner's rules. */
+static int peers_begin(learn_episode_t *e, const learn_env_t *env, char *err, size_t errlen)
+{
+    e->n_robots = env->world->n_robots;
+    if (e->n_robots < 2) {
+        return 0;
+    }
+    e->peer = calloc((size_t)e->n_robots, sizeof *e->peer);
+    e->peer_done = calloc((size_t)e->n_robots, 1);
+    if (e->peer == NULL || e->peer_done == NULL) {
+        return fail(err, errlen, "out of memory");
+    }
+    nav_base_t b = e->def->base;
+    for (int i = 0; i < e->n_robots; i++) {
+        learn_env_t pe = *env;
+        pe.robot = i;
+        nav_def_t nd;
+        if (i == env->robot) {
+            continue;
+        }
+        if (learn_nav_def(&pe, b, e->nav->base[b], &nd, err, errlen) != 0 ||
+            nav_init(&e->peer[i], &nd) != NAV_OK) {
+            return fail(err, errlen, "a peer's controller could not be set up");
+        }
+        const world_robot *wr = &env->world->robot[i];
+        nav_set_goal(&e->peer[i], hal_to_q16(wr->goal_x), hal_to_q16(wr->goal_y));
+    }
+    return 0;
+}
+
+/* One step of every peer still driving: its command for the step to come. */
+static int peers_step(learn_episode_t *e, char *err, size_t errlen)
+{
+    for (int i = 0; e->peer != NULL && i < e->n_robots; i++) {
+        if (i == e->robot || e->peer_done[i]) {
+            continue;
+        }
+        nav_sensors_t s;
+        nav_command_t cmd;
+        if (robot_sensors(e, i, &s, err, errlen) != 0) {
+            return -1;
+        }
+        nav_step(&e->peer[i], &s, &cmd);
+        hal_cmd hc = {0.0, 0.0};
+        if (cmd.status == NAV_RUNNING) {
+            hc.v = (double)cmd.v / 65536.0;
+            hc.w = (double)cmd.w_deg / 65536.0 * M_PI / 180.0;
+        } else {
+            e->peer_done[i] = 1;
+        }
+        (void)sim_set_cmd(e->sim, i, &hc);
+    }
+    return 0;
+}
+
 int learn_episode_begin(learn_episode_t *e, uint32_t seed, uint32_t index, uint64_t sim_seed,
                         char *err, size_t errlen)
 {
@@ -200,8 +263,13 @@ int learn_episode_begin(learn_episode_t *e, uint32_t seed, uint32_t index, uint6
         genv = *env;
         genv.world = e->scratch;
         genv.robot = 0;
+        if (env->gen == LEARN_GEN_SUITE && e->scratch->n_robots > 1) {
+            genv.robot = (int)(episode_key(seed, index, SALT_ROBOT) %
+                               (uint64_t)e->scratch->n_robots);
+        }
         env = &genv;
     }
+    e->robot = env->robot;
     const world_robot *wr = &env->world->robot[env->robot];
     sim_def sd = sim_default_def();
     sd.control_dt = e->def->control_dt;
@@ -218,6 +286,10 @@ int learn_episode_begin(learn_episode_t *e, uint32_t seed, uint32_t index, uint6
     if (sim_reset_robot(e->sim, env->robot, &p) != HAL_OK) {
         learn_episode_end(e);
         return fail(err, errlen, "the robot could not be put at its start");
+    }
+    if (env->gen == LEARN_GEN_SUITE && peers_begin(e, env, err, errlen) != 0) {
+        learn_episode_end(e);
+        return -1;
     }
     /* The suite's families mix robot models (a Labmate in clutter-lm): the
      * controller is set up for this episode's robot, the learned table the
@@ -237,7 +309,7 @@ int learn_episode_begin(learn_episode_t *e, uint32_t seed, uint32_t index, uint6
         return fail(err, errlen, "the controller could not be set up");
     }
     nav_set_goal(&e->ctrl, hal_to_q16(e->goal_x), hal_to_q16(e->goal_y));
-    e->coll_before = sim_collisions(e->sim, e->env->robot);
+    e->coll_before = sim_collisions(e->sim, e->robot);
     return 0;
 }
 
@@ -247,12 +319,16 @@ void learn_episode_end(learn_episode_t *e)
         sim_destroy(e->sim);
     }
     e->sim = NULL;
+    free(e->peer);
+    free(e->peer_done);
+    e->peer = NULL;
+    e->peer_done = NULL;
 }
 
 int learn_episode_step(learn_episode_t *e, learn_outcome_t *x, nav_status_t *halted, char *err,
                        size_t errlen)
 {
-    const int robot = e->env->robot;
+    const int robot = e->robot;
     const nav_def_t *nd = &e->ctrl.def;
     nav_sensors_t s0, s1;
     if (read_sensors(e, &s0, err, errlen) != 0) {
@@ -274,6 +350,9 @@ int learn_episode_step(learn_episode_t *e, learn_outcome_t *x, nav_status_t *hal
     }
     hal_cmd hc = {(double)cmd.v / 65536.0, (double)cmd.w_deg / 65536.0 * M_PI / 180.0};
     (void)sim_set_cmd(e->sim, robot, &hc);
+    if (peers_step(e, err, errlen) != 0) {
+        return -1;
+    }
     sim_step(e->sim, e->def->control_dt);
     if (read_sensors(e, &s1, err, errlen) != 0) {
         return -1;

@@ -783,7 +783,7 @@ static int rd_all(rd_t *r, learn_pop_t *p)
                        p->world);
     }
     if (learn_suite_parse(p->world, fam, &n_fam) < 0) {
-        return rd_fail(r, "world '%s': not suite:FAMILY,... of single-robot suite families",
+        return rd_fail(r, "world '%s': not suite:FAMILY,... of suite families",
                        p->world);
     }
     if (rd_hex(r, "world_hash", &p->world_hash) != 0 ||

@@ -5,21 +5,6 @@
 
 #include "host/trainer/learn_suite.h"
 
-static int single_robot(int family)
-{
-    suite_def single;
-    char err[64];
-    if (suite_builtin(&single, "single", err, sizeof err) != 0) {
-        return 0;
-    }
-    for (int i = 0; i < single.n; i++) {
-        if (single.family[i] == family) {
-            return 1;
-        }
-    }
-    return 0;
-}
-
 int learn_suite_parse(const char *spec, int *fam, int *n)
 {
     size_t pl = strlen(LEARN_SUITE_PREFIX);
@@ -41,7 +26,7 @@ int learn_suite_parse(const char *spec, int *fam, int *n)
         for (int i = 0; i < *n; i++) {
             f = fam[i] == f ? -1 : f;
         }
-        if (f < 0 || !single_robot(f)) {
+        if (f < 0) {
             return -1;
         }
         fam[(*n)++] = f;
@@ -53,15 +38,17 @@ int learn_suite_parse(const char *spec, int *fam, int *n)
     return *n > 0 ? 1 : -1;
 }
 
-int learn_suite_spec(nav_base_t base, const suite_def *s, char *out, size_t len, char *err,
-                     size_t errlen)
+int learn_suite_spec(nav_base_t base, const suite_def *s, int self_play, char *out, size_t len,
+                     char *err, size_t errlen)
 {
-    static const char *const bg[] = {"doors", "posts", "clutter", "clutter-lm", "traps", NULL};
-    static const char *const wall[] = {"walls", "corridors", "doors", "traps", NULL};
+    static const char *const bg[] = {"doors", "posts", "clutter", "clutter-lm", "traps",
+                                     "head-on", "junction", "swap", "overtake", NULL};
+    static const char *const wall[] = {"walls", "corridors", "doors", "traps",
+                                       "head-on", "junction", "swap", "overtake", NULL};
     const char *const *want = base == NAV_BG ? bg : wall;
     size_t at = (size_t)snprintf(out, len, "%s", LEARN_SUITE_PREFIX);
     int n = 0;
-    for (int k = 0; want[k] != NULL; k++) {
+    for (int k = 0; want[k] != NULL && (self_play || k < (base == NAV_BG ? 5 : 4)); k++) {
         int f = suite_family_find(want[k]);
         for (int i = 0; i < s->n && f >= 0; i++) {
             if (s->family[i] == f && at < len) {

@@ -49,11 +49,15 @@ static void learn_usage(FILE *f)
         "                         gen:A-B: every episode its own generated world gen-K,\n"
         "                         K drawn from A..B (docs/world-format.md);\n"
         "                         suite:FAMILY,...: every episode a train world of one of\n"
-        "                         those single-robot suite families (docs/suite.md)\n"
+        "                         those suite families (docs/suite.md; in a world of\n"
+        "                         several robots the others drive with the same rules)\n"
         "  --suite NAME|FILE      learn on the suite's train split: --world suite: with its\n"
         "                         families that exercise the base (BG: doors, posts,\n"
         "                         clutter, clutter-lm, traps; BL, BR: walls, corridors,\n"
         "                         doors, traps)\n"
+        "  --self-play            with --suite: its multi-robot families too (head-on,\n"
+        "                         junction, swap, overtake), the other robots driving\n"
+        "                         with the same rules\n"
         "  --robot NAME           the world's robot that learns (the first)\n"
         "  --init FILE.fcl        start from this file's block of the base; its other\n"
         "                         blocks go into the output (default: random messages,\n"
@@ -342,8 +346,8 @@ static int vote_runs(const learn_job_t *jobs, int n, nav_base_t base, int eval_s
 
 /* --suite NAME|FILE: the spec of its families that exercise base into out;
  * 0, or -1 after a message (a bad suite, --world given as well). */
-static int suite_world_spec(const char *arg, const char *world, nav_base_t base, char *out,
-                            size_t len)
+static int suite_world_spec(const char *arg, const char *world, nav_base_t base, int self_play,
+                            char *out, size_t len)
 {
     char err[256];
     suite_def s;
@@ -352,7 +356,7 @@ static int suite_world_spec(const char *arg, const char *world, nav_base_t base,
         return -1;
     }
     if (suite_load_arg(&s, arg, err, sizeof err) != 0 ||
-        learn_suite_spec(base, &s, out, len, err, sizeof err) != 0) {
+        learn_suite_spec(base, &s, self_play, out, len, err, sizeof err) != 0) {
         fprintf(stderr, "trainer: --suite %s: %s\n", arg, err);
         return -1;
     }
@@ -370,7 +374,7 @@ enum {
     O_SIGMA, O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM, O_PMR, O_REPLACE,
     O_NO_GA_COLL, O_NO_PROGRESS, O_MARGIN, O_RUNS, O_KEEP, O_POP_OUT, O_EVAL_SEEDS,
     O_SAVE_EVERY, O_STOP_AFTER, O_CHECK_EVERY, O_CHECK_EPISODES, O_CHECK, O_KEEP_LAST, O_SHAPING,
-    O_DISCOUNT, O_LEARNER, O_COMBINE, O_SUITE, O_LAST
+    O_DISCOUNT, O_LEARNER, O_COMBINE, O_SUITE, O_SELF_PLAY, O_LAST
 };
 
 int trainer_learn(int argc, char **argv)
@@ -411,6 +415,7 @@ int trainer_learn(int argc, char **argv)
         {"pop", required_argument, NULL, O_POP_OUT},
         {"eval-seeds", required_argument, NULL, O_EVAL_SEEDS},
         {"suite", required_argument, NULL, O_SUITE},
+        {"self-play", no_argument, NULL, O_SELF_PLAY},
         {"save-every", required_argument, NULL, O_SAVE_EVERY},
         {"stop-after", required_argument, NULL, O_STOP_AFTER},
         {"check-every", required_argument, NULL, O_CHECK_EVERY},
@@ -619,6 +624,7 @@ int trainer_learn(int argc, char **argv)
         case O_POP_OUT: pop_out = optarg; break;
         case O_EVAL_SEEDS: bad = count("--eval-seeds", optarg, 0, 1000, &eval_seeds); break;
         case O_SUITE: suite_arg = optarg; break;
+        case O_SELF_PLAY: break; /* given[] holds it */
         case O_SAVE_EVERY: bad = count("--save-every", optarg, 0, LEARN_MAX_EPISODES, &save_every); break;
         case O_STOP_AFTER: {
             char *end;
@@ -720,7 +726,12 @@ int trainer_learn(int argc, char **argv)
         suite_arg = "nav"; /* BG's default: the suite's train split (docs/trainer.md) */
     }
     char suite_spec[LEARN_SPEC_MAX];
-    if (suite_arg != NULL && suite_world_spec(suite_arg, world_spec, (nav_base_t)base, suite_spec,
+    if (given[O_SELF_PLAY] && suite_arg == NULL) {
+        fprintf(stderr, "trainer: --self-play goes with --suite NAME (BG's default)\n");
+        return TRAINER_EXIT_USAGE;
+    }
+    if (suite_arg != NULL && suite_world_spec(suite_arg, world_spec, (nav_base_t)base,
+                                              given[O_SELF_PLAY], suite_spec,
                                               sizeof suite_spec) != 0) {
         return TRAINER_EXIT_USAGE;
     }

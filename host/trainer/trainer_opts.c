@@ -82,7 +82,7 @@ int trainer_opt_common(const char *prog, int c, const char *arg, trainer_common_
         }
         if (learn_suite_parse(arg, fam, &n) < 0) {
             return trainer_opt_bad(prog, "--world", arg,
-                                   "suite:FAMILY,... with single-robot suite families, each "
+                                   "suite:FAMILY,... with suite families, each "
                                    "once (docs/suite.md)");
         }
         o->world = arg;
@@ -224,7 +224,7 @@ int trainer_load_world(const char *spec, const char *robot, trainer_inputs_t *in
     in->env.gen_last = last;
     if (range < 0 || suite < 0) { /* callers check first; a last guard */
         snprintf(err, errlen, range < 0 ? "world '%s': not a range of generated worlds; "
-                 WORLD_GEN_RANGE_EXPECTED : "world '%s': not suite:FAMILY,... of single-robot "
+                 WORLD_GEN_RANGE_EXPECTED : "world '%s': not suite:FAMILY,... of "
                  "suite families", spec);
         return -1;
     }

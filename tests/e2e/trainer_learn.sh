@@ -355,15 +355,25 @@ check "--suite single, BL: walls, corridors, doors, traps" \
 $T --population "$tmp/su1.pop" --episodes 40 $Q -o "$tmp/su3.fcl" >/dev/null 2>&1
 check "--suite: a run resumes from its population" \
   "$(is "$(grep '^episodes ' "$tmp/su3.pop")" "episodes 40")"
-for bad in "--suite nope" "--suite multi" "--suite nav --world open" "--world suite:swap" \
+for bad in "--suite nope" "--base BL --suite multi" "--suite nav --world open" "--world suite:lobby" \
            "--world suite:doors,doors" "--world suite:"; do
   # shellcheck disable=SC2086 # the words of $bad
   $T $bad --episodes 1 $Q -o "$tmp/subad.fcl" >/dev/null 2>&1
   check "refused with exit 2: $bad" "$(is $? 2)"
 done
-$T --world suite:swap --episodes 1 $Q -o "$tmp/subad.fcl" >/dev/null 2>"$tmp/su.err"
-grep -q "trainer: --world 'suite:swap': expected suite:FAMILY,... with single-robot suite families" "$tmp/su.err"
-check "--world suite:swap: the message says what a suite spec is" $?
+$T --world suite:lobby --episodes 1 $Q -o "$tmp/subad.fcl" >/dev/null 2>"$tmp/su.err"
+grep -q "trainer: --world 'suite:lobby': expected suite:FAMILY,... with suite families" "$tmp/su.err"
+check "--world suite:lobby: the message says what a suite spec is" $?
+# self-play: a multi-robot family learns, the other robots driving
+$T --world suite:swap --episodes 3 --time-limit 20 $Q -o "$tmp/sw.fcl" >"$tmp/sw.out" 2>&1
+check "--world suite:swap: learns (self-play)" $?
+grep -q '^world suite:swap$' "$tmp/sw.pop"; check "--world suite:swap: saved in the population" $?
+$T --self-play --episodes 2 --time-limit 20 $Q -o "$tmp/sp.fcl" >/dev/null 2>&1
+check "--self-play, BG: the suite's multi-robot families too" \
+  "$(is "$(grep '^world ' "$tmp/sp.pop")" "world suite:doors,posts,clutter,clutter-lm,traps,head-on,junction,swap,overtake")"
+$T --base BL --self-play --episodes 1 $Q -o "$tmp/spx.fcl" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--self-play goes with --suite" "$tmp/err"
+check "--self-play without --suite (BL): exit 2" $?
 
 echo "trainer-learn: $pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -222,7 +222,7 @@ static void test_suite_worlds(void **state)
     assert_int_equal(learn_suite_parse("suite:", fam, &n), -1);
     assert_int_equal(learn_suite_parse("suite:doors,", fam, &n), -1);
     assert_int_equal(learn_suite_parse("suite:doors,doors", fam, &n), -1);
-    assert_int_equal(learn_suite_parse("suite:swap", fam, &n), -1); /* several robots */
+    assert_int_equal(learn_suite_parse("suite:swap", fam, &n), 1); /* several robots: self-play */
     assert_int_equal(learn_suite_parse("suite:lobby", fam, &n), -1);
     test_env_t *t = test_env_new("doors-1");
     t->env.gen = LEARN_GEN_SUITE;
@@ -625,6 +625,55 @@ static void test_validation_check(void **state)
     test_env_free(t);
 }
 
+/* Self-play: in a suite world of several robots one of them learns, drawn
+ * per episode, and every other robot drives to its goal with the same
+ * rules; a single-robot world has no peers. */
+static void test_self_play(void **state)
+{
+    (void)state;
+    test_env_t *t = test_env_new("train-bg");
+    t->env.gen = LEARN_GEN_SUITE;
+    assert_int_equal(learn_suite_parse("suite:swap", t->env.fam, &t->env.n_fam), 1);
+    learn_def_t d = test_def(NAV_BG, 1);
+    nav_def_t nd;
+    char err[RB_ERR_MAX];
+    world_t scratch;
+    world_init(&scratch);
+    ctl_rules_t expert;
+    assert_int_equal(ctl_rules_from_file(&t->rules, "expert", &expert, err, sizeof err), 0);
+    int seen[WORLD_MAX_ROBOTS] = {0}, moved = 0;
+    for (uint32_t i = 0; i < 12; i++) {
+        learn_env_t first = t->env;
+        first.world = t->env.world; /* learn_nav_def's shape; the episode sets its own */
+        assert_int_equal(learn_nav_def(&first, NAV_BG, expert.base[NAV_BG], &nd, err, sizeof err), 0);
+        learn_episode_t e = {.env = &t->env, .def = &d, .nav = &nd, .scratch = &scratch};
+        assert_int_equal(learn_episode_begin(&e, 3, i, learn_sim_seed(3, i), err, sizeof err), 0);
+        assert_true(e.n_robots >= 4);
+        assert_non_null(e.peer);
+        seen[e.robot] = 1;
+        int other = e.robot == 0 ? 1 : 0;
+        sim_pose p0 = sim_truth_pose(e.sim, other);
+        learn_outcome_t x;
+        nav_status_t halted;
+        for (int k = 0; k < 20; k++) {
+            if (learn_episode_step(&e, &x, &halted, err, sizeof err) != 0) {
+                break;
+            }
+        }
+        sim_pose p1 = sim_truth_pose(e.sim, other);
+        moved += hypot(p1.x - p0.x, p1.y - p0.y) > 0.05;
+        learn_episode_end(&e);
+    }
+    int learners = 0;
+    for (int i = 0; i < WORLD_MAX_ROBOTS; i++) {
+        learners += seen[i];
+    }
+    assert_true(learners >= 3); /* the learner is drawn, not always the first */
+    assert_true(moved >= 10);   /* the others drive */
+    world_free(&scratch);
+    test_env_free(t);
+}
+
 /* --check suite: the whole controller on the suite's validation split, the
  * base's families, the worlds after the closing comparison's: with the
  * expert's rules checked, the check's successes are eval_suite's there. */
@@ -703,6 +752,7 @@ int main(void)
         cmocka_unit_test(test_bad_setup),
         cmocka_unit_test(test_validation_check),
         cmocka_unit_test(test_suite_check),
+        cmocka_unit_test(test_self_play),
         cmocka_unit_test(test_td_learner),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
