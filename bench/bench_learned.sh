@@ -3,10 +3,20 @@
 # controller learned from scratch as rules/learned.fcl was
 # (tools/learn-controller: 40 learning runs, about 40 minutes on 2 cores),
 # the wall time per base, and its successes on the five single-robot test
-# worlds next to the file the repository carries. Prints figures; asserts
-# nothing about them. BENCH_LEARNED=0 skips it.
+# worlds next to the file the repository carries, then the suite's test
+# split for it, that file and the expert (reported, not chosen on). Prints
+# figures; asserts nothing about them. BENCH_LEARNED=0 skips it.
 set -eu
 cd "$(dirname "$0")/.."
 [ "${BENCH_LEARNED:-1}" = 0 ] && { echo "skipped (BENCH_LEARNED=0)"; exit 0; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 tools/learn-controller -o "$tmp/learned.fcl"
+# The suite's test split, scored for the report only (nothing is chosen on
+# it): the learned controller, rules/learned.fcl and the expert, each with
+# the guard, mean of families and pooled.
+test_split() { # [--rules FILE]
+    ./trainer eval --suite nav --split test --jobs 2 "$@" 2>/dev/null | tail -2 | tr '\n' ' '
+}
+echo "test split, $tmp/learned.fcl: $(test_split --rules "$tmp/learned.fcl")"
+echo "test split, rules/learned.fcl: $(test_split --rules rules/learned.fcl)"
+echo "test split, the expert: $(test_split)"
