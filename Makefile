@@ -33,13 +33,17 @@ SAN := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recove
 # The controller core is the hot path of every host program (and of the
 # benchmarks against fuzzylite): -O3 there. The M4 build is -Os
 # (mk/firmware.mk); both give the same bits (make target-test).
+# The sanitized core checks its contracts (firmware/fw_assert.h): a broken
+# one aborts through firmware/host/fw_assert_host.c, which is in
+# build/san/libfgfw.a; the -O3 core does not (release).
 FW_HOST_OPT := -O3
+FW_CHECKED := -DFW_ASSERT_CHECKED
 $(BUILD)/host/firmware/%.o: firmware/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_COMMON) $(FW_HOST_OPT) $(FW_WARN) -MMD -MP -c $< -o $@
 $(BUILD)/san/firmware/%.o: firmware/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_COMMON) $(FW_WARN) $(SAN) -MMD -MP -c $< -o $@
+	$(CC) $(CFLAGS_COMMON) $(FW_WARN) $(FW_CHECKED) $(SAN) -MMD -MP -c $< -o $@
 $(BUILD)/host/%.o: %.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_COMMON) -MMD -MP -c $< -o $@
@@ -67,7 +71,8 @@ FW_SAN_LIB := $(BUILD)/san/libfgfw.a
 $(FW_HOST_LIB): $(patsubst %.c,$(BUILD)/host/%.o,$(FW_SRCS))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-$(FW_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(FW_SRCS))
+FW_SAN_HANDLER := firmware/host/fw_assert_host.c
+$(FW_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(FW_SRCS) $(FW_SAN_HANDLER))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
