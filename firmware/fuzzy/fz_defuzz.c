@@ -17,6 +17,7 @@
  * fz_cog.h says.
  */
 #include "fz_cog.h"
+#include "../fw_assert.h"
 
 /* One edge of a term as a straight line: the degree at distance dx from
  * the edge's foot, with reciprocal slope r, not clipped except below 0. */
@@ -223,7 +224,10 @@ int fz_cog_sweep(const fz_var_t *v, const fx_q15_t *act, fz_work_t *w, fx_q16_t 
 
 int fz_defuzzify(const fz_engine_t *e, fz_work_t *w, uint8_t o, fx_q16_t *out)
 {
+    FW_REQUIRE(e != NULL && w != NULL && out != NULL);
+    FW_REQUIRE(o < e->n_outputs && e->n_outputs <= FZ_MAX_OUTPUTS);
     const fz_var_t *v = &e->outputs[o];
+    FW_REQUIRE(v->n_terms <= FZ_MAX_TERMS && (v->terms != NULL || v->n_terms == 0u));
     if ((e->chain_outputs & (1u << o)) != 0u) {
         return fz_cog_chain(v, w->act[o], out);
     }

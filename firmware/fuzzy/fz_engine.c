@@ -1,5 +1,6 @@
 /* fz_engine.c: checking an engine's tables, and the whole evaluation. */
 #include "fz.h"
+#include "../fw_assert.h"
 #include "fz_cog.h"
 #include "fz_grid.h"
 
@@ -77,6 +78,8 @@ fz_status_t fz_engine_check(const fz_engine_t *e)
 
 uint32_t fz_eval(const fz_engine_t *e, fz_work_t *w, const fx_q16_t *in, fx_q16_t *out)
 {
+    FW_REQUIRE(e != NULL && w != NULL && in != NULL && out != NULL);
+    FW_REQUIRE(e->n_outputs <= FZ_MAX_OUTPUTS);
     uint32_t fired = 0;
     fz_fuzzify(e, w, in);
     fz_infer(e, w);

@@ -11,6 +11,7 @@
  * so the results are bit for bit the same.
  */
 #include "fz.h"
+#include "../fw_assert.h"
 #include "fz_grid.h"
 
 /* Rule r fires at `fire` (> 0): weight it and raise its conclusions. */
@@ -22,6 +23,7 @@ static inline void fz_conclude(const fz_engine_t *e, fz_work_t *w, uint32_t r, f
     const uint8_t *ro = &e->rule_out[(size_t)r * e->n_outputs];
     for (uint32_t o = 0; o < e->n_outputs; o++) {
         uint8_t t = ro[o];
+        FW_REQUIRE(t == FZ_NONE || t < e->outputs[o].n_terms);
         if (t != FZ_NONE && fire > w->act[o][t]) {
             w->act[o][t] = fire;
         }
@@ -38,6 +40,7 @@ static void fz_infer_scan(const fz_engine_t *e, fz_work_t *w)
         fx_q15_t fire = FX_Q15_ONE;
         for (uint32_t i = 0; i < n_in && fire > 0; i++) {
             uint8_t t = ri[i];
+            FW_REQUIRE(t == FZ_ANY || t < e->inputs[i].n_terms);
             if (t != FZ_ANY) {
                 fx_q15_t d = w->mu[i][t];
                 fire = d < fire ? d : fire;
@@ -85,7 +88,9 @@ static void fz_infer_grid(const fz_engine_t *e, fz_work_t *w)
             fire = mu[j][t] < fire ? mu[j][t] : fire;
             cell += t * stride[j];
         }
+        FW_ASSERT(cell < size);
         uint16_t r = e->rule_grid[cell];
+        FW_REQUIRE(r == FZ_NO_RULE || r < e->n_rules);
         if (r != FZ_NO_RULE) {
             fz_conclude(e, w, r, fire);
         }
@@ -106,7 +111,11 @@ static void fz_infer_grid(const fz_engine_t *e, fz_work_t *w)
 
 void fz_infer(const fz_engine_t *e, fz_work_t *w)
 {
+    FW_REQUIRE(e != NULL && w != NULL);
+    FW_REQUIRE(e->n_inputs <= FZ_MAX_INPUTS && e->n_outputs <= FZ_MAX_OUTPUTS);
+    FW_REQUIRE(e->n_rules == 0u || (e->rule_in != NULL && e->rule_out != NULL));
     for (uint32_t o = 0; o < e->n_outputs; o++) {
+        FW_REQUIRE(e->outputs[o].n_terms <= FZ_MAX_TERMS);
         for (uint32_t t = 0; t < e->outputs[o].n_terms; t++) {
             w->act[o][t] = 0;
         }

@@ -1,5 +1,6 @@
 /* fz_term.c: trapezoid terms and their degrees. */
 #include "fz.h"
+#include "../fw_assert.h"
 
 static uint64_t fz_reciprocal(fx_q16_t lo, fx_q16_t hi)
 {
@@ -70,9 +71,12 @@ void fz_fuzzify(const fz_engine_t *e, fz_work_t *w, const fx_q16_t *in)
     /* With a rule grid, an input that no rule tests (Heading in the wall
      * followers) is skipped: nz says none of its terms is above zero, and
      * its mu row is left as it was. */
+    FW_REQUIRE(e != NULL && w != NULL && in != NULL);
+    FW_REQUIRE(e->n_inputs <= FZ_MAX_INPUTS && (e->inputs != NULL || e->n_inputs == 0u));
     uint32_t skip = e->rule_grid != NULL ? ~(uint32_t)e->grid_inputs : 0u;
     for (uint8_t i = 0; i < e->n_inputs; i++) {
         const fz_var_t *v = &e->inputs[i];
+        FW_REQUIRE(v->n_terms <= FZ_MAX_TERMS && (v->terms != NULL || v->n_terms == 0u));
         uint32_t nz = 0;
         if (((skip >> i) & 1u) != 0u) {
             w->nz[i] = 0;
