@@ -176,6 +176,11 @@ typedef struct {
                                 other side, for twice as long; 0: not stuck */
 } nav_command_t;
 
+/* The longest gap between two steps that counts in full; a longer one (a
+ * stalled link, a paused simulation) is taken as this long (nav_step).
+ * nav_drive_update requires dt_ms within it. */
+#define NAV_MAX_DT_MS 1000u
+
 /* The wall-following timeout of nav_default_def, in control steps. */
 #define NAV_WALL_TIMEOUT_STEPS 300u
 
@@ -246,7 +251,7 @@ void nav_set_goal(nav_ctrl_t *c, fx_q16_t x, fx_q16_t y);
 /* Back to the state of a fresh start (selector, range, drive), same goal. */
 void nav_reset(nav_ctrl_t *c);
 
-/* One control step: sensors -> command. */
+/* One control step: sensors -> command. c must have passed nav_init. */
 void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd);
 
 /* The stages of nav_step, each usable alone. */
@@ -301,7 +306,8 @@ void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t v, fx_q
                     nav_command_t *cmd);
 
 /* (v, w) -> wheel speeds under the speed and acceleration limits; writes
- * v, w_deg, left and right of cmd. */
+ * v, w_deg, left and right of cmd. Requires the limits nav_init checks
+ * (wheel_base_m > 0, the others >= 0) and dt_ms <= NAV_MAX_DT_MS. */
 void nav_drive_update(nav_drive_t *dr, const nav_def_t *d, fx_q16_t v, fx_q16_t w_deg,
                       uint32_t dt_ms, nav_command_t *cmd);
 

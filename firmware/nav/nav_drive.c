@@ -1,6 +1,7 @@
 /* nav_drive.c: (v, w) to differential-drive wheel speeds, under the speed
  * and acceleration limits. Both wheel limits scale the two wheels by one
  * factor, so the turning radius the controller asked for is kept. */
+#include "../fw_assert.h"
 #include "nav.h"
 
 /* pi and 180 / pi in Q15.16 */
@@ -32,6 +33,11 @@ static void nav_limit_pair(int64_t *a, int64_t *b, int64_t lim)
 void nav_drive_update(nav_drive_t *dr, const nav_def_t *d, fx_q16_t v, fx_q16_t w_deg,
                       uint32_t dt_ms, nav_command_t *cmd)
 {
+    FW_REQUIRE(dr != 0 && d != 0 && cmd != 0);
+    /* nav_init's checks on the limits. */
+    FW_REQUIRE(d->wheel_base_m > 0 && d->v_max >= 0 && d->w_max_deg >= 0);
+    FW_REQUIRE(d->wheel_max >= 0 && d->accel_max >= 0);
+    FW_REQUIRE(dt_ms <= NAV_MAX_DT_MS);
     v = fx_q16_clamp(v, -d->v_max, d->v_max);
     w_deg = fx_q16_clamp(w_deg, -d->w_max_deg, d->w_max_deg);
 

@@ -50,6 +50,7 @@
  * towards the goal see (nav_guard_free.c), less the front and the guard's
  * stopping gap.
  */
+#include "../fw_assert.h"
 #include "nav.h"
 
 /* Nearer the goal than ever by this much is progress. */
@@ -80,6 +81,7 @@ static void nav_progress(nav_select_t *s, fx_q16_t dist)
 
 void nav_select_leave(nav_select_t *s, const nav_def_t *d, fx_q16_t dist, fx_q16_t free_m)
 {
+    FW_REQUIRE(s != 0 && d != 0 && s->active < NAV_N_BASES);
     if (d->selector != NAV_SEL_DISTANCE || d->leave_step_m <= 0 || s->primed == 0u ||
         s->active == NAV_BG || free_m <= 0) {
         return;
@@ -93,6 +95,7 @@ void nav_select_leave(nav_select_t *s, const nav_def_t *d, fx_q16_t dist, fx_q16
 
 void nav_select_held(nav_select_t *s, const nav_def_t *d, int held, fx_q16_t bearing_deg)
 {
+    FW_REQUIRE(s != 0 && d != 0 && s->active < NAV_N_BASES);
     if (d->selector != NAV_SEL_DISTANCE || s->active != NAV_BG || held == 0) {
         s->held_steps = 0;
         return;
@@ -108,8 +111,11 @@ void nav_select_held(nav_select_t *s, const nav_def_t *d, int held, fx_q16_t bea
 nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
                              fx_q16_t bearing_deg)
 {
+    FW_REQUIRE(s != 0 && d != 0 && s->active < NAV_N_BASES);
+    FW_REQUIRE(d->selector <= NAV_SEL_FIXED); /* nav_init checks the kind */
     switch (d->selector) {
     case NAV_SEL_FIXED:
+        FW_REQUIRE(d->fixed_base < NAV_N_BASES);
         s->active = d->fixed_base < NAV_N_BASES ? d->fixed_base : NAV_BG;
         break;
     case NAV_SEL_BEARING: {
@@ -155,5 +161,6 @@ nav_base_t nav_select_update(nav_select_t *s, const nav_def_t *d, fx_q16_t dist,
     if (s->active == NAV_BG) {
         s->escaping = 0;
     }
+    FW_ASSERT(s->active < NAV_N_BASES && s->tries <= NAV_MAX_TRIES);
     return s->active;
 }

@@ -1,9 +1,6 @@
 /* nav_step.c: the controller's set-up and its control step. */
+#include "../fw_assert.h"
 #include "nav_guard_mem.h"
-
-/* The longest gap between two steps that counts in full; a longer one (a
- * stalled link, a paused simulation) is taken as this long. */
-#define NAV_MAX_DT_MS 1000u
 
 /* Below this bound the guard holds the robot at a standstill. */
 #define NAV_HELD_SPEED FX_Q16_RATIO(5, 100)
@@ -70,6 +67,9 @@ nav_def_t nav_default_def(void)
 
 static nav_status_code_t nav_check(const nav_def_t *d)
 {
+    if (d->selector > NAV_SEL_FIXED) {
+        return NAV_ERR_PARAM;
+    }
     if (d->groups.n_groups == 0u || d->groups.n_groups > NAV_MAX_GROUPS ||
         d->left_group >= d->groups.n_groups || d->right_group >= d->groups.n_groups) {
         return NAV_ERR_GROUPS;
@@ -118,6 +118,7 @@ nav_status_code_t nav_init(nav_ctrl_t *c, const nav_def_t *def)
 
 void nav_set_goal(nav_ctrl_t *c, fx_q16_t x, fx_q16_t y)
 {
+    FW_REQUIRE(c != 0);
     c->goal_x = x;
     c->goal_y = y;
     /* A new goal invalidates the distance memory. */
@@ -127,6 +128,7 @@ void nav_set_goal(nav_ctrl_t *c, fx_q16_t x, fx_q16_t y)
 
 void nav_reset(nav_ctrl_t *c)
 {
+    FW_REQUIRE(c != 0);
     c->sel.active = NAV_BG;
     c->sel.primed = 0;
     c->sel.escaping = 0;
@@ -172,7 +174,11 @@ static fx_q16_t nav_distance_input(fx_q16_t r, fx_q16_t lmax, fx_q16_t full)
 
 void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_t *in)
 {
+    FW_REQUIRE(c != 0 && s != 0 && in != 0);
     const nav_def_t *d = &c->def;
+    /* nav_init's checks: the groups fit, left and right are among them. */
+    FW_REQUIRE(d->groups.n_groups > 0u && d->groups.n_groups <= NAV_MAX_GROUPS);
+    FW_REQUIRE(d->left_group < d->groups.n_groups && d->right_group < d->groups.n_groups);
     fx_q16_t dx = fx_q16_sub(c->goal_x, s->x);
     fx_q16_t dy = fx_q16_sub(c->goal_y, s->y);
     fx_q16_t towards_goal_deg = 0;
@@ -219,6 +225,7 @@ __attribute__((noinline)) static void nav_step_leave(nav_ctrl_t *c, const nav_se
 
 void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
 {
+    FW_REQUIRE(c != 0 && s != 0 && cmd != 0);
     uint32_t dt = 0;
     if (c->have_t != 0u) {
         dt = s->t_ms - c->last_t_ms; /* unsigned: wraps correctly */
@@ -250,6 +257,7 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
         nav_step_leave(c, s);
     }
     nav_base_t b = nav_select_update(&c->sel, &c->def, c->goal_dist, c->goal_bearing_deg);
+    FW_ASSERT(b < NAV_N_BASES && c->def.base[b] != 0); /* nav_init checked every base */
     fx_q16_t out[FZ_MAX_OUTPUTS];
     out[0] = 0; /* LinVel and RotVel: fz_eval writes every output */
     out[1] = 0;
