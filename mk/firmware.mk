@@ -7,6 +7,8 @@
 #                      stack depth and the call graph; fails on soft-float,
 #                      heap or printf-family symbols, recursion, indirect
 #                      calls or unbounded frames
+#                      the same for the checked build (build/arm/checked:
+#                      the contracts of firmware/fw_assert.h compiled in)
 #   make target-test   the golden vectors on the host and on
 #                      qemu-system-arm -M mps2-an386; fails on any difference
 #
@@ -105,7 +107,37 @@ $(FW_ARM)/fgfw-lcs.elf: $(FW_ARM_LIB) $(FW_ARM)/lcs-roots.txt $(FW_LD_SCRIPT)
 
 FW_IMAGES := $(FW_ARM)/fgfw-core.elf $(FW_ARM)/fgfw-rules.elf $(FW_ARM)/fgfw.elf $(FW_ARM)/fgfw-lcs.elf
 
-firmware: $(FW_IMAGES) $(FW_PROBE_O)
+# ---- the checked build -------------------------------------------------------
+# The same core with its contracts compiled in (FW_CHECKED, the Makefile's
+# -DFW_ASSERT_CHECKED; firmware/fw_assert.h), in build/arm/checked, linked as
+# (a) and (c) with the reference handler firmware/target/fw_assert_stop.c:
+# what the checks cost in flash and stack. The release figures above are
+# the ones without them.
+FW_ARMC := $(FW_ARM)/checked
+FW_ARMC_OBJS := $(patsubst %.c,$(FW_ARMC)/%.o,$(FW_SRCS))
+FW_ARMC_LIB := $(FW_ARMC)/libfgfw-arm.a
+FW_ARMC_CI := $(FW_ARMC_OBJS:.o=.ci)
+FW_ARMC_STOP_O := $(FW_ARMC)/firmware/target/fw_assert_stop.o
+
+$(FW_ARMC)/firmware/%.o: firmware/%.c
+	@mkdir -p $(@D)
+	$(FW_ARM_CC) $(FW_ARM_CFLAGS) $(FW_CHECKED) -MMD -MP -c $< -o $@
+
+$(FW_ARMC_LIB): $(FW_ARMC_OBJS)
+	@mkdir -p $(@D)
+	rm -f $@ && $(FW_ARM_AR) rcs $@ $^
+
+$(FW_ARMC)/fgfw-core.elf: $(FW_ARMC_LIB) $(FW_ARMC_STOP_O) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
+	$(FW_ARM_CC) $(FW_LDFLAGS) -nostdlib -Wl,-e,$$(head -n 1 $(FW_ARM)/roots.txt) $(FW_ROOT_FLAGS) \
+		-Wl,-Map=$@.map -o $@ $(FW_ARMC_STOP_O) -Wl,--start-group $(FW_ARMC_LIB) -lc -lgcc -Wl,--end-group
+$(FW_ARMC)/fgfw-lcs.elf: $(FW_ARMC_LIB) $(FW_ARMC_STOP_O) $(FW_ARM)/lcs-roots.txt $(FW_LD_SCRIPT)
+	$(FW_ARM_CC) $(FW_LDFLAGS) -nostdlib -Wl,-e,$$(head -n 1 $(FW_ARM)/roots.txt) \
+		$$(sed 's/^/-Wl,--require-defined=/' $(FW_ARM)/lcs-roots.txt) \
+		-Wl,-Map=$@.map -o $@ $(FW_ARMC_STOP_O) -Wl,--start-group $(FW_ARMC_LIB) -lc -lgcc -Wl,--end-group
+
+FW_ARMC_IMAGES := $(FW_ARMC)/fgfw-core.elf $(FW_ARMC)/fgfw-lcs.elf
+
+firmware: $(FW_IMAGES) $(FW_PROBE_O) $(FW_ARMC_IMAGES)
 	@echo "firmware: $(FW_ARM_CC) $$($(FW_ARM_CC) -dumpversion) $(FW_ARM_ARCH) -Os; rules: $(FW_RULES_KIND)"
 	@firmware/target/check-symbols --nm $(FW_ARM_NM) --objdump $(FW_ARM_OBJDUMP) $(FW_IMAGES)
 	@firmware/target/fw-report --size $(FW_ARM_SIZE) --nm $(FW_ARM_NM) \
@@ -114,6 +146,22 @@ firmware: $(FW_IMAGES) $(FW_PROBE_O)
 	@echo "firmware: (c) core + classifier system: $$($(FW_ARM_SIZE) -B $(FW_ARM)/fgfw-lcs.elf | awk 'NR == 2 { print "text " $$1 ", data " $$2 ", bss " $$3 }')  $(FW_ARM)/fgfw-lcs.elf"
 	@tools/stack-depth --elf $(FW_ARM)/fgfw-lcs.elf --objdump $(FW_ARM_OBJDUMP) --limit 512 \
 		--graph $(FW_ARM)/callgraph.txt $$(sed 's/^/--root /' $(FW_ARM)/lcs-roots.txt) $(FW_ARM_CI)
+	@firmware/target/check-symbols --nm $(FW_ARM_NM) --objdump $(FW_ARM_OBJDUMP) $(FW_ARMC_IMAGES) | \
+		sed 's/^check-symbols:/check-symbols (checked):/'; test $${PIPESTATUS[0]} -eq 0
+	@rel=$$($(FW_ARM_SIZE) -B $(FW_ARM)/fgfw-core.elf | awk 'NR == 2 { print $$1 }'); \
+	 chk=$$($(FW_ARM_SIZE) -B $(FW_ARMC)/fgfw-core.elf | awk 'NR == 2 { print $$1 " " $$2 " " $$3 }'); \
+	 set -- $$chk; \
+	 hnd=$$($(FW_ARM_NM) -S $(FW_ARMC)/fgfw-core.elf | awk '$$4 == "fw_assert_failed" { print $$2 }'); \
+	 hnd=$$((16#$${hnd:-0})); \
+	 lrel=$$($(FW_ARM_SIZE) -B $(FW_ARM)/fgfw-lcs.elf | awk 'NR == 2 { print $$1 }'); \
+	 lchk=$$($(FW_ARM_SIZE) -B $(FW_ARMC)/fgfw-lcs.elf | awk 'NR == 2 { print $$1 }'); \
+	 sites=$$($(FW_ARM_OBJDUMP) -d $(FW_ARMC)/fgfw-core.elf | grep -c 'bl.*<fw_assert_failed>'); \
+	 echo "firmware: checked (FW_ASSERT_CHECKED): (a) core alone text $$1 (release $$rel, +$$(($$1 - rel))), data $$2, bss $$3, of which the handler $$hnd (firmware/target/fw_assert_stop.c); $$sites calls to it  $(FW_ARMC)/fgfw-core.elf"; \
+	 echo "firmware: checked (FW_ASSERT_CHECKED): (c) core + classifier system text $$lchk (release $$lrel, +$$(($$lchk - lrel)))  $(FW_ARMC)/fgfw-lcs.elf"
+	@tools/stack-depth --elf $(FW_ARMC)/fgfw-lcs.elf --objdump $(FW_ARM_OBJDUMP) --limit 512 --quiet-graph \
+		--graph $(FW_ARMC)/callgraph.txt $$(sed 's/^/--root /' $(FW_ARM)/lcs-roots.txt) \
+		$(FW_ARMC_CI) $(FW_ARMC_STOP_O:.o=.ci) | sed -n '/^stack: lcs_/!s/^stack:/stack (checked):/p'; \
+		test $${PIPESTATUS[0]} -eq 0
 
 # ---- golden vectors ----------------------------------------------------------
 # The nav sequences need the controller and the real default tables.
