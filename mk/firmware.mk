@@ -10,7 +10,9 @@
 #                      the same for the checked build (build/arm/checked:
 #                      the contracts of firmware/fw_assert.h compiled in)
 #   make target-test   the golden vectors on the host and on
-#                      qemu-system-arm -M mps2-an386; fails on any difference
+#                      qemu-system-arm -M mps2-an386; fails on any difference;
+#                      then tests/target/run-contract.sh: the golden vectors
+#                      on the checked core, and broken contracts stopping it
 #
 # Variables: FW_ARM_PREFIX (arm-none-eabi-), QEMU_SYSTEM_ARM,
 # FW_ENTRY (the entry points the images keep), DEFAULT_RULES (the FCL file
@@ -198,8 +200,37 @@ $(GOLDEN_HOST_BIN): $(GOLDEN_SRC) $(GOLDEN_DIR)/golden.choice $(GOLDEN_HOST_RULE
 # them built, so the script (a source file) gets them as prerequisites.
 tests/target/run-golden.sh: $(GOLDEN_HOST_BIN) $(GOLDEN_ARM_ELF)
 
-target-test: $(GOLDEN_HOST_BIN) $(GOLDEN_ARM_ELF)
+# ---- contracts on the target -------------------------------------------------
+# Against the checked core (build/arm/checked) and the harness's handler
+# (tests/target/fw_assert_harness.c): the golden runner again
+# (golden-checked.elf: the checks must not change a bit, and no contract
+# breaks on any vector) and contract.elf, whose cases break one contract
+# each (tests/target/run-contract.sh).
+CONTRACT_SRC := tests/target/contract.c
+CONTRACT_ARM_O := $(GOLDEN_DIR)/contract.o
+CONTRACT_ARM_ELF := $(GOLDEN_DIR)/contract.elf
+HARNESS_ARM_O := $(GOLDEN_DIR)/fw_assert_harness.o
+GOLDEN_CHECKED_ELF := $(GOLDEN_DIR)/golden-checked.elf
+
+$(CONTRACT_ARM_O) $(HARNESS_ARM_O): $(GOLDEN_DIR)/%.o: tests/target/%.c
+	@mkdir -p $(@D)
+	$(FW_ARM_CC) $(FW_ARM_ARCH) -std=c11 -O2 -g -ffunction-sections -fdata-sections $(GOLDEN_WARN) \
+		-I. -I$(BUILD)/gen -MMD -MP -c $< -o $@
+$(CONTRACT_ARM_ELF): $(CONTRACT_ARM_O) $(HARNESS_ARM_O) $(FW_STARTUP_O) $(FW_RULES_O) $(FW_ARMC_LIB) \
+                     $(FW_LD_SCRIPT)
+	$(FW_ARM_CC) $(FW_LDFLAGS) --specs=rdimon.specs -Wl,-Map=$@.map -o $@ \
+		$(CONTRACT_ARM_O) $(HARNESS_ARM_O) $(FW_STARTUP_O) $(FW_RULES_O) $(FW_ARMC_LIB)
+$(GOLDEN_CHECKED_ELF): $(GOLDEN_ARM_O) $(HARNESS_ARM_O) $(FW_STARTUP_O) $(GOLDEN_ARM_RULES) $(FW_ARMC_LIB) \
+                       $(FW_LD_SCRIPT)
+	$(FW_ARM_CC) $(FW_LDFLAGS) --specs=rdimon.specs -Wl,-Map=$@.map -o $@ \
+		$(GOLDEN_ARM_O) $(HARNESS_ARM_O) $(FW_STARTUP_O) $(GOLDEN_ARM_RULES) $(FW_ARMC_LIB)
+
+tests/target/run-contract.sh: $(GOLDEN_HOST_BIN) $(GOLDEN_CHECKED_ELF) $(CONTRACT_ARM_ELF)
+
+target-test: $(GOLDEN_HOST_BIN) $(GOLDEN_ARM_ELF) $(GOLDEN_CHECKED_ELF) $(CONTRACT_ARM_ELF)
 	@BUILD=$(BUILD) QEMU_SYSTEM_ARM=$(QEMU_SYSTEM_ARM) GOLDEN_TIMEOUT=$(GOLDEN_TIMEOUT) \
 		tests/target/run-golden.sh
+	@BUILD=$(BUILD) QEMU_SYSTEM_ARM=$(QEMU_SYSTEM_ARM) GOLDEN_TIMEOUT=$(GOLDEN_TIMEOUT) \
+		ADDR2LINE=$(FW_ARM_PREFIX)addr2line tests/target/run-contract.sh
 
-TESTS += tests/target/run-golden.sh tests/target/run-cppcheck.sh
+TESTS += tests/target/run-golden.sh tests/target/run-contract.sh tests/target/run-cppcheck.sh

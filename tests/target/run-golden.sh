@@ -6,7 +6,8 @@
 #
 # Environment: BUILD (build), GOLDEN_HOST (the host runner), GOLDEN_IMAGE
 # (the target image), QEMU_SYSTEM_ARM (qemu-system-arm), GOLDEN_TIMEOUT
-# (seconds for qemu, 120). The outputs are left in $BUILD/target-test/.
+# (seconds for qemu, 120), GOLDEN_OUT (where the outputs are left,
+# $BUILD/target-test/).
 #
 # Prints "golden: N passed, M failed" (N vectors identical, M not) last.
 # Exit codes: 0 every vector bit-identical and both runs exited 0;
@@ -18,7 +19,7 @@ host=${GOLDEN_HOST:-$build/host/target-test/golden}
 image=${GOLDEN_IMAGE:-$build/arm/target-test/golden.elf}
 qemu=${QEMU_SYSTEM_ARM:-qemu-system-arm}
 secs=${GOLDEN_TIMEOUT:-120}
-outdir=$build/target-test
+outdir=${GOLDEN_OUT:-$build/target-test}
 mkdir -p "$outdir"
 
 fail() {

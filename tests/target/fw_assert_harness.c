@@ -1,0 +1,73 @@
+/*
+ * fw_assert_harness.c: the handler of a broken firmware contract in the
+ * target test images (firmware/fw_assert.h), the test's stand-in for a
+ * robot HAL's. It stops the "motors" (fw_harness_motor, the wheel outputs
+ * a HAL would write, set to zero), prints where on the semihosting console
+ * ("fw_assert: stopped: line L, called from 0xADDR, motors 0 0"; the file
+ * is a null pointer on the target, arm-none-eabi-addr2line on ADDR names
+ * it) and exits through semihosting with status FW_HARNESS_ASSERT_EXIT (3),
+ * which qemu passes on as its own. Linked into build/arm/target-test/
+ * contract.elf and golden-checked.elf (tests/target/run-contract.sh).
+ */
+#include <stdint.h>
+
+#include "firmware/fw_assert.h"
+#include "tests/target/fw_assert_harness.h"
+
+fw_harness_motor_t fw_harness_motor;
+
+static uint32_t harness_semihost(uint32_t op, const void *arg)
+{
+    register uint32_t r0 __asm__("r0") = op;
+    register const void *r1 __asm__("r1") = arg;
+    __asm__ volatile("bkpt 0xab" : "+r"(r0) : "r"(r1) : "memory");
+    return r0;
+}
+
+#define SYS_WRITE0 0x04u
+#define SYS_EXIT 0x18u
+#define SYS_EXIT_EXTENDED 0x20u
+#define ADP_STOPPED_APPLICATION_EXIT 0x20026u
+#define ADP_STOPPED_RUNTIME_ERROR 0x20023u
+
+/* n in decimal or hex into buf (at least 12 bytes), no C library. */
+static const char *harness_num(char *buf, uint32_t n, uint32_t base)
+{
+    char *p = buf + 11;
+    *p = '\0';
+    do {
+        uint32_t d = n % base;
+        *--p = (char)(d < 10u ? '0' + d : 'a' + (d - 10u));
+        n /= base;
+    } while (n != 0u && p > buf);
+    return p;
+}
+
+void fw_assert_failed(const char *file, uint32_t line)
+{
+    /* The return address is the call site: read it before anything else. */
+    uint32_t from = (uint32_t)(uintptr_t)__builtin_return_address(0);
+    fw_harness_motor.left = 0; /* the motors first */
+    fw_harness_motor.right = 0;
+    fw_harness_motor.stopped = 1;
+    char buf[12];
+    (void)harness_semihost(SYS_WRITE0, "\nfw_assert: stopped: ");
+    if (file != 0) {
+        (void)harness_semihost(SYS_WRITE0, file);
+        (void)harness_semihost(SYS_WRITE0, " ");
+    }
+    (void)harness_semihost(SYS_WRITE0, "line ");
+    (void)harness_semihost(SYS_WRITE0, harness_num(buf, line, 10u));
+    (void)harness_semihost(SYS_WRITE0, ", called from 0x");
+    (void)harness_semihost(SYS_WRITE0, harness_num(buf, from, 16u));
+    (void)harness_semihost(SYS_WRITE0, ", motors ");
+    (void)harness_semihost(SYS_WRITE0, harness_num(buf, (uint32_t)fw_harness_motor.left, 10u));
+    (void)harness_semihost(SYS_WRITE0, " ");
+    (void)harness_semihost(SYS_WRITE0, harness_num(buf, (uint32_t)fw_harness_motor.right, 10u));
+    (void)harness_semihost(SYS_WRITE0, "\n");
+    uint32_t block[2] = {ADP_STOPPED_APPLICATION_EXIT, FW_HARNESS_ASSERT_EXIT};
+    (void)harness_semihost(SYS_EXIT_EXTENDED, block);
+    (void)harness_semihost(SYS_EXIT, (const void *)(uintptr_t)ADP_STOPPED_RUNTIME_ERROR);
+    for (;;) {
+    }
+}
