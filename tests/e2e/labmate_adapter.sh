@@ -15,12 +15,17 @@ stty -F "$PTS" raw -echo 2>/dev/null
 cat <&3 >"$tmp/ad.rx" &
 pids+=($!)
 mark=0
-# send TEXT: write it, wait for the answers; $new is what came back since
-# (CRs as newlines), $nbytes how many bytes that was.
+# send TEXT: write it, wait for the answers (0.4 s, and on a loaded machine
+# up to 3 s for the first byte, then 0.3 s for the rest); $new is what came
+# back since (CRs as newlines), $nbytes how many bytes that was.
 send() {
   printf "$1" >&3
   sleep 0.4
-  local size
+  local size k
+  for k in $(seq 26); do
+    [ "$(stat -c %s "$tmp/ad.rx")" -gt "$mark" ] && { sleep 0.3; break; }
+    sleep 0.1
+  done
   size=$(stat -c %s "$tmp/ad.rx")
   nbytes=$((size - mark))
   new=$(tail -c +$((mark + 1)) "$tmp/ad.rx" | head -c "$nbytes" | tr '\r' '\n')
