@@ -92,7 +92,8 @@ $(SIM_BENCH): $(BUILD)/host/bench/bench_sim.o $(SIM_HOST_LIB) $(HAL_HOST_LIB)
 BENCHES += $(SIM_BENCH)
 
 # ---- the world parser's libFuzzer target (make fuzz) ----
-SIM_FUZZ_SRCS := hal/hal_robot.c hal/hal_nav.c $(filter-out %.cpp,$(filter host/simulator/world% host/simulator/geom.c host/simulator/sim_params.c,$(SIM_LIB_SRCS))) \
+SIM_FUZZ_SRCS := hal/hal_robot.c hal/hal_nav.c $(filter-out %.cpp,$(filter host/simulator/world% host/simulator/geom.c host/simulator/sim_params.c \
+                   host/simulator/gen_util.c host/simulator/suite%,$(SIM_LIB_SRCS))) \
                  $(filter firmware/fixed/%,$(FW_SRCS)) tests/fuzz/fuzz_world.c
 SIM_FUZZ_OBJS := $(patsubst %.c,$(BUILD)/fuzz/sim/%.o,$(SIM_FUZZ_SRCS))
 $(BUILD)/fuzz/sim/%.o: %.c
