@@ -41,23 +41,6 @@ struct learn_run {
     char err[512];
 };
 
-static const char *const base_names[NAV_N_BASES] = {"BG", "BL", "BR"};
-
-const char *learn_base_name(nav_base_t b)
-{
-    return (unsigned)b < NAV_N_BASES ? base_names[b] : "?";
-}
-
-int learn_base_of(const char *name)
-{
-    for (int k = 0; k < NAV_N_BASES; k++) {
-        if (strcmp(name, base_names[k]) == 0) {
-            return k;
-        }
-    }
-    return -1;
-}
-
 uint64_t learn_hash(const void *data, size_t n)
 {
     const unsigned char *p = data;
@@ -67,27 +50,6 @@ uint64_t learn_hash(const void *data, size_t n)
         h *= 0x100000001b3ull;
     }
     return h;
-}
-
-learn_def_t learn_default_def(nav_base_t base)
-{
-    learn_def_t d;
-    memset(&d, 0, sizeof d);
-    d.base = base;
-    d.lcs = lcs_default_def();
-    d.episodes = base == NAV_BG ? 3000u : 1000u;
-    d.time_limit = base == NAV_BG ? 120.0 : 90.0;
-    d.control_dt = 0.1;
-    d.jitter_m = 0.5;
-    d.jitter_deg = base == NAV_BG ? 90.0 : 20.0;
-    d.shaping = 1;
-    d.danger_m = FX_Q16_RATIO(8, 10);
-    d.reward = lcs_reward_default_def();
-    d.check_every = base == NAV_BG ? 100u : 50u;
-    d.check_episodes = 10;
-    d.keep_best = 1;
-    d.scratch = 1;
-    return d;
 }
 
 /* The base's unit reward: what one step that does the base's job earns. */
