@@ -72,3 +72,22 @@ learned: trainer
 .PHONY: learn-test
 learn-test: $(LEARN_TESTS) trainer
 	@tools/run-tests $(LEARN_TESTS) tests/e2e/trainer_learn.sh
+
+# ---- the population file reader's libFuzzer target (make fuzz) ----
+# learn_pop.c and what it calls: the bases' defaults, the world specs it
+# checks (world_gen, the suite families), the rules' helpers, the fixed-
+# point and classifier-system cores. The world parser's and the FCL
+# reader's fuzz objects are shared (mk/sim.mk, mk/rules.mk), their own
+# targets and doubled firmware objects left out.
+TRAINER_FUZZ_SRCS := host/trainer/learn_pop.c host/trainer/learn_def.c host/trainer/learn_suite.c \
+                     $(filter firmware/lcs/%,$(FW_SRCS)) tests/fuzz/fuzz_pop.c
+TRAINER_FUZZ_OBJS := $(patsubst %.c,$(BUILD)/fuzz/trainer/%.o,$(TRAINER_FUZZ_SRCS)) \
+                     $(filter-out %/fuzz_fcl.o,$(RULES_FUZZ_OBJS)) \
+                     $(filter-out %/fuzz_world.o $(BUILD)/fuzz/sim/firmware/%,$(SIM_FUZZ_OBJS))
+$(BUILD)/fuzz/trainer/%.o: %.c
+	@mkdir -p $(@D)
+	clang -std=c11 -g -O1 $(WARN) -I. -I$(BUILD)/gen -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
+	      -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -MMD -MP -c $< -o $@
+$(BUILD)/fuzz/fuzz_pop: $(TRAINER_FUZZ_OBJS)
+	clang -fsanitize=fuzzer,address,undefined $^ -o $@ -lm
+FUZZERS += $(BUILD)/fuzz/fuzz_pop
