@@ -7,9 +7,8 @@
 #include <string.h>
 
 #include "app/fgctl/fgctl.h"
+#include "app/fgctl/infer_csv.h"
 #include "host/rules/rb.h"
-
-#define INFER_LINE_MAX 4096
 
 static void infer_usage(FILE *f)
 {
@@ -29,33 +28,6 @@ static void infer_usage(FILE *f)
             "2 bad command line, 3 I/O error.\n");
 }
 
-/* Split a CSV line in place; returns the field count or -1 if too many. */
-static int split_csv(char *line, char **field, int max)
-{
-    int n = 0;
-    char *p = line;
-    for (;;) {
-        while (*p == ' ' || *p == '\t') {
-            p++;
-        }
-        if (n == max) {
-            return -1;
-        }
-        field[n++] = p;
-        char *comma = strchr(p, ',');
-        char *end = comma ? comma : p + strlen(p);
-        while (end > p && (end[-1] == ' ' || end[-1] == '\t' || end[-1] == '\r' || end[-1] == '\n')) {
-            end--;
-        }
-        if (comma == NULL) {
-            *end = '\0';
-            return n;
-        }
-        *end = '\0';
-        p = comma + 1;
-    }
-}
-
 static int load_rules(const char *path, rb_file_t *f, char *err, size_t errlen)
 {
     if (path == NULL) {
@@ -65,43 +37,10 @@ static int load_rules(const char *path, rb_file_t *f, char *err, size_t errlen)
     return rb_read_fcl_file(path, f, err, errlen);
 }
 
-/* Map each header column to an input index; every input exactly once. */
-static int map_header(const rb_block_t *b, char **field, int n, int *col_of_input)
-{
-    for (int i = 0; i < b->n_inputs; i++) {
-        col_of_input[i] = -1;
-    }
-    for (int c = 0; c < n; c++) {
-        int i = rb_input_index(b, field[c]);
-        if (i < 0) {
-            fprintf(stderr, "stdin:1: unknown column '%s', expected an input of block %s:", field[c],
-                    b->name);
-            for (int k = 0; k < b->n_inputs; k++) {
-                fprintf(stderr, " %s", b->in[k].name);
-            }
-            fprintf(stderr, "\n");
-            return -1;
-        }
-        if (col_of_input[i] >= 0) {
-            fprintf(stderr, "stdin:1: column '%s' given twice, expected each input once\n", field[c]);
-            return -1;
-        }
-        col_of_input[i] = c;
-    }
-    for (int i = 0; i < b->n_inputs; i++) {
-        if (col_of_input[i] < 0) {
-            fprintf(stderr, "stdin:1: no column for input '%s', expected every input of block %s\n",
-                    b->in[i].name, b->name);
-            return -1;
-        }
-    }
-    return 0;
-}
-
 static int run_rows(const rb_block_t *b, const int *col_of_input, int ncols)
 {
     char line[INFER_LINE_MAX];
-    char *field[FZ_MAX_INPUTS + 1];
+    char err[INFER_ERR_MAX];
     fz_work_t *w = calloc(1, sizeof *w);
     if (w == NULL) {
         fprintf(stderr, "fgctl infer: out of memory\n");
@@ -122,31 +61,14 @@ static int run_rows(const rb_block_t *b, const int *col_of_input, int ncols)
             rc = FGCTL_EXIT_INPUT;
             break;
         }
-        if (strspn(line, " \t\r\n") == len) {
+        fx_q16_t in[FZ_MAX_INPUTS], out[FZ_MAX_OUTPUTS];
+        int k = infer_csv_row(b, col_of_input, ncols, line, lineno, in, err, sizeof err);
+        if (k == INFER_ROW_BLANK) {
             continue;
         }
-        int n = split_csv(line, field, FZ_MAX_INPUTS + 1);
-        if (n != ncols) {
-            fprintf(stderr, "stdin:%ld: %d values, expected %d (one per header column)\n", lineno,
-                    n < 0 ? FZ_MAX_INPUTS + 1 : n, ncols);
+        if (k != INFER_ROW_OK) {
+            fprintf(stderr, "%s\n", err);
             rc = FGCTL_EXIT_INPUT;
-            break;
-        }
-        fx_q16_t in[FZ_MAX_INPUTS], out[FZ_MAX_OUTPUTS];
-        for (int i = 0; i < b->n_inputs && rc == FGCTL_EXIT_OK; i++) {
-            const char *s = field[col_of_input[i]];
-            char *end = NULL;
-            errno = 0;
-            double v = strtod(s, &end);
-            if (end == s || *end != '\0' || errno != 0 || rb_q16_from_double(v, &in[i]) != 0) {
-                fprintf(stderr,
-                        "stdin:%ld: '%s' for input '%s' is not a number, expected a decimal with "
-                        "|x| < 32768\n",
-                        lineno, s, b->in[i].name);
-                rc = FGCTL_EXIT_INPUT;
-            }
-        }
-        if (rc != FGCTL_EXIT_OK) {
             break;
         }
         (void)fz_eval(&b->engine, w, in, out);
@@ -213,17 +135,14 @@ int fgctl_infer(int argc, char **argv)
             rc = FGCTL_EXIT_INPUT;
         } else {
             char line[INFER_LINE_MAX];
-            char *field[FZ_MAX_INPUTS + 1];
+            char why[INFER_ERR_MAX];
             int col[FZ_MAX_INPUTS];
             int n;
             if (fgets(line, sizeof line, stdin) == NULL) {
                 fprintf(stderr, "stdin:1: no header row, expected the input names\n");
                 rc = FGCTL_EXIT_INPUT;
-            } else if ((n = split_csv(line, field, FZ_MAX_INPUTS + 1)) < 0 || n != b->n_inputs) {
-                fprintf(stderr, "stdin:1: %d columns, expected %d (the inputs of block %s)\n",
-                        n < 0 ? FZ_MAX_INPUTS + 1 : n, b->n_inputs, b->name);
-                rc = FGCTL_EXIT_INPUT;
-            } else if (map_header(b, field, n, col) != 0) {
+            } else if (infer_csv_header(b, line, col, &n, why, sizeof why) != 0) {
+                fprintf(stderr, "%s\n", why);
                 rc = FGCTL_EXIT_INPUT;
             } else {
                 rc = run_rows(b, col, n);
