@@ -87,6 +87,18 @@ $(BUILD)/fuzz/fuzz_fcl: $(RULES_FUZZ_OBJS)
 
 FUZZERS += $(BUILD)/fuzz/fuzz_fcl
 
+# libFuzzer target for fgctl infer's CSV reader (app/fgctl/infer_csv.c),
+# with the rules and core objects above and the built-in rule text.
+INFER_FUZZ_OBJS := $(BUILD)/fuzz/rules/app/fgctl/infer_csv.o $(BUILD)/fuzz/rules/tests/fuzz/fuzz_infer_csv.o \
+                   $(BUILD)/fuzz/gen/default_fcl.o $(filter-out %/fuzz_fcl.o,$(RULES_FUZZ_OBJS))
+$(BUILD)/fuzz/gen/default_fcl.o: $(DEFAULT_FCL_C)
+	@mkdir -p $(@D)
+	$(RULES_FUZZ_CC) $(RULES_FUZZ_FLAGS) -c $< -o $@
+$(BUILD)/fuzz/fuzz_infer_csv: $(INFER_FUZZ_OBJS)
+	@mkdir -p $(@D)
+	$(RULES_FUZZ_CC) -fsanitize=fuzzer,address,undefined $^ -o $@
+FUZZERS += $(BUILD)/fuzz/fuzz_infer_csv
+
 .PHONY: rules-test
 rules-test: $(RULES_TESTS)
 	@tools/run-tests $(RULES_TESTS)
