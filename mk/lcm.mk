@@ -31,17 +31,20 @@ LCM_SAN_OBJS := $(patsubst %.c,$(BUILD)/san/%.o,$(LCM_GEN_C))
 $(LCM_HOST_OBJS) $(LCM_SAN_OBJS): CFLAGS_COMMON += -Wno-unused-parameter
 $(LCM_HOST_OBJS) $(LCM_SAN_OBJS): | $(LCM_GEN_H)
 
+# With them, lcm/fgctl_wire.c: every receiver decodes through it (the
+# generated decoder trusts the bytes).
 LCMTYPES_HOST_LIB := $(BUILD)/host/liblcmtypes.a
 LCMTYPES_SAN_LIB := $(BUILD)/san/liblcmtypes.a
-$(LCMTYPES_HOST_LIB): $(LCM_HOST_OBJS)
+$(LCMTYPES_HOST_LIB): $(LCM_HOST_OBJS) $(BUILD)/host/lcm/fgctl_wire.o
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-$(LCMTYPES_SAN_LIB): $(LCM_SAN_OBJS)
+$(LCMTYPES_SAN_LIB): $(LCM_SAN_OBJS) $(BUILD)/san/lcm/fgctl_wire.o
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
 # Sources that include the generated headers.
-LCM_USERS := hal/sim/hal_sim.c host/simulator/sim_serve.c $(wildcard tests/unit/test_lcm_*.c)
+LCM_USERS := hal/sim/hal_sim.c host/simulator/sim_serve.c host/simulator/sim_serve_msg.c lcm/fgctl_wire.c \
+             $(wildcard tests/unit/test_lcm_*.c)
 $(patsubst %.c,$(BUILD)/host/%.o,$(LCM_USERS)) $(patsubst %.c,$(BUILD)/san/%.o,$(LCM_USERS)): | $(LCM_GEN_H)
 
 HALSIM_HOST_LIB := $(BUILD)/host/libhalsim.a
@@ -55,10 +58,10 @@ $(HALSIM_SAN_LIB): $(BUILD)/san/hal/sim/hal_sim.o
 
 SIMSERVE_HOST_LIB := $(BUILD)/host/libsimserve.a
 SIMSERVE_SAN_LIB := $(BUILD)/san/libsimserve.a
-$(SIMSERVE_HOST_LIB): $(BUILD)/host/host/simulator/sim_serve.o
+$(SIMSERVE_HOST_LIB): $(BUILD)/host/host/simulator/sim_serve.o $(BUILD)/host/host/simulator/sim_serve_msg.o
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-$(SIMSERVE_SAN_LIB): $(BUILD)/san/host/simulator/sim_serve.o
+$(SIMSERVE_SAN_LIB): $(BUILD)/san/host/simulator/sim_serve.o $(BUILD)/san/host/simulator/sim_serve_msg.o
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 

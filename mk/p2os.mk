@@ -20,7 +20,7 @@ $(patsubst %.c,$(BUILD)/host/%.o,$(P2OS_SRCS)) $(patsubst %.c,$(BUILD)/san/%.o,$
     CFLAGS_COMMON += $(P2OS_WARN)
 
 # Sources that include the generated LCM headers.
-P2OS_LCM_USERS := hal/p2os/p2os_lcm.c app/fgctl/fgctl_hal_p2os.c tests/unit/test_p2os_log.c
+P2OS_LCM_USERS := hal/p2os/p2os_lcm.c lcm/fgctl_wire.c app/fgctl/fgctl_hal_p2os.c tests/unit/test_p2os_log.c
 $(patsubst %.c,$(BUILD)/host/%.o,$(P2OS_LCM_USERS)) $(patsubst %.c,$(BUILD)/san/%.o,$(P2OS_LCM_USERS)): \
     | $(LCM_GEN_H)
 

@@ -14,6 +14,7 @@
 #include "hal/p2os/p2os_io.h"
 #include "hal/p2os/p2os_sip.h"
 #include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_wire.h"
 #include "lcmtypes/fgctl_cmd_t.h"
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
@@ -218,7 +219,7 @@ int p2os_runlog_close(p2os_runlog *l, char *err, size_t errlen)
 struct p2os_posein {
     lcm_t *lcm;
     int own;
-    fgctl_frame_t_subscription_t *sub;
+    lcm_subscription_t *sub; /* on_pose_bytes */
     p2os_posefix fix;
     int have;
     int got_now;
@@ -245,6 +246,17 @@ static void on_pose(const lcm_recv_buf_t *rb, const char *ch, const fgctl_frame_
     p->got_now++;
 }
 
+/* The frame's bytes through fgctl_wire.h (lcm-gen's stub decodes with a
+ * decoder that trusts them); one that does not decode is dropped. */
+static void on_pose_bytes(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    fgctl_frame_t m;
+    if (fgctl_wire_decode_frame(rb->data, rb->data_size, &m) == 0) {
+        on_pose(rb, ch, &m, user);
+        fgctl_frame_t_decode_cleanup(&m);
+    }
+}
+
 static p2os_posein *posein_make(lcm_t *lcm, int own, const char *channel, char *err, size_t errlen)
 {
     if (channel == NULL || channel[0] == '\0') {
@@ -264,7 +276,7 @@ static p2os_posein *posein_make(lcm_t *lcm, int own, const char *channel, char *
     }
     p->lcm = lcm;
     p->own = own;
-    p->sub = fgctl_frame_t_subscribe(lcm, channel, on_pose, p);
+    p->sub = lcm_subscribe(lcm, channel, on_pose_bytes, p);
     if (p->sub == NULL) {
         put_err(err, errlen, "--pose-lcm %s: cannot subscribe%s", channel, "");
         p2os_posein_close(p);
@@ -319,7 +331,7 @@ void p2os_posein_close(p2os_posein *p)
         return;
     }
     if (p->sub) {
-        fgctl_frame_t_unsubscribe(p->lcm, p->sub);
+        lcm_unsubscribe(p->lcm, p->sub);
     }
     if (p->own) {
         lcm_destroy(p->lcm);

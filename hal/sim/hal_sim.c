@@ -12,11 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "lcmtypes/fgctl_cmd_t.h"
-#include "lcmtypes/fgctl_desc_t.h"
-#include "lcmtypes/fgctl_frame_t.h"
-#include "lcmtypes/fgctl_hello_t.h"
-#include "lcmtypes/fgctl_world_t.h"
+#include "lcm/fgctl_wire.h"
 
 
 /* lcm_handle_timeout, a signal's interruption (EINTR) counted as a timeout. */
@@ -72,9 +68,10 @@ typedef struct {
     int8_t ans_flags;
     double last_heard;       /* wall clock of the server's last message */
 
-    fgctl_desc_t_subscription_t *sub_desc;
-    fgctl_frame_t_subscription_t *sub_frame;
-    fgctl_world_t_subscription_t *sub_world;
+    /* decoded through fgctl_wire.h, not lcm-gen's stubs (on_*_bytes) */
+    lcm_subscription_t *sub_desc;
+    lcm_subscription_t *sub_frame;
+    lcm_subscription_t *sub_world;
     char err[512];
 } ctx_t;
 
@@ -295,6 +292,23 @@ int hal_simlcm_frame_from_msg(const fgctl_frame_t *m, const hal_robot_desc *d, h
     return HAL_OK;
 }
 
+int hal_simlcm_world_robots(const fgctl_world_t *m, const char *robot, char *list, size_t len)
+{
+    int found = 0;
+    size_t used = 0;
+    list[0] = '\0';
+    for (int i = 0; i < m->n_robots; i++) {
+        if (strcmp(m->robots[i], robot) == 0) {
+            found = 1;
+        }
+        int k = snprintf(list + used, len - used, "%s%s", i ? ", " : "", m->robots[i]);
+        if (k > 0 && used + (size_t)k < len) {
+            used += (size_t)k;
+        }
+    }
+    return found;
+}
+
 /* ---- the client ---- */
 
 /* A message of session s is ours: the session in use, or (before we have
@@ -358,19 +372,7 @@ static void on_world(const lcm_recv_buf_t *rb, const char *ch, const fgctl_world
     if (c->have_session) {
         c->last_heard = wall();
     }
-    int found = 0;
-    size_t used = 0;
-    c->world_robots[0] = '\0';
-    for (int i = 0; i < m->n_robots; i++) {
-        if (strcmp(m->robots[i], c->robot) == 0) {
-            found = 1;
-        }
-        int k = snprintf(c->world_robots + used, sizeof c->world_robots - used, "%s%s",
-                         i ? ", " : "", m->robots[i]);
-        if (k > 0 && used + (size_t)k < sizeof c->world_robots) {
-            used += (size_t)k;
-        }
-    }
+    int found = hal_simlcm_world_robots(m, c->robot, c->world_robots, sizeof c->world_robots);
     snprintf(c->world_name, sizeof c->world_name, "%.63s", m->world);
     if (!found && !c->have_desc) {
         c->world_missing = 1;
@@ -436,6 +438,36 @@ static void on_frame(const lcm_recv_buf_t *rb, const char *ch, const fgctl_frame
     c->have_pending = 1;
 }
 
+/* The messages' bytes through fgctl_wire.h: lcm-gen's subscription stubs
+ * decode with a decoder that trusts them. One that does not decode is
+ * dropped, as the stub dropped what its decoder refused. */
+static void on_desc_bytes(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    fgctl_desc_t m;
+    if (fgctl_wire_decode_desc(rb->data, rb->data_size, &m) == 0) {
+        on_desc(rb, ch, &m, user);
+        fgctl_desc_t_decode_cleanup(&m);
+    }
+}
+
+static void on_frame_bytes(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    fgctl_frame_t m;
+    if (fgctl_wire_decode_frame(rb->data, rb->data_size, &m) == 0) {
+        on_frame(rb, ch, &m, user);
+        fgctl_frame_t_decode_cleanup(&m);
+    }
+}
+
+static void on_world_bytes(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    fgctl_world_t m;
+    if (fgctl_wire_decode_world(rb->data, rb->data_size, &m) == 0) {
+        on_world(rb, ch, &m, user);
+        fgctl_world_t_decode_cleanup(&m);
+    }
+}
+
 static const char *url_text(const ctx_t *c)
 {
     return c->url;
@@ -458,14 +490,14 @@ static int op_open(void *p)
     char ch[64];
     if (c->sub_desc == NULL) { /* (a second open after a failed one keeps them) */
         hal_simlcm_channel(ch, sizeof ch, "DESC", c->robot);
-        c->sub_desc = fgctl_desc_t_subscribe(c->lcm, ch, on_desc, c);
+        c->sub_desc = lcm_subscribe(c->lcm, ch, on_desc_bytes, c);
     }
     if (c->sub_frame == NULL) {
         hal_simlcm_channel(ch, sizeof ch, "FRAME", c->robot);
-        c->sub_frame = fgctl_frame_t_subscribe(c->lcm, ch, on_frame, c);
+        c->sub_frame = lcm_subscribe(c->lcm, ch, on_frame_bytes, c);
     }
     if (c->sub_world == NULL) {
-        c->sub_world = fgctl_world_t_subscribe(c->lcm, HAL_SIMLCM_WORLD, on_world, c);
+        c->sub_world = lcm_subscribe(c->lcm, HAL_SIMLCM_WORLD, on_world_bytes, c);
     }
     if (!c->sub_desc || !c->sub_frame || !c->sub_world) {
         return set_err(c, HAL_ERR_IO, "cannot subscribe on LCM %s", url_text(c));
@@ -553,13 +585,13 @@ static void op_close(void *p)
     }
     if (c->lcm) {
         if (c->sub_desc) {
-            fgctl_desc_t_unsubscribe(c->lcm, c->sub_desc);
+            lcm_unsubscribe(c->lcm, c->sub_desc);
         }
         if (c->sub_frame) {
-            fgctl_frame_t_unsubscribe(c->lcm, c->sub_frame);
+            lcm_unsubscribe(c->lcm, c->sub_frame);
         }
         if (c->sub_world) {
-            fgctl_world_t_unsubscribe(c->lcm, c->sub_world);
+            lcm_unsubscribe(c->lcm, c->sub_world);
         }
         if (c->own_lcm) {
             lcm_destroy(c->lcm);

@@ -86,6 +86,7 @@ extern const hal_ops hal_simlcm_ops;
  * generated file; the callers include "lcmtypes/fgctl_*.h". */
 struct _fgctl_desc_t;
 struct _fgctl_frame_t;
+struct _fgctl_world_t;
 
 /* hal_robot_desc -> the robot part of desc_t (robot, model, limits,
  * footprint, sensors); m's arrays are malloc'd: free them with
@@ -103,6 +104,11 @@ void hal_simlcm_frame_to_msg(const hal_frame *f, struct _fgctl_frame_t *m);
  * n_sensors, n_scan == the lasers' beams). HAL_OK or HAL_ERR_ARG. */
 int hal_simlcm_frame_from_msg(const struct _fgctl_frame_t *m, const hal_robot_desc *d,
                               hal_frame *f);
+
+/* world_t's robot names joined with ", " into list[len] (cut short, at a
+ * name, when it is full); 1 if robot is one of them. */
+int hal_simlcm_world_robots(const struct _fgctl_world_t *m, const char *robot, char *list,
+                            size_t len);
 
 /* Channel names: "FGCTL_<kind>_<robot>" into buf (kind "FRAME", "CMD",
  * "DESC"); the fixed ones below. */

@@ -15,6 +15,8 @@
 #include <unistd.h>
 
 #include "hal/sim/hal_sim.h"
+#include "host/simulator/sim_serve_msg.h"
+#include "lcm/fgctl_wire.h"
 #include "lcmtypes/fgctl_cmd_t.h"
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
@@ -46,7 +48,7 @@ typedef struct {
     int index;
     char ch_frame[64], ch_desc[64], ch_cmd[64];
     fgctl_desc_t desc;           /* the static part, arrays owned */
-    fgctl_cmd_t_subscription_t *sub;
+    lcm_subscription_t *sub;     /* FGCTL_CMD_<robot>, on_cmd_bytes */
 
     int bound;                   /* a client drives it */
     int64_t client_id;           /* the bound (or last) client */
@@ -73,7 +75,7 @@ struct sim_serve {
     double dt;
     int n;
     robot_t *r;
-    fgctl_hello_t_subscription_t *sub_hello;
+    lcm_subscription_t *sub_hello; /* on_hello_bytes */
     double next_tick, next_resend, next_announce;
     int finished, ended, lcm_failed;
     int had_client;
@@ -367,13 +369,13 @@ static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const fgctl_cmd_t *
     if (s->ended) {
         return;
     }
-    if (m->session == NULL || strcmp(m->session, s->session) != 0) {
-        s->counts.other_session++;
-        return;
-    }
-    if (m->client_id == 0 || !isfinite(m->v) || !isfinite(m->w) ||
-        m->frame_seq > (int64_t)sim_steps(s->sim)) {
-        s->counts.bad++;
+    serve_msg_verdict v = sim_serve_cmd_verdict(m, s->session, sim_steps(s->sim));
+    if (v != SERVE_MSG_OK) {
+        if (v == SERVE_MSG_OTHER_SESSION) {
+            s->counts.other_session++;
+        } else {
+            s->counts.bad++;
+        }
         return;
     }
     const double now = wall_now(s);
@@ -410,8 +412,7 @@ static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const fgctl_cmd_t *
         logf_(s, "%s: client %016" PRIx64 " is back", r->desc.robot, (uint64_t)r->client_id);
     }
     r->state = CL_ACTIVE;
-    if (m->has_goal && isfinite(m->goal_x) && isfinite(m->goal_y) &&
-        (m->goal_x != r->goal_x || m->goal_y != r->goal_y)) {
+    if (sim_serve_cmd_moves_goal(m, r->goal_x, r->goal_y)) {
         r->goal_x = m->goal_x;
         r->goal_y = m->goal_y;
         r->reached = 0;
@@ -424,10 +425,7 @@ static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const fgctl_cmd_t *
         check_finished(s);
         return;
     }
-    hal_cmd c = {m->v, m->w};
-    if (m->flags & FGCTL_CMD_T_FLAG_STOP) {
-        c.v = c.w = 0.0;
-    }
+    hal_cmd c = sim_serve_cmd_of(m);
     if (!s->o.lockstep) {
         sim_set_cmd(s->sim, r->index, &c);
         return;
@@ -449,12 +447,13 @@ static void on_hello(const lcm_recv_buf_t *rb, const char *ch, const fgctl_hello
     if (s->ended) {
         return;
     }
-    if (m->session == NULL) {
+    serve_msg_verdict v = sim_serve_hello_verdict(m, s->session);
+    if (v == SERVE_MSG_BAD) {
         s->counts.bad++;
         return;
     }
     publish_world(s); /* to a client of another session too: it can say what runs */
-    if (m->session[0] && strcmp(m->session, s->session) != 0) {
+    if (v == SERVE_MSG_OTHER_SESSION) {
         s->counts.other_session++;
         return;
     }
@@ -466,6 +465,37 @@ static void on_hello(const lcm_recv_buf_t *rb, const char *ch, const fgctl_hello
     if (s->o.lockstep && !s->r[i].answered) {
         publish_frame(s, &s->r[i]); /* the frame it must answer */
     }
+}
+
+/* The messages' bytes, decoded through fgctl_wire.h (not lcm-gen's
+ * subscription stubs, whose decoder trusts the bytes); one that does not
+ * decode is counted bad. */
+static void on_cmd_bytes(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    robot_t *r = user;
+    fgctl_cmd_t m;
+    if (fgctl_wire_decode_cmd(rb->data, rb->data_size, &m) != 0) {
+        if (!r->owner->ended) {
+            r->owner->counts.bad++;
+        }
+        return;
+    }
+    on_cmd(rb, ch, &m, user);
+    fgctl_cmd_t_decode_cleanup(&m);
+}
+
+static void on_hello_bytes(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    sim_serve_t *s = user;
+    fgctl_hello_t m;
+    if (fgctl_wire_decode_hello(rb->data, rb->data_size, &m) != 0) {
+        if (!s->ended) {
+            s->counts.bad++;
+        }
+        return;
+    }
+    on_hello(rb, ch, &m, user);
+    fgctl_hello_t_decode_cleanup(&m);
 }
 
 /* ---- timed work ---- */
@@ -638,14 +668,14 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
             return NULL;
         }
         r->desc.robot = (char *)wr->name;
-        r->sub = fgctl_cmd_t_subscribe(s->lcm, r->ch_cmd, on_cmd, r);
+        r->sub = lcm_subscribe(s->lcm, r->ch_cmd, on_cmd_bytes, r);
         if (r->sub == NULL) {
             snprintf(err, err_len, "cannot subscribe to %s", r->ch_cmd);
             sim_serve_destroy(s);
             return NULL;
         }
     }
-    s->sub_hello = fgctl_hello_t_subscribe(s->lcm, HAL_SIMLCM_HELLO, on_hello, s);
+    s->sub_hello = lcm_subscribe(s->lcm, HAL_SIMLCM_HELLO, on_hello_bytes, s);
     if (s->sub_hello == NULL) {
         snprintf(err, err_len, "cannot subscribe to %s", HAL_SIMLCM_HELLO);
         sim_serve_destroy(s);
@@ -699,11 +729,11 @@ void sim_serve_destroy(sim_serve_t *s)
     sim_serve_end(s);
     if (s->lcm) {
         if (s->sub_hello) {
-            fgctl_hello_t_unsubscribe(s->lcm, s->sub_hello);
+            lcm_unsubscribe(s->lcm, s->sub_hello);
         }
         for (int i = 0; s->r && i < s->n; i++) {
             if (s->r[i].sub) {
-                fgctl_cmd_t_unsubscribe(s->lcm, s->r[i].sub);
+                lcm_unsubscribe(s->lcm, s->r[i].sub);
             }
         }
         if (s->own_lcm) {

@@ -1,7 +1,9 @@
 /* test_lcm_msg.c: the LCM messages: encode/decode round trips of every
  * type, the hal <-> message conversions (descriptions with every sensor
- * kind, frames with laser beams and no-echo readings), their checks, and
- * what a client gets from an in-process server over memq://. */
+ * kind, frames with laser beams and no-echo readings), their checks, the
+ * walk of the bytes before decoding (lcm/fgctl_wire.h: what the encoder
+ * writes passes, cut or malformed messages do not), and what a client gets
+ * from an in-process server over memq://. */
 #include <lcm/lcm.h>
 #include <math.h>
 #include <setjmp.h>
@@ -14,6 +16,7 @@
 
 #include "hal/sim/hal_sim.h"
 #include "host/simulator/sim_serve.h"
+#include "lcm/fgctl_wire.h"
 #include "lcmtypes/fgctl_cmd_t.h"
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
@@ -255,6 +258,145 @@ static void test_small_messages(void **state)
     fgctl_status_t_decode_cleanup(&so[0]);
 }
 
+/* An encoded message (malloc'd, *n bytes) and its walker: the walker
+ * takes exactly the encoder's bytes (and ignores what follows, as the
+ * generated stub does) and refuses every shorter cut. */
+typedef long (*wire_len_fn)(const void *, size_t);
+
+static void check_walk(const uint8_t *buf, int n, wire_len_fn len_of)
+{
+    assert_int_equal(len_of(buf, (size_t)n), n);
+    uint8_t *more = malloc((size_t)n + 3);
+    assert_non_null(more);
+    memcpy(more, buf, (size_t)n);
+    memset(more + n, 0xAB, 3);
+    assert_int_equal(len_of(more, (size_t)n + 3), n);
+    free(more);
+    for (int k = 0; k < n; k++) {
+        assert_int_equal(len_of(buf, (size_t)k), -1);
+    }
+}
+
+#define ENCODE(type, in, buf, n)                                                                  \
+    do {                                                                                          \
+        n = type##_encoded_size(in);                                                              \
+        buf = malloc((size_t)n);                                                                  \
+        assert_non_null(buf);                                                                     \
+        assert_int_equal(type##_encode(buf, 0, n, in), n);                                        \
+    } while (0)
+
+static void test_wire_walks_every_type(void **state)
+{
+    (void)state;
+    uint8_t *buf;
+    int n;
+    fgctl_cmd_t c = {"abc", 7, 99, 6, 0.25, -0.5, FGCTL_CMD_T_FLAG_STOP, 1, 3.0, 4.0};
+    ENCODE(fgctl_cmd_t, &c, buf, n);
+    check_walk(buf, n, fgctl_wire_cmd_len);
+    assert_int_equal(fgctl_wire_hello_len(buf, (size_t)n), -1); /* another type's hash */
+    free(buf);
+    fgctl_hello_t h = {"", 1, 99, "r2"};
+    ENCODE(fgctl_hello_t, &h, buf, n);
+    check_walk(buf, n, fgctl_wire_hello_len);
+    free(buf);
+    char *names[2] = {"a", "bb"};
+    fgctl_world_t w = {"s", 3, "head-on", 12, 1.6, 1, 0.1, 2.5, 25, 2, names, "world head-on\n"};
+    ENCODE(fgctl_world_t, &w, buf, n);
+    check_walk(buf, n, fgctl_wire_world_len);
+    free(buf);
+    fgctl_robot_status_t rs[2];
+    memset(rs, 0, sizeof rs);
+    rs[0].robot = "a";
+    rs[1].robot = "bb";
+    fgctl_status_t st = {"s", 25, 2.5, 0, 0, 2, rs};
+    ENCODE(fgctl_status_t, &st, buf, n);
+    check_walk(buf, n, fgctl_wire_status_len);
+    free(buf);
+    double range[2] = {1.0, INFINITY}, scan[3] = {0.5, 0.6, 0.7};
+    fgctl_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.session = "s";
+    f.robot = "r1";
+    f.n_ranges = 2;
+    f.range = range;
+    f.n_scan = 3;
+    f.scan = scan;
+    ENCODE(fgctl_frame_t, &f, buf, n);
+    check_walk(buf, n, fgctl_wire_frame_len);
+    free(buf);
+    double fx[3] = {0.2, -0.2, -0.2}, fy[3] = {0.0, 0.2, -0.2};
+    fgctl_sensor_t sen[2];
+    memset(sen, 0, sizeof sen);
+    sen[0].n_beams = 1;
+    sen[1].kind = FGCTL_SENSOR_T_LASER;
+    sen[1].n_beams = 19;
+    fgctl_desc_t d;
+    memset(&d, 0, sizeof d);
+    d.session = "s";
+    d.world = "w";
+    d.robot = "r1";
+    d.model = "pioneer2dx";
+    d.n_footprint = 3;
+    d.footprint_x = fx;
+    d.footprint_y = fy;
+    d.n_sensors = 2;
+    d.sensor = sen;
+    ENCODE(fgctl_desc_t, &d, buf, n);
+    check_walk(buf, n, fgctl_wire_desc_len);
+    free(buf);
+}
+
+/* What lcm-gen's decoder takes but reads past, or leaks on: refused. */
+static void test_wire_refuses_malformed(void **state)
+{
+    (void)state;
+    uint8_t *buf;
+    int n;
+    fgctl_cmd_t c = {"abc", 7, 99, 6, 0.25, -0.5, 0, 0, 0.0, 0.0};
+    ENCODE(fgctl_cmd_t, &c, buf, n);
+    fgctl_cmd_t m;
+    assert_int_equal(fgctl_wire_decode_cmd(buf, (size_t)n, &m), 0);
+    assert_string_equal(m.session, "abc");
+    fgctl_cmd_t_decode_cleanup(&m);
+    /* the session without its NUL: length 4 -> 3, the NUL cut out (strcmp
+     * on the decoded session read past it) */
+    uint8_t *bad = malloc((size_t)n);
+    assert_non_null(bad);
+    memcpy(bad, buf, 15);
+    memcpy(bad + 15, buf + 16, (size_t)n - 16);
+    bad[11] = 3;
+    assert_int_equal(fgctl_wire_cmd_len(bad, (size_t)n - 1), -1);
+    assert_int_equal(fgctl_wire_decode_cmd(bad, (size_t)n - 1, &m), -1);
+    assert_null(m.session);
+    /* a string of length 0: no room even for the NUL */
+    memcpy(bad, buf, 8);
+    memset(bad + 8, 0, 4);
+    memcpy(bad + 12, buf + 16, (size_t)n - 16);
+    assert_int_equal(fgctl_wire_cmd_len(bad, (size_t)n - 4), -1);
+    /* a length past the end */
+    memcpy(bad, buf, (size_t)n);
+    bad[8] = 0x7f;
+    assert_int_equal(fgctl_wire_cmd_len(bad, (size_t)n), -1);
+    free(bad);
+    free(buf);
+    /* a negative count (lcm-gen asks malloc for a huge size) */
+    double range[1] = {1.0};
+    fgctl_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.session = "s";
+    f.robot = "r";
+    f.n_ranges = 1;
+    f.range = range;
+    ENCODE(fgctl_frame_t, &f, buf, n);
+    size_t at = 8 + 6 + 8 + 6 + 8; /* hash, session, seq, robot, t */
+    assert_true(buf[at] == 0 && buf[at + 1] == 1);
+    buf[at] = 0xff; /* n_ranges = -255 */
+    assert_int_equal(fgctl_wire_frame_len(buf, (size_t)n), -1);
+    fgctl_frame_t fm;
+    assert_int_equal(fgctl_wire_decode_frame(buf, (size_t)n, &fm), -1);
+    free(buf);
+}
+
 /* Server and client in one process over memq: what the client is told is
  * what the simulation has. */
 static void test_server_to_client(void **state)
@@ -303,6 +445,8 @@ int main(void)
         cmocka_unit_test(test_desc_checks),
         cmocka_unit_test(test_frame_round_trip),
         cmocka_unit_test(test_small_messages),
+        cmocka_unit_test(test_wire_walks_every_type),
+        cmocka_unit_test(test_wire_refuses_malformed),
         cmocka_unit_test(test_server_to_client),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
