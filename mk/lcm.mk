@@ -122,3 +122,18 @@ $(LCM_JAR): $(LCM_DEFS)
 	lcm-gen -j --jpath $(BUILD)/lcm/java $(LCM_DEFS)
 	javac -cp $(LCM_JAVA_CP) -d $(BUILD)/lcm/java/classes $(BUILD)/lcm/java/fgctl/*.java
 	jar cf $@ -C $(BUILD)/lcm/java/classes .
+
+# ---- the LCM fuzz targets' seeds (mk/sim.mk builds the targets) ----
+# `make lcm-fuzz-seeds` records them afresh: a lockstep run over memq://
+# (tests/fuzz/lcm_seeds.c), every message as it went over the wire.
+LCM_SEEDS := $(BUILD)/host/tests/lcm_seeds
+$(LCM_SEEDS): $(BUILD)/host/tests/fuzz/lcm_seeds.o $(SIMSERVE_HOST_LIB) $(HALSIM_HOST_LIB) \
+              $(LCMTYPES_HOST_LIB) $(BUILD)/host/libsim.a $(BUILD)/host/libhal.a $(FW_HOST_LIB)
+	@mkdir -p $(@D)
+	$(CXX) -o $@ $^ $(SIM_LDLIBS) $(LCM_LDLIBS)
+$(BUILD)/host/tests/fuzz/lcm_seeds.o: | $(LCM_GEN_H)
+.PHONY: lcm-fuzz-seeds
+lcm-fuzz-seeds: $(LCM_SEEDS)
+	rm -rf tests/fuzz/corpus/fuzz_lcm_server tests/fuzz/corpus/fuzz_lcm_client
+	mkdir -p tests/fuzz/corpus/fuzz_lcm_server tests/fuzz/corpus/fuzz_lcm_client
+	$(LCM_SEEDS) tests/fuzz/corpus/fuzz_lcm_server tests/fuzz/corpus/fuzz_lcm_client

@@ -103,3 +103,25 @@ $(BUILD)/fuzz/sim/%.o: %.c
 $(BUILD)/fuzz/fuzz_world: $(SIM_FUZZ_OBJS)
 	clang -fsanitize=fuzzer,address,undefined $^ -o $@ -lm
 FUZZERS += $(BUILD)/fuzz/fuzz_world
+
+# ---- the LCM messages each side decodes: libFuzzer targets (make fuzz) ----
+# The generated types and lcm/fgctl_wire.c, the server's checks
+# (sim_serve_msg.c) or the client's conversions (hal/sim/hal_sim.c), and
+# the world parser's objects above for the run's world. -llcm only for the
+# generated publish and subscribe functions the targets never call.
+LCM_FUZZ_COMMON := $(LCM_GEN_C) lcm/fgctl_wire.c
+LCM_FUZZ_WORLD_OBJS := $(filter-out %/fuzz_world.o,$(SIM_FUZZ_OBJS))
+LCM_FUZZ_SERVER_OBJS := $(patsubst %.c,$(BUILD)/fuzz/lcm/%.o,$(LCM_FUZZ_COMMON) \
+                        host/simulator/sim_serve_msg.c tests/fuzz/fuzz_lcm_server.c)
+LCM_FUZZ_CLIENT_OBJS := $(patsubst %.c,$(BUILD)/fuzz/lcm/%.o,$(LCM_FUZZ_COMMON) \
+                        hal/sim/hal_sim.c tests/fuzz/fuzz_lcm_client.c)
+$(BUILD)/fuzz/lcm/%.o: %.c | $(LCM_GEN_H)
+	@mkdir -p $(@D)
+	clang -std=c11 -g -O1 $(WARN) -Wno-unused-parameter -I. -I$(BUILD)/gen -D_POSIX_C_SOURCE=200809L \
+	      -D_DEFAULT_SOURCE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all \
+	      -MMD -MP -c $< -o $@
+$(BUILD)/fuzz/fuzz_lcm_server: $(LCM_FUZZ_SERVER_OBJS) $(LCM_FUZZ_WORLD_OBJS)
+	clang -fsanitize=fuzzer,address,undefined $^ -o $@ $(LCM_LDLIBS) -lm
+$(BUILD)/fuzz/fuzz_lcm_client: $(LCM_FUZZ_CLIENT_OBJS) $(LCM_FUZZ_WORLD_OBJS)
+	clang -fsanitize=fuzzer,address,undefined $^ -o $@ $(LCM_LDLIBS) -lm
+FUZZERS += $(BUILD)/fuzz/fuzz_lcm_server $(BUILD)/fuzz/fuzz_lcm_client

@@ -377,6 +377,10 @@ static void test_wire_refuses_malformed(void **state)
     memcpy(bad, buf, (size_t)n);
     bad[8] = 0x7f;
     assert_int_equal(fgctl_wire_cmd_len(bad, (size_t)n), -1);
+    /* a negative length (lcm-gen asks malloc for a huge size; fuzz_lcm_server's
+     * seed regress-negative-string-length) */
+    bad[8] = 0xff;
+    assert_int_equal(fgctl_wire_cmd_len(bad, (size_t)n), -1);
     free(bad);
     free(buf);
     /* a negative count (lcm-gen asks malloc for a huge size) */

@@ -1,0 +1,18 @@
+/* fuzz_lcm_world.h: the run the LCM fuzz targets' receivers belong to and
+ * the seed generator (lcm_seeds.c) records: its session and its world, a
+ * Pioneer with a laser, a rear sonar ring and odometry, and a Labmate. */
+#ifndef FUZZ_LCM_WORLD_H
+#define FUZZ_LCM_WORLD_H
+
+#define FUZZ_LCM_SESSION "fuzz"
+
+static const char fuzz_lcm_world[] = "world fuzz-lcm\n"
+                                     "bounds 10 6\n"
+                                     "box 6 3 0.4 4\n"
+                                     "robot r1 pioneer2dx 2 3 0 goal 4 3\n"
+                                     "laser r1 0.1 0 0 180 19 8\n"
+                                     "sonar-ring r1 rear\n"
+                                     "pose r1 odometry slip 0.05\n"
+                                     "robot r2 labmate 2 1 0 goal 8 1\n";
+
+#endif /* FUZZ_LCM_WORLD_H */
