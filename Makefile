@@ -8,6 +8,7 @@
 #   make target-test  golden vectors on an emulated Cortex-M4 (qemu)
 #   make bench      benchmark figures
 #   make fuzz       every fuzz target for a fixed time
+#   make fuzz-long  every fuzz target to 10 M executions (FUZZ_RUNS)
 #   make deps       install the Debian packages the build needs
 
 .DEFAULT_GOAL := all
@@ -83,7 +84,7 @@ endif
 
 include $(sort $(wildcard mk/*.mk))
 
-.PHONY: all sim test unit-test firmware target-test bench fuzz deps deps-check clean experiments
+.PHONY: all sim test unit-test firmware target-test bench fuzz fuzz-long deps deps-check clean experiments
 all: deps-check $(BINS)
 # ./sim is one of BINS; mk/sim.mk's recipe for `sim` puts it in place.
 sim: $(filter-out sim,$(BINS))
@@ -98,6 +99,12 @@ bench: deps-check $(BINS) $(BENCHES)
 FUZZ_SECONDS ?= 60
 fuzz: deps-check $(FUZZERS)
 	@tools/run-fuzz $(FUZZ_SECONDS) $(FUZZERS)
+
+# Every fuzzer, one after the other, to FUZZ_RUNS executions (docs/fuzzing.md
+# has the counts and results of a run); fails if any crashed or leaked.
+FUZZ_RUNS ?= 10000000
+fuzz-long: deps-check $(FUZZERS)
+	@tools/run-fuzz-long $(FUZZ_RUNS) $(FUZZERS)
 
 deps:
 	@tools/deps install
