@@ -107,7 +107,7 @@ typedef struct {
     uint64_t stale;          /* seq not above the client's last (stale or repeated) */
     uint64_t foreign_client; /* from a client other than the robot's */
     uint64_t late_answers;   /* lockstep: answers to a past frame, or a second one */
-    uint64_t bad;            /* malformed (no session, bad values) */
+    uint64_t bad;            /* malformed (does not decode, no session, bad values) */
     uint64_t overruns;       /* real time: steps that started late */
 } sim_serve_counts;
 sim_serve_counts sim_serve_get_counts(const sim_serve_t *s);
