@@ -93,7 +93,8 @@ $(SIM_BENCH): $(BUILD)/host/bench/bench_sim.o $(SIM_HOST_LIB) $(HAL_HOST_LIB) $(
 BENCHES += $(SIM_BENCH)
 
 # ---- the world parser's libFuzzer target (make fuzz) ----
-SIM_FUZZ_SRCS := hal/hal_robot.c hal/hal_nav.c $(filter-out %.cpp,$(filter host/simulator/world% host/simulator/geom.c host/simulator/sim_params.c,$(SIM_LIB_SRCS))) \
+SIM_FUZZ_SRCS := hal/hal_robot.c hal/hal_nav.c $(filter-out %.cpp,$(filter host/simulator/world% host/simulator/geom.c host/simulator/sim_params.c \
+                   host/simulator/gen_util.c host/simulator/suite%,$(SIM_LIB_SRCS))) \
                  $(filter firmware/fixed/%,$(FW_SRCS)) $(AW_SRCS) tests/fuzz/fuzz_world.c
 SIM_FUZZ_OBJS := $(patsubst %.c,$(BUILD)/fuzz/sim/%.o,$(SIM_FUZZ_SRCS))
 $(BUILD)/fuzz/sim/%.o: %.c
@@ -103,3 +104,25 @@ $(BUILD)/fuzz/sim/%.o: %.c
 $(BUILD)/fuzz/fuzz_world: $(SIM_FUZZ_OBJS)
 	clang -fsanitize=fuzzer,address,undefined $^ -o $@ -lm
 FUZZERS += $(BUILD)/fuzz/fuzz_world
+
+# ---- the LCM messages each side decodes: libFuzzer targets (make fuzz) ----
+# The generated types and lcm/fgctl_wire.c, the server's checks
+# (sim_serve_msg.c) or the client's conversions (hal/sim/hal_sim.c), and
+# the world parser's objects above for the run's world. -llcm only for the
+# generated publish and subscribe functions the targets never call.
+LCM_FUZZ_COMMON := $(LCM_GEN_C) lcm/fgctl_wire.c
+LCM_FUZZ_WORLD_OBJS := $(filter-out %/fuzz_world.o,$(SIM_FUZZ_OBJS))
+LCM_FUZZ_SERVER_OBJS := $(patsubst %.c,$(BUILD)/fuzz/lcm/%.o,$(LCM_FUZZ_COMMON) \
+                        host/simulator/sim_serve_msg.c tests/fuzz/fuzz_lcm_server.c)
+LCM_FUZZ_CLIENT_OBJS := $(patsubst %.c,$(BUILD)/fuzz/lcm/%.o,$(LCM_FUZZ_COMMON) \
+                        hal/sim/hal_sim.c tests/fuzz/fuzz_lcm_client.c)
+$(BUILD)/fuzz/lcm/%.o: %.c | $(LCM_GEN_H)
+	@mkdir -p $(@D)
+	clang -std=c11 -g -O1 $(WARN) -Wno-unused-parameter -I. -I$(BUILD)/gen -D_POSIX_C_SOURCE=200809L \
+	      -D_DEFAULT_SOURCE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all \
+	      -MMD -MP -c $< -o $@
+$(BUILD)/fuzz/fuzz_lcm_server: $(LCM_FUZZ_SERVER_OBJS) $(LCM_FUZZ_WORLD_OBJS)
+	clang -fsanitize=fuzzer,address,undefined $^ -o $@ $(LCM_LDLIBS) -lm
+$(BUILD)/fuzz/fuzz_lcm_client: $(LCM_FUZZ_CLIENT_OBJS) $(LCM_FUZZ_WORLD_OBJS)
+	clang -fsanitize=fuzzer,address,undefined $^ -o $@ $(LCM_LDLIBS) -lm
+FUZZERS += $(BUILD)/fuzz/fuzz_lcm_server $(BUILD)/fuzz/fuzz_lcm_client
