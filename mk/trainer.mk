@@ -80,12 +80,12 @@ learn-test: $(LEARN_TESTS) trainer
 # checks (world_gen, the suite families), the rules' helpers, the fixed-
 # point and classifier-system cores. The world parser's and the FCL
 # reader's fuzz objects are shared (mk/sim.mk, mk/rules.mk), their own
-# targets and doubled firmware objects left out.
+# targets and doubled firmware and atomic-writer objects left out.
 TRAINER_FUZZ_SRCS := host/trainer/learn_pop.c host/trainer/learn_def.c host/trainer/learn_suite.c \
                      $(filter firmware/lcs/%,$(FW_SRCS)) tests/fuzz/fuzz_pop.c
 TRAINER_FUZZ_OBJS := $(patsubst %.c,$(BUILD)/fuzz/trainer/%.o,$(TRAINER_FUZZ_SRCS)) \
                      $(filter-out %/fuzz_fcl.o,$(RULES_FUZZ_OBJS)) \
-                     $(filter-out %/fuzz_world.o $(BUILD)/fuzz/sim/firmware/%,$(SIM_FUZZ_OBJS))
+                     $(filter-out %/fuzz_world.o $(BUILD)/fuzz/sim/firmware/% $(BUILD)/fuzz/sim/host/io/%,$(SIM_FUZZ_OBJS))
 $(BUILD)/fuzz/trainer/%.o: %.c
 	@mkdir -p $(@D)
 	clang -std=c11 -g -O1 $(WARN) -I. -I$(BUILD)/gen -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \

@@ -314,11 +314,6 @@ static int check_families(nav_base_t base, suite_def *nav, eval_suite_opts_t *so
     return n;
 }
 
-const char *learn_check_name(learn_check_t c)
-{
-    return c == LEARN_CHECK_SUITE ? "suite" : c == LEARN_CHECK_VAL ? "val" : "train";
-}
-
 uint32_t learn_check_runs(const learn_def_t *def)
 {
     uint32_t n = 0;

@@ -43,3 +43,8 @@ learn_def_t learn_default_def(nav_base_t base)
     d.scratch = 1;
     return d;
 }
+
+const char *learn_check_name(learn_check_t c)
+{
+    return c == LEARN_CHECK_SUITE ? "suite" : c == LEARN_CHECK_VAL ? "val" : "train";
+}
