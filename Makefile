@@ -35,7 +35,7 @@ SAN := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recove
 # benchmarks against fuzzylite): -O3 there. The M4 build is -Os
 # (mk/firmware.mk); both give the same bits (make target-test).
 # The sanitized core checks its contracts (firmware/fw_assert.h): a broken
-# one aborts through firmware/host/fw_assert_host.c, which is in
+# one aborts through hal/fw_assert_host.c, which is in
 # build/san/libfgfw.a; the -O3 core does not (release).
 FW_HOST_OPT := -O3
 FW_CHECKED := -DFW_ASSERT_CHECKED
@@ -72,7 +72,7 @@ FW_SAN_LIB := $(BUILD)/san/libfgfw.a
 $(FW_HOST_LIB): $(patsubst %.c,$(BUILD)/host/%.o,$(FW_SRCS))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-FW_SAN_HANDLER := firmware/host/fw_assert_host.c
+FW_SAN_HANDLER := hal/fw_assert_host.c
 $(FW_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(FW_SRCS) $(FW_SAN_HANDLER))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^

@@ -21,7 +21,7 @@
  * robot the HAL does, and its handler stops the motors (wheel outputs to
  * zero, interrupts off) and halts or resets; firmware/target/fw_assert_stop.c
  * is the reference for the size images, tests/target/contract.c the
- * target test's, firmware/host/fw_assert_host.c the host's (file:line on
+ * target test's, hal/fw_assert_host.c the host's (file:line on
  * stderr, then abort(), so that a cmocka or sanitizer run fails).
  *
  * In a hosted build file is __FILE__; in a freestanding one (the target)

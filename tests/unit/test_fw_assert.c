@@ -1,6 +1,6 @@
 /* test_fw_assert.c: the core's contracts (firmware/fw_assert.h) on the host.
  * This binary, like every sanitizer build, links the core compiled with
- * FW_ASSERT_CHECKED and the host handler (firmware/host/fw_assert_host.c):
+ * FW_ASSERT_CHECKED and the host handler (hal/fw_assert_host.c):
  * a broken contract prints "file:line: firmware contract violated" and
  * aborts. Each broken contract runs in a child process; the parent checks
  * that the child died of SIGABRT and names the file of the check. */

@@ -3,8 +3,9 @@
  * (firmware/fw_assert.h). Linked into build/san/libfgfw.a, the sanitizer
  * build, whose core objects are compiled with FW_ASSERT_CHECKED: it names
  * the check on stderr and aborts, so that the cmocka test or the program
- * that broke the contract fails there. Not part of the core (it uses the
- * C library's stdio), never built for the target.
+ * that broke the contract fails there. Host code, beside the HAL that
+ * supplies the target's handler: it uses the C library's stdio, which
+ * firmware/ may not, and is never built for the target.
  */
 #include <stdio.h>
 #include <stdlib.h>
