@@ -15,15 +15,9 @@
 
 #include "app/fgctl/fgctl.h"
 #include "app/fgctl/infer_csv.h"
+#include "tests/fuzz/fuzz_check.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-#define CHECK(c)                                                                                  \
-    do {                                                                                          \
-        if (!(c)) {                                                                               \
-            abort();                                                                              \
-        }                                                                                         \
-    } while (0)
 
 /* The next fgets: up to the newline, or INFER_LINE_MAX - 1 bytes. 0 at the end. */
 static size_t next_line(const uint8_t *data, size_t size, size_t *off, char *line)

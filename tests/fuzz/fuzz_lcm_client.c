@@ -19,25 +19,9 @@
 #include "host/simulator/world.h"
 #include "lcm/fgctl_wire.h"
 #include "tests/fuzz/fuzz_lcm_world.h"
+#include "tests/fuzz/fuzz_check.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-#define CHECK(c)                                                                                  \
-    do {                                                                                          \
-        if (!(c)) {                                                                               \
-            abort();                                                                              \
-        }                                                                                         \
-    } while (0)
-
-/* What the encoder writes from a decoded message, the walker takes whole. */
-#define CHECK_REENCODE(T, m, len_of)                                                              \
-    do {                                                                                          \
-        int n_ = T##_encoded_size(m);                                                             \
-        uint8_t *b_ = malloc((size_t)n_);                                                         \
-        CHECK(b_ != NULL && T##_encode(b_, 0, n_, m) == n_);                                      \
-        CHECK(len_of(b_, (size_t)n_) == n_);                                                      \
-        free(b_);                                                                                 \
-    } while (0)
 
 static void desc(const fgctl_desc_t *m)
 {

@@ -1,10 +1,27 @@
-/* fuzz_lcm_world.h: the run the LCM fuzz targets' receivers belong to and
+/* fuzz_lcm_world.h: what the LCM fuzz targets share: the re-encoding check,
+ * and the run their receivers belong to and
  * the seed generator (lcm_seeds.c) records: its session and its world, a
  * Pioneer with a laser, a rear sonar ring and odometry, and a Labmate. */
 #ifndef FUZZ_LCM_WORLD_H
 #define FUZZ_LCM_WORLD_H
 
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "tests/fuzz/fuzz_check.h"
+
 #define FUZZ_LCM_SESSION "fuzz"
+
+/* What the encoder writes from a decoded message, the walker takes whole
+ * (T an lcm-gen type, len_of its fgctl_wire walker). */
+#define CHECK_REENCODE(T, m, len_of)                                                              \
+    do {                                                                                          \
+        int n_ = T##_encoded_size(m);                                                             \
+        uint8_t *b_ = malloc((size_t)n_);                                                         \
+        CHECK(b_ != NULL && T##_encode(b_, 0, n_, m) == n_);                                      \
+        CHECK(len_of(b_, (size_t)n_) == n_);                                                      \
+        free(b_);                                                                                 \
+    } while (0)
 
 static const char fuzz_lcm_world[] = "world fuzz-lcm\n"
                                      "bounds 10 6\n"

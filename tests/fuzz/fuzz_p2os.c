@@ -13,15 +13,9 @@
 #include "hal/p2os/p2os_cmd.h"
 #include "hal/p2os/p2os_packet.h"
 #include "hal/p2os/p2os_sip.h"
+#include "tests/fuzz/fuzz_check.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-#define CHECK(c)                                                                                  \
-    do {                                                                                          \
-        if (!(c)) {                                                                               \
-            abort();                                                                              \
-        }                                                                                         \
-    } while (0)
 
 static void check_packet(const p2os_packet *p, p2os_odom *odo)
 {

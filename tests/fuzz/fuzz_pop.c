@@ -13,15 +13,9 @@
 #include <string.h>
 
 #include "host/trainer/learn_pop.h"
+#include "tests/fuzz/fuzz_check.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-#define CHECK(c)                                                                                  \
-    do {                                                                                          \
-        if (!(c)) {                                                                               \
-            abort();                                                                              \
-        }                                                                                         \
-    } while (0)
 
 /* p as text (malloc'd), as learn_save_pop writes it but without names. */
 static char *write_text(const learn_pop_t *p, size_t *len)

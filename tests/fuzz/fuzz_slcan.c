@@ -20,13 +20,7 @@
 #include "hal/labmate/lm_codec.h"
 #include "hal/labmate/lm_engine.h"
 #include "hal/labmate/lm_slcan.h"
-
-#define CHECK(c)                                                                                   \
-    do {                                                                                           \
-        if (!(c)) {                                                                                \
-            abort();                                                                               \
-        }                                                                                          \
-    } while (0)
+#include "tests/fuzz/fuzz_check.h"
 
 static void check_frame(const lm_sl_event *ev)
 {
