@@ -128,7 +128,7 @@ $(LCM_JAR): $(LCM_DEFS)
 # (tests/fuzz/lcm_seeds.c), every message as it went over the wire.
 LCM_SEEDS := $(BUILD)/host/tests/lcm_seeds
 $(LCM_SEEDS): $(BUILD)/host/tests/fuzz/lcm_seeds.o $(SIMSERVE_HOST_LIB) $(HALSIM_HOST_LIB) \
-              $(LCMTYPES_HOST_LIB) $(BUILD)/host/libsim.a $(BUILD)/host/libhal.a $(FW_HOST_LIB)
+              $(LCMTYPES_HOST_LIB) $(BUILD)/host/libsim.a $(BUILD)/host/libhal.a $(FW_HOST_LIB) $(AW_HOST_LIB)
 	@mkdir -p $(@D)
 	$(CXX) -o $@ $^ $(SIM_LDLIBS) $(LCM_LDLIBS)
 $(BUILD)/host/tests/fuzz/lcm_seeds.o: | $(LCM_GEN_H)
