@@ -21,8 +21,8 @@
  * robot the HAL does, and its handler stops the motors (wheel outputs to
  * zero, interrupts off) and halts or resets; firmware/target/fw_assert_stop.c
  * is the reference for the size images, tests/target/contract.c the
- * target test's, hal/fw_assert_host.c the host's (file:line on
- * stderr, then abort(), so that a cmocka or sanitizer run fails).
+ * target test's, hal/fw_assert_host.c the host's (it names file:line
+ * and ends the process, so that a cmocka or sanitizer run fails).
  *
  * In a hosted build file is __FILE__; in a freestanding one (the target)
  * it is a null pointer, so that no file names go into flash: the line and
