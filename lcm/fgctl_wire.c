@@ -197,6 +197,41 @@ long fgctl_wire_status_len(const void *buf, size_t len)
     return end(&w);
 }
 
+long fgctl_wire_state_len(const void *buf, size_t len)
+{
+    wire_t w = start(buf, len, __fgctl_state_t_get_hash());
+    str(&w);    /* session */
+    I64(&w);    /* seq */
+    str(&w);    /* robot */
+    F64(&w, 1); /* t */
+    I8(&w);     /* base */
+    str(&w);    /* base_name */
+    I8(&w);     /* selector */
+    I8(&w);     /* status */
+    I8(&w);     /* primed */
+    F64(&w, 3); /* mem_dist, goal_dist, goal_bearing */
+    I32(&w);    /* wall_steps */
+    I8(&w);     /* escaping */
+    I8(&w);     /* searching */
+    I8(&w);     /* range_halved */
+    F64(&w, 4); /* v_asked, w_asked, v, w */
+    I8(&w);     /* guard */
+    F64(&w, 1); /* v_limit */
+    I8(&w);     /* turn_held */
+    int64_t ni = count(&w, 1);
+    F64(&w, ni); /* inputs */
+    for (int64_t i = 0; i < ni && w.ok; i++) {
+        str(&w); /* input_names[i] */
+    }
+    int64_t nf = count(&w, 1);
+    skip(&w, 2 * (size_t)nf); /* fired_rule */
+    F64(&w, nf);              /* fired_degree */
+    for (int64_t i = 0; i < nf && w.ok; i++) {
+        str(&w); /* fired_text[i] */
+    }
+    return end(&w);
+}
+
 /* The decoder reads exactly the bytes the walker passed, so it cannot
  * fail. Were it to (the walker and the .lcm disagreeing), a message it
  * decoded in full is freed; one it failed half-way through cannot be
@@ -226,3 +261,4 @@ WIRE_DECODE(desc, fgctl_desc_t)
 WIRE_DECODE(frame, fgctl_frame_t)
 WIRE_DECODE(world, fgctl_world_t)
 WIRE_DECODE(status, fgctl_status_t)
+WIRE_DECODE(state, fgctl_state_t)

@@ -5,7 +5,7 @@
  * its end by strlen), a negative array count makes it ask malloc for a huge
  * size, and a message cut short fails half-way with what it had allocated
  * lost (the generated subscription stub does not free it). Every receiver
- * (the server, hal/sim's client, the P2OS pose input) decodes through
+ * (the server, hal/sim's client, the P2OS pose input, the viewer) decodes through
  * these instead: the bytes are walked first, against the layout of
  * lcm/<type>.lcm, and only a whole, well-formed message reaches the
  * generated decoder, which then cannot fail.
@@ -28,6 +28,7 @@
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
 #include "lcmtypes/fgctl_hello_t.h"
+#include "lcmtypes/fgctl_state_t.h"
 #include "lcmtypes/fgctl_status_t.h"
 #include "lcmtypes/fgctl_world_t.h"
 
@@ -44,6 +45,7 @@ long fgctl_wire_desc_len(const void *buf, size_t len);
 long fgctl_wire_frame_len(const void *buf, size_t len);
 long fgctl_wire_world_len(const void *buf, size_t len);
 long fgctl_wire_status_len(const void *buf, size_t len);
+long fgctl_wire_state_len(const void *buf, size_t len);
 
 /* Walk, then decode into *m: 0 (free with the type's _decode_cleanup), or
  * -1 with nothing to free. */
@@ -53,6 +55,7 @@ int fgctl_wire_decode_desc(const void *buf, size_t len, fgctl_desc_t *m);
 int fgctl_wire_decode_frame(const void *buf, size_t len, fgctl_frame_t *m);
 int fgctl_wire_decode_world(const void *buf, size_t len, fgctl_world_t *m);
 int fgctl_wire_decode_status(const void *buf, size_t len, fgctl_status_t *m);
+int fgctl_wire_decode_state(const void *buf, size_t len, fgctl_state_t *m);
 
 #ifdef __cplusplus
 }

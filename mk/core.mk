@@ -101,3 +101,12 @@ $(BUILD)/tests/test_ctl_guard: $(BUILD)/san/tests/unit/test_ctl_guard.o $(CTL_SA
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
 TESTS += $(BUILD)/tests/test_ctl_guard
+
+# The controller's state for the live view (ctl_state.c): against the
+# firmware's inference; the rule text from the built-in file's names.
+$(BUILD)/tests/test_ctl_state: $(BUILD)/san/tests/unit/test_ctl_state.o $(CTL_SAN_LIB) $(DEFAULT_RULES_SAN_O) \
+                               $(BUILD)/san/$(DEFAULT_FCL_C:.c=.o) $(BUILD)/san/libhal.a $(BUILD)/san/librules.a \
+                               $(FW_SAN_LIB) $(AW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
+TESTS += $(BUILD)/tests/test_ctl_state

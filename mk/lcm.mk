@@ -44,6 +44,7 @@ $(LCMTYPES_SAN_LIB): $(LCM_SAN_OBJS) $(BUILD)/san/lcm/fgctl_wire.o
 
 # Sources that include the generated headers.
 LCM_USERS := hal/sim/hal_sim.c host/simulator/sim_serve.c host/simulator/sim_serve_msg.c lcm/fgctl_wire.c \
+             app/fgctl/fgctl_publish.c \
              $(wildcard tests/unit/test_lcm_*.c)
 $(patsubst %.c,$(BUILD)/host/%.o,$(LCM_USERS)) $(patsubst %.c,$(BUILD)/san/%.o,$(LCM_USERS)): | $(LCM_GEN_H)
 

@@ -26,6 +26,7 @@ typedef struct {
     const char *rules;      /* --rules FILE.fcl (NULL: built in) */
     const char *log_path;   /* --log FILE */
     const char *pose_lcm;   /* --pose-lcm CHANNEL */
+    const char *publish;    /* --publish URL: the live view (sim: --lcm's by default) */
     int have_goal;
     double goal_x, goal_y;  /* --goal X,Y, metres */
     double rate_hz;         /* --rate (10) */
@@ -50,6 +51,9 @@ typedef struct {
     const char *usage; /* one line for --help */
     int (*create)(const fgctl_args_t *a, hal_t *h, char *err, size_t errlen);
     int (*goal_from_robot)(hal_t *h, double *gx, double *gy);
+    /* The session of a simulator's run (NULL for a real robot, whose
+     * frames fgctl itself publishes for the live view: --publish). */
+    const char *(*session)(hal_t *h);
 } fgctl_backend_t;
 
 int fgctl_infer(int argc, char **argv);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "app/fgctl/fgctl.h"
+#include "app/fgctl/fgctl_publish.h"
 #include "host/control/ctl.h"
 
 static volatile sig_atomic_t fgctl_stop_requested;
@@ -51,6 +52,11 @@ static void drive_usage(FILE *f)
             "                     fgctl does not know, or names it wrongly\n"
             "  --log FILE         record frames and commands as an LCM log\n"
             "  --pose-lcm CHANNEL take the pose from an external localiser\n"
+            "  --publish URL      the live view (./sim view, docs/viewer.md): publish the\n"
+            "                     controller's state after every step on LCM, and for a\n"
+            "                     real robot its description and frames too; udpm without\n"
+            "                     a ttl gets ttl=0. The simulator's robots publish their\n"
+            "                     state on --lcm's URL without it\n"
             "  --quiet            no progress line\n"
             "  -h, --help         this text\n"
             "\n"
@@ -85,7 +91,7 @@ static int parse_goal(const char *s, double *x, double *y)
 static int parse_args(int argc, char **argv, fgctl_args_t *a)
 {
     enum { O_GOAL = 256, O_RULES, O_SEL, O_RATE, O_TLIM, O_ROBOT, O_LCM, O_BAUD, O_LOG, O_POSE,
-           O_QUIET, O_HAL, O_SUBCLASS, O_GUARD, O_LEAVE };
+           O_QUIET, O_HAL, O_SUBCLASS, O_GUARD, O_LEAVE, O_PUBLISH };
     static const struct option opts[] = {
         {"hal", required_argument, NULL, O_HAL},      {"goal", required_argument, NULL, O_GOAL},
         {"rules", required_argument, NULL, O_RULES},  {"selector", required_argument, NULL, O_SEL},
@@ -95,6 +101,7 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
         {"pose-lcm", required_argument, NULL, O_POSE}, {"quiet", no_argument, NULL, O_QUIET},
         {"subclass", required_argument, NULL, O_SUBCLASS},
         {"guard", required_argument, NULL, O_GUARD},  {"leave", required_argument, NULL, O_LEAVE},
+        {"publish", required_argument, NULL, O_PUBLISH},
         {"help", no_argument, NULL, 'h'},             {NULL, 0, NULL, 0},
     };
     memset(a, 0, sizeof *a);
@@ -166,6 +173,7 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
             }
             break;
         case O_POSE: a->pose_lcm = optarg; break;
+        case O_PUBLISH: a->publish = optarg; break;
         case O_QUIET: a->quiet = 1; break;
         case 'h': drive_usage(stdout); exit(FGCTL_EXIT_OK);
         default: return -1;
@@ -202,6 +210,44 @@ static int exit_code(ctl_result_t r)
     case CTL_LINK_LOST: return FGCTL_EXIT_LINK;
     }
     return FGCTL_EXIT_LINK;
+}
+
+/* The built-in rules' text, parsed for their names (the live view's rule
+ * text); NULL when out of memory (the rules are then shown by number). */
+static rb_file_t *default_names(void)
+{
+    rb_file_t *f = calloc(1, sizeof *f);
+    char err[RB_ERR_MAX];
+    if (f != NULL && rb_read_fcl_text("built-in rules", fgctl_default_fcl,
+                                      (size_t)fgctl_default_fcl_len, f, err, sizeof err) != 0) {
+        free(f);
+        f = NULL;
+    }
+    return f;
+}
+
+/* The live view's publisher for this run, or NULL when there is none (a
+ * real robot without --publish) or it cannot open (a warning: the view is
+ * not worth stopping a robot for). */
+static fgctl_pub *open_publisher(const fgctl_args_t *a, const fgctl_backend_t *be, hal_t *h,
+                                 const hal_robot_desc *robot, const rb_file_t *names)
+{
+    /* The simulator's robots always show (their frames are the server's);
+     * a real robot only when asked. */
+    int is_sim = be->session != NULL;
+    if (!is_sim && a->publish == NULL) {
+        return NULL;
+    }
+    const char *session = is_sim ? be->session(h) : a->hal;
+    char err[256];
+    fgctl_pub *p = fgctl_pub_open(a->publish ? a->publish : a->lcm_url, session, !is_sim, names,
+                                  err, sizeof err);
+    if (p == NULL) {
+        fprintf(stderr, "fgctl: --publish: %s; driving without the live view\n", err);
+        return NULL;
+    }
+    fgctl_pub_robot(p, robot, a->goal_x, a->goal_y);
+    return p;
 }
 
 int fgctl_drive(int argc, char **argv)
@@ -285,8 +331,16 @@ int fgctl_drive(int argc, char **argv)
         o.time_limit = a.time_limit;
         o.quiet = a.quiet;
         o.stop_flag = &fgctl_stop_requested;
+        rb_file_t *names = file != NULL ? file : default_names();
+        fgctl_pub *pub = open_publisher(&a, be, &hal, &robot, names);
+        o.on_control = pub != NULL ? fgctl_pub_step : NULL;
+        o.user = pub;
         ctl_report_t rep;
         ctl_result_t r = ctl_run(&hal, &def, &o, &rep);
+        fgctl_pub_close(pub);
+        if (names != file) {
+            free(names);
+        }
         if (!a.quiet) {
             fprintf(stderr, "\n");
         }

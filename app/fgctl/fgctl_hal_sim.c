@@ -62,4 +62,5 @@ const fgctl_backend_t fgctl_backend_sim = {
              "                    joins only that run (docs/protocol-lcm.md)",
     .create = sim_create,
     .goal_from_robot = sim_goal,
+    .session = hal_simlcm_session,
 };

@@ -66,6 +66,10 @@ typedef struct {
     volatile sig_atomic_t *stop_flag; /* set by a signal handler: stop cleanly */
     /* Called after each step (may be NULL), e.g. to log or to record a path. */
     void (*on_step)(void *user, const hal_frame *f, const nav_command_t *cmd);
+    /* Called after each step with the controller too (may be NULL): to
+     * show its state (host/control/ctl_state.h). */
+    void (*on_control)(void *user, const hal_frame *f, const nav_ctrl_t *ctrl,
+                       const nav_command_t *cmd);
     void *user;
 } ctl_opts_t;
 

@@ -125,6 +125,9 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
         if (opts->on_step != NULL) {
             opts->on_step(opts->user, &frame, &cmd);
         }
+        if (opts->on_control != NULL) {
+            opts->on_control(opts->user, &frame, ctrl, &cmd);
+        }
         /* A deadline miss: the step's own wait and work took longer than
          * the period, so the robot went a period without a fresh command. */
         if (hal_now(hal) - began > period) {

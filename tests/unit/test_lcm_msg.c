@@ -344,6 +344,41 @@ static void test_wire_walks_every_type(void **state)
     ENCODE(fgctl_desc_t, &d, buf, n);
     check_walk(buf, n, fgctl_wire_desc_len);
     free(buf);
+    double in[4] = {12.5, 3, 0.4, INFINITY}, deg[2] = {0.75, 0.25};
+    char *in_names[4] = {"Heading", "Left", "Front", "Right"};
+    int16_t rule[2] = {3, 17};
+    char *text[2] = {"Heading is Ahead -> LinVel is Fast", "Front is Near -> LinVel is Stop"};
+    fgctl_state_t ss;
+    memset(&ss, 0, sizeof ss);
+    ss.session = "s";
+    ss.robot = "r1";
+    ss.base = 1;
+    ss.base_name = "BL";
+    ss.v_limit = INFINITY;
+    ss.n_inputs = 4;
+    ss.inputs = in;
+    ss.input_names = in_names;
+    ss.n_fired = 2;
+    ss.fired_rule = rule;
+    ss.fired_degree = deg;
+    ss.fired_text = text;
+    ENCODE(fgctl_state_t, &ss, buf, n);
+    check_walk(buf, n, fgctl_wire_state_len);
+    fgctl_state_t back;
+    assert_int_equal(fgctl_wire_decode_state(buf, (size_t)n, &back), 0);
+    assert_string_equal(back.base_name, "BL");
+    assert_int_equal(back.n_fired, 2);
+    assert_int_equal(back.fired_rule[1], 17);
+    assert_string_equal(back.fired_text[1], text[1]);
+    assert_string_equal(back.input_names[3], "Right");
+    assert_true(isinf(back.v_limit) && isinf(back.inputs[3]));
+    fgctl_state_t_decode_cleanup(&back);
+    /* a negative count of fired rules */
+    int at_n_fired = n - (int)(2 * 2 + 2 * 8 + 4 + strlen(text[0]) + 1 + 4 + strlen(text[1]) + 1) - 1;
+    assert_int_equal(buf[at_n_fired], 2);
+    buf[at_n_fired] = 0xFF;
+    assert_int_equal(fgctl_wire_state_len(buf, (size_t)n), -1);
+    free(buf);
 }
 
 /* What lcm-gen's decoder takes but reads past, or leaks on: refused. */
