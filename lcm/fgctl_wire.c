@@ -194,6 +194,7 @@ long fgctl_wire_status_len(const void *buf, size_t len)
     for (int64_t i = 0; i < nr && w.ok; i++) {
         robot_status(&w);
     }
+    I8(&w); /* paused */
     return end(&w);
 }
 
@@ -232,6 +233,16 @@ long fgctl_wire_state_len(const void *buf, size_t len)
     return end(&w);
 }
 
+long fgctl_wire_control_len(const void *buf, size_t len)
+{
+    wire_t w = start(buf, len, __fgctl_control_t_get_hash());
+    str(&w); /* session */
+    I64(&w); /* seq */
+    I64(&w); /* sender_id */
+    I8(&w);  /* op */
+    return end(&w);
+}
+
 /* The decoder reads exactly the bytes the walker passed, so it cannot
  * fail. Were it to (the walker and the .lcm disagreeing), a message it
  * decoded in full is freed; one it failed half-way through cannot be
@@ -262,3 +273,4 @@ WIRE_DECODE(frame, fgctl_frame_t)
 WIRE_DECODE(world, fgctl_world_t)
 WIRE_DECODE(status, fgctl_status_t)
 WIRE_DECODE(state, fgctl_state_t)
+WIRE_DECODE(control, fgctl_control_t)

@@ -25,6 +25,7 @@
 #include <stddef.h>
 
 #include "lcmtypes/fgctl_cmd_t.h"
+#include "lcmtypes/fgctl_control_t.h"
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
 #include "lcmtypes/fgctl_hello_t.h"
@@ -46,6 +47,7 @@ long fgctl_wire_frame_len(const void *buf, size_t len);
 long fgctl_wire_world_len(const void *buf, size_t len);
 long fgctl_wire_status_len(const void *buf, size_t len);
 long fgctl_wire_state_len(const void *buf, size_t len);
+long fgctl_wire_control_len(const void *buf, size_t len);
 
 /* Walk, then decode into *m: 0 (free with the type's _decode_cleanup), or
  * -1 with nothing to free. */
@@ -56,6 +58,7 @@ int fgctl_wire_decode_frame(const void *buf, size_t len, fgctl_frame_t *m);
 int fgctl_wire_decode_world(const void *buf, size_t len, fgctl_world_t *m);
 int fgctl_wire_decode_status(const void *buf, size_t len, fgctl_status_t *m);
 int fgctl_wire_decode_state(const void *buf, size_t len, fgctl_state_t *m);
+int fgctl_wire_decode_control(const void *buf, size_t len, fgctl_control_t *m);
 
 #ifdef __cplusplus
 }

@@ -69,10 +69,13 @@ $(SIM_SAN_LIB): $(call sim_objs,$(BUILD)/san,$(SIM_LIB_SRCS))
 	rm -f $@ && ar rcs $@ $^
 
 SIM_BIN := $(BUILD)/host/host/simulator/sim
-$(SIM_BIN): $(call sim_objs,$(BUILD)/host,$(SIM_MAIN_SRCS)) $(SIM_SERVE_LIBS) $(RENDER_HOST_LIB) $(SIM_HOST_LIB) $(HAL_HOST_LIB) \
-            $(AW_HOST_LIB)
+# The viewer's library (mk/view.mk, read after this file: its path spelled out)
+# comes first: it uses the server's, the client's and the simulator's.
+SIM_VIEW_LIB := $(BUILD)/host/libview.a
+$(SIM_BIN): $(call sim_objs,$(BUILD)/host,$(SIM_MAIN_SRCS)) $(SIM_VIEW_LIB) $(SIM_SERVE_LIBS) $(RENDER_HOST_LIB) \
+            $(SIM_HOST_LIB) $(HAL_HOST_LIB) $(AW_HOST_LIB)
 	@mkdir -p $(@D)
-	$(CXX) -o $@ $^ $(SIM_LDLIBS) $(SIM_SERVE_LDLIBS) $(RENDER_LDLIBS)
+	$(CXX) -o $@ $^ $(SIM_LDLIBS) $(SIM_SERVE_LDLIBS) $(RENDER_LDLIBS) $(VIEW_LDLIBS)
 sim: $(SIM_BIN)
 	cp $< $@.tmp && mv -f $@.tmp $@   # atomic: works while an old ./sim runs
 BINS += sim

@@ -16,7 +16,7 @@
 static const char *serve_usage =
     "usage: sim serve --world FILE|NAME [--seed S] [--lcm URL] [--lockstep] [--rate HZ]\n"
     "                 [--session ID] [--max-time S] [--quit-when-done] [--timeout S]\n"
-    "                 [--drop-after S] [--goal-radius M] [--quiet]\n";
+    "                 [--drop-after S] [--goal-radius M] [--paused] [--pace X] [--quiet]\n";
 
 static void serve_help(FILE *f)
 {
@@ -43,6 +43,11 @@ static void serve_help(FILE *f)
             "  --drop-after S     a client silent for S s is released; in lockstep its robot\n"
             "                     is no longer waited for (5)\n"
             "  --goal-radius M    the true pose within M of the goal counts as reached (0.3)\n"
+            "  --paused           lockstep: wait for a resume or a step (the viewer's buttons,\n"
+            "                     sim view; FGCTL_CONTROL) before the first step\n"
+            "  --pace X           lockstep: at most X simulated seconds per wall second (1:\n"
+            "                     as fast as real time, to watch); default: as fast as the\n"
+            "                     clients answer\n"
             "  --quiet            no event lines on stderr\n"
             "  -h, --help         this text\n"
             "\n"
@@ -104,6 +109,9 @@ int sim_cmd_serve(int argc, char **argv)
         } else if (strcmp(a, "--lockstep") == 0) {
             o.lockstep = 1;
             continue;
+        } else if (strcmp(a, "--paused") == 0) {
+            o.start_paused = 1;
+            continue;
         } else if (strcmp(a, "--quit-when-done") == 0) {
             o.quit_when_done = 1;
             continue;
@@ -152,6 +160,11 @@ int sim_cmd_serve(int argc, char **argv)
                 fprintf(stderr, "sim: serve: --drop-after '%s' is not in 0.01..86400 s\n", v);
                 return SIM_EXIT_USAGE;
             }
+        } else if (strcmp(a, "--pace") == 0) {
+            if (parse_num(v, 0.001, 1e6, &o.pace) != 0) {
+                fprintf(stderr, "sim: serve: --pace '%s' is not in 0.001..1e6 simulated s per s\n", v);
+                return SIM_EXIT_USAGE;
+            }
         } else if (strcmp(a, "--goal-radius") == 0) {
             if (parse_num(v, 0.001, 100, &o.goal_radius) != 0) {
                 fprintf(stderr, "sim: serve: --goal-radius '%s' is not in 0.001..100 m\n", v);
@@ -162,6 +175,10 @@ int sim_cmd_serve(int argc, char **argv)
             return SIM_EXIT_USAGE;
         }
         i++;
+    }
+    if ((o.start_paused || o.pace > 0) && !o.lockstep) {
+        fprintf(stderr, "sim: serve: --paused and --pace are for --lockstep runs\n%s", serve_usage);
+        return SIM_EXIT_USAGE;
     }
     if (world_arg == NULL) {
         fprintf(stderr, "sim: serve: no --world\n%s", serve_usage);

@@ -10,6 +10,7 @@
 #include "host/simulator/sim_serve.h"
 #include "host/simulator/sim_p2os.h"
 #include "host/simulator/sim_labmate.h"
+#include "host/view/vw.h"
 
 typedef struct {
     const char *name;    /* the subcommand, also accepted as --name */
@@ -24,6 +25,7 @@ static const cmd_t cmds[] = {
     {"run", sim_cmd_run, "sim run --world FILE|NAME [--seed S] [--steps N] [--dt SECONDS]"},
     {"png", sim_cmd_png, "sim png --world FILE|NAME -o FILE.png [--px-per-m P] [--radius R]   (sim png --help)"},
     {"serve", sim_cmd_serve, "sim serve --world FILE|NAME [--lcm URL] [--lockstep] [...]   (sim serve --help)"},
+    {"view", sim_cmd_view, "sim view [--lcm URL | --log FILE] [--port N] [--bind ADDR]   (sim view --help)"},
     {"p2os", sim_cmd_p2os, "sim --world FILE|NAME --p2os ROBOT [--p2os-tcp PORT] [...]   (sim p2os --help)"},
     {"labmate", sim_cmd_labmate, "sim --world FILE|NAME --labmate ROBOT [--link PATH] [...]   (sim labmate --help)"},
 };

@@ -18,6 +18,7 @@
 #include "host/simulator/sim_serve_msg.h"
 #include "lcm/fgctl_wire.h"
 #include "lcmtypes/fgctl_cmd_t.h"
+#include "lcmtypes/fgctl_control_t.h"
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
 #include "lcmtypes/fgctl_hello_t.h"
@@ -76,6 +77,11 @@ struct sim_serve {
     int n;
     robot_t *r;
     lcm_subscription_t *sub_hello; /* on_hello_bytes */
+    lcm_subscription_t *sub_control; /* on_control_bytes */
+    int paused;                  /* lockstep: held (FGCTL_CONTROL) */
+    int step_budget;             /* steps allowed while paused */
+    int64_t control_sender, control_seq; /* the last control message taken */
+    double next_step_at;         /* wall: lockstep with a pace, the next step not before */
     double next_tick, next_resend, next_announce;
     int finished, ended, lcm_failed;
     int had_client;
@@ -207,6 +213,8 @@ static void announce(sim_serve_t *s)
     }
 }
 
+static void publish_status(sim_serve_t *s);
+
 static void publish_status(sim_serve_t *s)
 {
     fgctl_robot_status_t *rs = calloc((size_t)(s->n + 1), sizeof *rs);
@@ -243,6 +251,7 @@ static void publish_status(sim_serve_t *s)
     m.all_reached = (int8_t)sim_serve_all_reached(s);
     m.n_robots = (int16_t)s->n;
     m.robots = rs;
+    m.paused = (int8_t)s->paused;
     if (fgctl_status_t_publish(s->lcm, HAL_SIMLCM_STATUS, &m) != 0) {
         s->lcm_failed = 1;
     }
@@ -328,8 +337,12 @@ static void do_step(sim_serve_t *s)
 /* Lockstep: step when every robot still in the run has answered. */
 static void try_step(sim_serve_t *s)
 {
-    if (!s->o.lockstep || s->finished || s->ended || s->stepping) {
+    if (!s->o.lockstep || s->finished || s->ended || s->stepping ||
+        (s->paused && s->step_budget == 0)) {
         return;
+    }
+    if (s->o.pace > 0 && wall_now(s) < s->next_step_at) {
+        return; /* service() comes back for it */
     }
     int active = 0;
     for (int i = 0; i < s->n; i++) {
@@ -343,6 +356,12 @@ static void try_step(sim_serve_t *s)
         active += r->bound;
     }
     if (active > 0) {
+        if (s->paused) {
+            s->step_budget--;
+        }
+        if (s->o.pace > 0) {
+            s->next_step_at = wall_now(s) + s->dt / s->o.pace;
+        }
         do_step(s);
     }
 }
@@ -439,6 +458,58 @@ static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const fgctl_cmd_t *
     }
 }
 
+/* Pause, step, resume (lockstep): of this session, newer than the last
+ * taken from the same sender. The status tells every viewer. */
+static void on_control(sim_serve_t *s, const fgctl_control_t *m)
+{
+    if (strcmp(m->session, s->session) != 0) {
+        s->counts.other_session++;
+        return;
+    }
+    if (m->sender_id == s->control_sender && m->seq <= s->control_seq) {
+        s->counts.stale++;
+        return;
+    }
+    if (!s->o.lockstep || m->op < FGCTL_CONTROL_T_OP_PAUSE || m->op > FGCTL_CONTROL_T_OP_STEP) {
+        s->counts.bad++;
+        return;
+    }
+    s->control_sender = m->sender_id;
+    s->control_seq = m->seq;
+    s->counts.controls++;
+    if (m->op == FGCTL_CONTROL_T_OP_RESUME && s->paused) {
+        /* The clients waited for frames the pause held back: that silence
+         * was not theirs. */
+        const double now = wall_now(s);
+        for (int i = 0; i < s->n; i++) {
+            s->r[i].last_heard = now;
+        }
+    }
+    s->paused = m->op != FGCTL_CONTROL_T_OP_RESUME;
+    s->step_budget = m->op == FGCTL_CONTROL_T_OP_STEP ? s->step_budget + 1 : 0;
+    logf_(s, "%s by a viewer", m->op == FGCTL_CONTROL_T_OP_PAUSE    ? "paused"
+                               : m->op == FGCTL_CONTROL_T_OP_RESUME ? "resumed"
+                                                                    : "one step");
+    publish_status(s);
+    try_step(s);
+}
+
+static void on_control_bytes(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    sim_serve_t *s = user;
+    fgctl_control_t m;
+    if (s->ended) {
+        return;
+    }
+    if (fgctl_wire_decode_control(rb->data, rb->data_size, &m) != 0) {
+        s->counts.bad++;
+        return;
+    }
+    on_control(s, &m);
+    fgctl_control_t_decode_cleanup(&m);
+}
+
 static void on_hello(const lcm_recv_buf_t *rb, const char *ch, const fgctl_hello_t *m, void *user)
 {
     (void)rb;
@@ -511,6 +582,9 @@ static void service(sim_serve_t *s)
         if (!r->bound) {
             continue;
         }
+        if (s->paused && r->answered) {
+            r->last_heard = now; /* it owes nothing while the run is held */
+        }
         double quiet = now - r->last_heard;
         if (!s->o.lockstep && r->state == CL_ACTIVE && quiet > s->o.timeout) {
             hal_cmd z = {0.0, 0.0};
@@ -534,7 +608,10 @@ static void service(sim_serve_t *s)
                 s->next_tick = now + s->dt;
             }
         }
-    } else if (now >= s->next_resend && !s->finished) {
+    } else if (s->o.pace > 0 && now >= s->next_step_at) {
+        try_step(s);
+    }
+    if (s->o.lockstep && now >= s->next_resend && !s->finished) {
         for (int i = 0; i < s->n; i++) {
             if (!s->r[i].answered && s->r[i].state != CL_LEFT) {
                 publish_frame(s, &s->r[i]);
@@ -544,6 +621,9 @@ static void service(sim_serve_t *s)
     }
     if (now >= s->next_announce) {
         announce(s);
+        if (s->paused) {
+            publish_status(s); /* a viewer that joins a held run sees where it stands */
+        }
         s->next_announce = now + s->o.announce;
     }
     check_finished(s);
@@ -567,6 +647,10 @@ static int opts_ok(const sim_serve_opts *o, char *err, size_t err_len)
         !(o->announce > 0) || !(o->max_time >= 0 && o->max_time < 1e9) || !(o->linger >= 0)) {
         snprintf(err, err_len, "goal radius, resend, announce must be > 0, max-time and linger "
                  ">= 0");
+        return 0;
+    }
+    if (!(o->pace >= 0 && o->pace <= 1e6)) {
+        snprintf(err, err_len, "pace %g, expected 0 (none) or simulated seconds per second", o->pace);
         return 0;
     }
     if (o->session && !hal_simlcm_session_ok(o->session)) {
@@ -676,7 +760,9 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
         }
     }
     s->sub_hello = lcm_subscribe(s->lcm, HAL_SIMLCM_HELLO, on_hello_bytes, s);
-    if (s->sub_hello == NULL) {
+    s->sub_control = lcm_subscribe(s->lcm, "FGCTL_CONTROL", on_control_bytes, s);
+    s->paused = s->o.lockstep && s->o.start_paused;
+    if (s->sub_hello == NULL || s->sub_control == NULL) {
         snprintf(err, err_len, "cannot subscribe to %s", HAL_SIMLCM_HELLO);
         sim_serve_destroy(s);
         return NULL;
@@ -730,6 +816,9 @@ void sim_serve_destroy(sim_serve_t *s)
     if (s->lcm) {
         if (s->sub_hello) {
             lcm_unsubscribe(s->lcm, s->sub_hello);
+        }
+        if (s->sub_control) {
+            lcm_unsubscribe(s->lcm, s->sub_control);
         }
         for (int i = 0; s->r && i < s->n; i++) {
             if (s->r[i].sub) {
@@ -787,6 +876,9 @@ int sim_serve_poll(sim_serve_t *s, double max_wait)
         }
         if (s->o.lockstep && s->next_resend < until) {
             until = s->next_resend;
+        }
+        if (s->o.lockstep && s->o.pace > 0 && s->next_step_at > now && s->next_step_at < until) {
+            until = s->next_step_at;
         }
         if (s->next_announce < until) {
             until = s->next_announce;

@@ -56,6 +56,11 @@ typedef struct {
     double linger;          /* s wall: quit_when_done, once every robot is at its goal,
                                how long clients still driving may take to stop and
                                say goodbye before the run ends (2) */
+    int start_paused;       /* lockstep: hold the first step until a resume or step
+                               (fgctl.control_t on FGCTL_CONTROL, docs/viewer.md) */
+    double pace;            /* lockstep: at most this many simulated seconds per wall
+                               second, so that people can watch (0: as fast as the
+                               clients answer) */
     FILE *log;              /* events (clients, goals, the end); NULL: none */
     /* The wall clock in seconds (NULL: CLOCK_MONOTONIC); tests pass a fake. */
     double (*clock)(void *user);
@@ -109,6 +114,7 @@ typedef struct {
     uint64_t late_answers;   /* lockstep: answers to a past frame, or a second one */
     uint64_t bad;            /* malformed (does not decode, no session, bad values) */
     uint64_t overruns;       /* real time: steps that started late */
+    uint64_t controls;       /* lockstep: pause, step and resume messages obeyed */
 } sim_serve_counts;
 sim_serve_counts sim_serve_get_counts(const sim_serve_t *s);
 

@@ -247,7 +247,7 @@ static void test_small_messages(void **state)
     rs[1].robot = "b";
     rs[1].collisions = 3;
     rs[1].client = FGCTL_ROBOT_STATUS_T_CLIENT_SILENT;
-    fgctl_status_t st = {"s", 25, 2.5, 0, 0, 2, rs};
+    fgctl_status_t st = {"s", 25, 2.5, 0, 0, 2, rs, 0};
     fgctl_status_t so[2];
     memset(so, 0, sizeof so);
     ROUND_TRIP(fgctl_status_t, &st, so);
@@ -299,6 +299,10 @@ static void test_wire_walks_every_type(void **state)
     ENCODE(fgctl_hello_t, &h, buf, n);
     check_walk(buf, n, fgctl_wire_hello_len);
     free(buf);
+    fgctl_control_t ctl = {"s", 3, 42, FGCTL_CONTROL_T_OP_STEP};
+    ENCODE(fgctl_control_t, &ctl, buf, n);
+    check_walk(buf, n, fgctl_wire_control_len);
+    free(buf);
     char *names[2] = {"a", "bb"};
     fgctl_world_t w = {"s", 3, "head-on", 12, 1.6, 1, 0.1, 2.5, 25, 2, names, "world head-on\n"};
     ENCODE(fgctl_world_t, &w, buf, n);
@@ -308,7 +312,7 @@ static void test_wire_walks_every_type(void **state)
     memset(rs, 0, sizeof rs);
     rs[0].robot = "a";
     rs[1].robot = "bb";
-    fgctl_status_t st = {"s", 25, 2.5, 0, 0, 2, rs};
+    fgctl_status_t st = {"s", 25, 2.5, 0, 0, 2, rs, 0};
     ENCODE(fgctl_status_t, &st, buf, n);
     check_walk(buf, n, fgctl_wire_status_len);
     free(buf);
