@@ -41,6 +41,7 @@ snapshot() { curl -s --max-time 5 "$BASE/snapshot.json"; }
 control() { curl -s --max-time 5 -X POST "$BASE/control?op=$1${2:+&t=$2}"; }
 
 lcm-logger --lcm-url="$URL" "$tmp/run.lcmlog" >/dev/null 2>&1 &
+logger=$!
 ./sim view --lcm "$URL" --port $PORT --quiet 2>"$tmp/view.err" &
 # The viewer first, so that it hears the paused run's first frames.
 for i in $(seq 1 100); do curl -s --max-time 1 "$BASE/snapshot.json" >/dev/null && break; sleep 0.05; done
@@ -81,7 +82,9 @@ timeout 60 chromium --headless --no-sandbox --disable-gpu --user-data-dir="$tmp/
   --window-size=1400,820 --virtual-time-budget=4000 --screenshot="$tmp/shot.png" \
   "$BASE/?frames=4" >/dev/null 2>>"$tmp/chromium.err"
 
-# The controller's own word: the base of each robot's state for the step drawn.
+# The controller's own word: the base of each robot's state for the step
+# drawn, from the log (the logger stopped first, so that it is all on disk).
+kill -INT $logger; wait $logger 2>/dev/null
 $PY - "$tmp/p1.json" "$tmp/p2.json" "$tmp/run.lcmlog" >"$tmp/verdict" 2>&1 <<'PYEOF'
 import json, struct, sys
 p1, p2 = (json.load(open(f)) for f in sys.argv[1:3])
@@ -150,7 +153,6 @@ rc=$?
 check "not an LCM log: exit 1 with the byte (rc $rc)" $?
 
 # The run's log played back, with a seek to its start.
-kill %1 2>/dev/null; sleep 0.3
 ./sim view --log "$tmp/run.lcmlog" --port 7669 --quiet 2>"$tmp/play.err" &
 for i in $(seq 1 50); do curl -s --max-time 1 "http://127.0.0.1:7669/snapshot.json" | grep -q '"source":"log"' && break; sleep 0.1; done
 curl -s --max-time 5 -X POST "http://127.0.0.1:7669/control?op=seek&t=0" | grep -q '"ok"'
@@ -160,6 +162,21 @@ curl -s --max-time 5 "http://127.0.0.1:7669/snapshot.json" | $PY -c '
 import json,sys; d=json.load(sys.stdin); l=d["log"]
 sys.exit(0 if l["length"] > 0.5 and len(d["robots"]) == 2 and d["step"] <= 1 else 1)'
 check "log: played from its start, both robots, a length" $?
+
+# A real robot's view: fgctl on the P2OS emulator, --publish without a ttl.
+./sim view --lcm "$URL" --port 7670 --session p2os --quiet 2>"$tmp/robot-view.err" &
+for i in $(seq 1 100); do curl -s --max-time 1 "http://127.0.0.1:7670/snapshot.json" >/dev/null && break; sleep 0.05; done
+./sim --world open --p2os r1 >"$tmp/emu.out" 2>&1 &
+for i in $(seq 1 100); do grep -q '/dev/pts/' "$tmp/emu.out" && break; sleep 0.05; done
+pty=$(grep -o '/dev/pts/[0-9]*' "$tmp/emu.out" | head -1)
+timeout 20 ./fgctl --hal p2os "$pty" --goal 1.5,0 --publish "udpm://239.255.76.67:7667" --quiet \
+  2>"$tmp/p2os.err"
+check "fgctl --hal p2os --publish reaches its goal ($(tail -c 200 "$tmp/p2os.err"))" $?
+curl -s --max-time 5 "http://127.0.0.1:7670/snapshot.json" | $PY -c '
+import json,sys; d=json.load(sys.stdin); r=d["robots"]
+sys.exit(0 if len(r) == 1 and r[0]["name"] == "r1" and r[0]["pose_from"] == "estimate"
+         and r[0]["pose"][0] > 1.0 and r[0]["state"] and r[0]["state"]["base"] in ("BG", "BL", "BR") else 1)'
+check "a real robot shown: its frames (its own pose) and its controller's state" $?
 
 [ $fail -eq 0 ] || { cat "$tmp/verdict" "$tmp/srv.err" "$tmp/view.err" "$tmp"/a.err "$tmp"/b.err; tail -5 "$tmp/chromium.err"; }
 echo "view_lockstep: $pass passed, $fail failed"

@@ -103,7 +103,13 @@ function draw() {
     }
     const r = byName[rb.name];
     if (!r || !r.pose) return;
+    ctx.save();
+    if (scene.have_world) { // the cones end at the world's bounds
+      const [a, b] = P(0, 0), [cc, d] = P(scene.width, scene.height);
+      ctx.beginPath(); ctx.rect(a, d, cc - a, b - d); ctx.clip();
+    }
     drawRobot(rb, r, c, P, s);
+    ctx.restore();
     const [px, py] = P(r.pose[0], r.pose[1]);
     drawn.push({name: rb.name, px: Math.round(px), py: Math.round(py), x: r.pose[0], y: r.pose[1],
                 inside: px >= 0 && px <= w && py >= 0 && py <= h,
@@ -142,7 +148,7 @@ function drawRobot(rb, r, c, P, s) {
   // beside it: its name, base and speed
   ctx.fillStyle = '#2d3436'; ctx.font = '12px system-ui, sans-serif';
   const st = r.state;
-  ctx.fillText(rb.name + (st ? ' ' + st.base + ' ' + fmt(st.v, 2) + ' m/s' + (st.guard !== 'free' ? ' ⛔' : '') : ''),
+  ctx.fillText(rb.name + (st ? ' ' + st.base + ' ' + fmt(st.v, 2) + ' m/s' + (st.guard !== 'free' ? ' (guard)' : '') : ''),
                px + rb.radius * s + 4, py - rb.radius * s - 2);
 }
 
