@@ -124,7 +124,8 @@ if moved != ["a", "b"]:
 print("\n".join(bad) if bad else f"ok: steps {p1['step']} -> {p2['step']}, a {p1['drawn']} -> {p2['drawn']}")
 sys.exit(1 if bad else 0)
 PYEOF
-check "both robots drawn, moved, and shown with their controller's base: $(head -c 300 "$tmp/verdict")" $?
+r=$?
+check "both robots drawn, moved, and shown with their controller's base: $(head -c 300 "$tmp/verdict")" $r
 sz=$(stat -c %s "$tmp/shot.png" 2>/dev/null || echo 0)
 [ "$sz" -gt 20000 ]
 check "a screenshot ($sz bytes)" $?
@@ -141,7 +142,8 @@ check "the page loads nothing from outside" $?
 ./sim view --lcm "$URL" --port $PORT --quiet 2>"$tmp/busy.err"
 rc=$?
 [ $rc -eq 3 ] && grep -q "127.0.0.1:$PORT: .*busy" "$tmp/busy.err"
-check "a busy port: exit 3 and why (rc $rc: $(head -c 200 "$tmp/busy.err"))" $?
+r=$?
+check "a busy port: exit 3 and why (rc $rc: $(head -c 200 "$tmp/busy.err"))" $r
 ./sim view --channel FGCTL_NOPE --port 7669 2>"$tmp/chan.err"
 rc=$?
 [ $rc -eq 2 ] && grep -q "unknown channel" "$tmp/chan.err"
@@ -171,7 +173,8 @@ for i in $(seq 1 100); do grep -q '/dev/pts/' "$tmp/emu.out" && break; sleep 0.0
 pty=$(grep -o '/dev/pts/[0-9]*' "$tmp/emu.out" | head -1)
 timeout 20 ./fgctl --hal p2os "$pty" --goal 1.5,0 --publish "udpm://239.255.76.67:7667" --quiet \
   2>"$tmp/p2os.err"
-check "fgctl --hal p2os --publish reaches its goal ($(tail -c 200 "$tmp/p2os.err"))" $?
+r=$?
+check "fgctl --hal p2os --publish reaches its goal ($(tail -c 200 "$tmp/p2os.err"))" $r
 curl -s --max-time 5 "http://127.0.0.1:7670/snapshot.json" | $PY -c '
 import json,sys; d=json.load(sys.stdin); r=d["robots"]
 sys.exit(0 if len(r) == 1 and r[0]["name"] == "r1" and r[0]["pose_from"] == "estimate"
