@@ -138,3 +138,13 @@ lcm-fuzz-seeds: $(LCM_SEEDS)
 	rm -rf tests/fuzz/corpus/fuzz_lcm_server tests/fuzz/corpus/fuzz_lcm_client
 	mkdir -p tests/fuzz/corpus/fuzz_lcm_server tests/fuzz/corpus/fuzz_lcm_client
 	$(LCM_SEEDS) tests/fuzz/corpus/fuzz_lcm_server tests/fuzz/corpus/fuzz_lcm_client
+
+# What fgctl publishes for the live view (app/fgctl/fgctl_publish.c), over memq.
+$(BUILD)/san/tests/unit/test_fgctl_publish.o: | $(LCM_GEN_H)
+$(BUILD)/tests/test_fgctl_publish: $(BUILD)/san/tests/unit/test_fgctl_publish.o \
+    $(BUILD)/san/app/fgctl/fgctl_publish.o $(BUILD)/san/libctl.a $(HALSIM_SAN_LIB) $(LCMTYPES_SAN_LIB) \
+    $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(DEFAULT_RULES_SAN_O) $(BUILD)/san/$(BUILD)/gen/default_fcl.o \
+    $(FW_SAN_LIB) $(AW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) -o $@ $^ -lcmocka $(LCM_LDLIBS) -lm
+TESTS += $(BUILD)/tests/test_fgctl_publish

@@ -50,3 +50,4 @@ TESTS += $(BUILD)/tests/test_view
 # End to end: sim serve --lockstep, two fgctl clients, sim view, headless chromium.
 VIEW_E2E := tests/e2e/view_lockstep.sh
 TESTS += $(VIEW_E2E)
+BENCHES += bench/bench_view.sh

@@ -215,6 +215,11 @@ void fgctl_pub_step(void *pub, const hal_frame *f, const nav_ctrl_t *c, const na
     pub_state(p, f, &st);
 }
 
+lcm_t *fgctl_pub_lcm(fgctl_pub *p)
+{
+    return p->lcm;
+}
+
 unsigned long fgctl_pub_failed(const fgctl_pub *p)
 {
     return p ? p->failed : 0;

@@ -34,6 +34,9 @@ void fgctl_pub_step(void *pub, const hal_frame *f, const nav_ctrl_t *c, const na
 unsigned long fgctl_pub_failed(const fgctl_pub *p);
 void fgctl_pub_close(fgctl_pub *p);
 
+/* Its LCM (tests subscribe to it over memq://). */
+struct _lcm_t *fgctl_pub_lcm(fgctl_pub *p);
+
 /* url with ttl=0 added when it is udpm:// without a ttl, into buf. */
 const char *fgctl_pub_url(const char *url, char *buf, size_t len);
 
