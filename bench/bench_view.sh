@@ -8,10 +8,11 @@
 # nothing about them.
 set -u
 cd "$(dirname "$0")/.."
+# A private network namespace of its own (tools/in-netns: only lo, with
+# a multicast route for udpm).
 if [ -z "${FGCTL_IN_NETNS:-}" ]; then
-  exec unshare -n env FGCTL_IN_NETNS=1 bash "$0" "$@"
+  exec env FGCTL_IN_NETNS=1 tools/in-netns bash "$0" "$@"
 fi
-ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up lo"; exit 1; }
 URL="udpm://239.255.76.67:7667?ttl=0"
 secs=${BENCH_VIEW_SECONDS:-10}
 tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; wait 2>/dev/null; rm -rf "$tmp"' EXIT

@@ -51,3 +51,11 @@ TESTS += $(BUILD)/tests/test_view
 VIEW_E2E := tests/e2e/view_lockstep.sh
 TESTS += $(VIEW_E2E)
 BENCHES += bench/bench_view.sh
+
+# The viewer's model on every message it may hear: a libFuzzer target (make
+# fuzz), with the LCM client's and the world parser's objects (mk/sim.mk).
+VIEW_FUZZ_OBJS := $(patsubst %.c,$(BUILD)/fuzz/lcm/%.o,$(LCM_FUZZ_COMMON) hal/sim/hal_sim.c \
+                  host/view/vw_model.c host/view/vw_json.c host/view/vw_buf.c tests/fuzz/fuzz_view.c)
+$(BUILD)/fuzz/fuzz_view: $(VIEW_FUZZ_OBJS) $(LCM_FUZZ_WORLD_OBJS)
+	clang -fsanitize=fuzzer,address,undefined $^ -o $@ $(LCM_LDLIBS) -lm
+FUZZERS += $(BUILD)/fuzz/fuzz_view

@@ -90,6 +90,19 @@ static void publish(fgctl_pub *p, const char *kind, const void *buf, int size)
     }
 }
 
+/* Encode m (of the lcm-gen type T) and publish it on FGCTL_<kind>_<robot>. */
+#define PUB_ENCODED(p, T, kind, m)                                                                \
+    do {                                                                                          \
+        int size_ = T##_encoded_size(m);                                                          \
+        void *buf_ = size_ > 0 ? malloc((size_t)size_) : NULL;                                    \
+        if (buf_ != NULL && T##_encode(buf_, 0, size_, m) == size_) {                             \
+            publish(p, kind, buf_, size_);                                                        \
+        } else {                                                                                  \
+            (p)->failed++;                                                                        \
+        }                                                                                         \
+        free(buf_);                                                                               \
+    } while (0)
+
 static void pub_desc(fgctl_pub *p, double t)
 {
     fgctl_desc_t m;
@@ -109,14 +122,7 @@ static void pub_desc(fgctl_pub *p, double t)
     m.goal_x = p->goal_x;
     m.goal_y = p->goal_y;
     m.goal_radius = 0.2;
-    int size = fgctl_desc_t_encoded_size(&m);
-    void *buf = size > 0 ? malloc((size_t)size) : NULL;
-    if (buf != NULL && fgctl_desc_t_encode(buf, 0, size, &m) == size) {
-        publish(p, "DESC", buf, size);
-    } else {
-        p->failed++;
-    }
-    free(buf);
+    PUB_ENCODED(p, fgctl_desc_t, "DESC", &m);
     hal_simlcm_desc_msg_free(&m);
 }
 
@@ -128,14 +134,7 @@ static void pub_frame(fgctl_pub *p, const hal_frame *f)
     m.session = p->session;
     m.seq = (int64_t)f->seq;
     m.robot = p->robot.name;
-    int size = fgctl_frame_t_encoded_size(&m);
-    void *buf = size > 0 ? malloc((size_t)size) : NULL;
-    if (buf != NULL && fgctl_frame_t_encode(buf, 0, size, &m) == size) {
-        publish(p, "FRAME", buf, size);
-    } else {
-        p->failed++;
-    }
-    free(buf);
+    PUB_ENCODED(p, fgctl_frame_t, "FRAME", &m);
 }
 
 static const rb_block_t *pub_block(const fgctl_pub *p, nav_base_t b)
@@ -187,13 +186,7 @@ static void pub_state(fgctl_pub *p, const hal_frame *f, const ctl_state_t *st)
         .n_fired = (int8_t)st->n_fired, .fired_rule = rule, .fired_degree = degree,
         .fired_text = text_p,
     };
-    uint8_t buf[4096];
-    int size = fgctl_state_t_encoded_size(&m);
-    if (size > 0 && size <= (int)sizeof buf && fgctl_state_t_encode(buf, 0, size, &m) == size) {
-        publish(p, "STATE", buf, size);
-    } else {
-        p->failed++;
-    }
+    PUB_ENCODED(p, fgctl_state_t, "STATE", &m);
 }
 
 void fgctl_pub_step(void *pub, const hal_frame *f, const nav_ctrl_t *c, const nav_command_t *cmd)

@@ -90,3 +90,9 @@ void vw_put_num(vw_buf *b, double v)
         vw_put(b, "null");
     }
 }
+
+void vw_put_field(vw_buf *b, const char *key, double v)
+{
+    vw_put(b, ",\"%s\":", key);
+    vw_put_num(b, v);
+}

@@ -20,5 +20,7 @@ void vw_put(vw_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)
 void vw_put_str(vw_buf *b, const char *s);
 /* v as a JSON number (6 significant digits); null when not finite. */
 void vw_put_num(vw_buf *b, double v);
+/* ,"key":v (vw_put_num's v): the next member of an object. */
+void vw_put_field(vw_buf *b, const char *key, double v);
 
 #endif /* VW_BUF_H */

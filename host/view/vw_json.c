@@ -16,8 +16,7 @@ static void put_robot_scene(vw_buf *b, const vw_robot *r)
     vw_put_str(b, r->name);
     vw_put(b, ",\"have_desc\":%d,\"model\":", r->have_desc);
     vw_put_str(b, r->have_desc ? d->model : "");
-    vw_put(b, ",\"radius\":");
-    vw_put_num(b, r->have_desc ? d->radius : 0.25);
+    vw_put_field(b, "radius", r->have_desc ? d->radius : 0.25);
     vw_put(b, ",\"footprint\":[");
     for (int k = 0; r->have_desc && k < d->n_footprint; k++) {
         vw_put(b, "%s%.4f,%.4f", k ? "," : "", d->footprint[k][0], d->footprint[k][1]);
@@ -25,10 +24,9 @@ static void put_robot_scene(vw_buf *b, const vw_robot *r)
     vw_put(b, "],\"sensors\":[");
     for (int k = 0; r->have_desc && k < d->n_sensors; k++) {
         const hal_sensor_desc *s = &d->sensor[k];
-        vw_put(b, "%s{\"kind\":\"%s\",\"x\":%.4f,\"y\":%.4f,\"heading\":%.5f,\"beam\":%.5f,"
-                  "\"range_max\":", k ? "," : "", hal_sensor_kind_name(s->kind), s->x, s->y,
-               s->heading, s->beam);
-        vw_put_num(b, s->range_max);
+        vw_put(b, "%s{\"kind\":\"%s\",\"x\":%.4f,\"y\":%.4f,\"heading\":%.5f,\"beam\":%.5f",
+               k ? "," : "", hal_sensor_kind_name(s->kind), s->x, s->y, s->heading, s->beam);
+        vw_put_field(b, "range_max", s->range_max);
         vw_put(b, "}");
     }
     vw_put(b, "],\"goal\":");
@@ -50,10 +48,8 @@ void vw_model_scene(const vw_model *m, vw_buf *b)
     vw_put_str(b, m->session);
     vw_put(b, ",\"have_world\":%d,\"world\":", m->have_world);
     vw_put_str(b, m->world);
-    vw_put(b, ",\"width\":");
-    vw_put_num(b, m->width);
-    vw_put(b, ",\"height\":");
-    vw_put_num(b, m->height);
+    vw_put_field(b, "width", m->width);
+    vw_put_field(b, "height", m->height);
     vw_put(b, ",\"obstacles\":%s,\"robots\":[", m->obstacles.p ? m->obstacles.p : "[]");
     for (int i = 0; i < m->n_robots; i++) {
         vw_put(b, "%s", i ? "," : "");
@@ -79,17 +75,16 @@ static void put_state(vw_buf *b, const vw_robot *r)
     static const char *const status[] = {"running", "at goal", "bumped"};
     vw_put(b, "{\"seq\":%lld,\"base\":", (long long)r->st.seq);
     vw_put_str(b, r->st.base);
-    vw_put(b, ",\"selector\":\"%s\",\"status\":\"%s\",\"primed\":%d,\"mem_dist\":",
+    vw_put(b, ",\"selector\":\"%s\",\"status\":\"%s\",\"primed\":%d",
            sel[(unsigned)r->st.selector % 3], status[(unsigned)r->st.status % 3], r->st.primed);
-    double v[] = {r->st.mem_dist, r->st.goal_dist, r->st.goal_bearing, r->st.v_asked,
-                  r->st.w_asked, r->st.v, r->st.w, r->st.v_limit};
-    static const char *const key[] = {"goal_dist", "goal_bearing", "v_asked", "w_asked", "v",
-                                      "w", "v_limit"};
-    vw_put_num(b, v[0]);
-    for (int k = 0; k < 7; k++) {
-        vw_put(b, ",\"%s\":", key[k]);
-        vw_put_num(b, v[k + 1]);
-    }
+    vw_put_field(b, "mem_dist", r->st.mem_dist);
+    vw_put_field(b, "goal_dist", r->st.goal_dist);
+    vw_put_field(b, "goal_bearing", r->st.goal_bearing);
+    vw_put_field(b, "v_asked", r->st.v_asked);
+    vw_put_field(b, "w_asked", r->st.w_asked);
+    vw_put_field(b, "v", r->st.v);
+    vw_put_field(b, "w", r->st.w);
+    vw_put_field(b, "v_limit", r->st.v_limit);
     vw_put(b, ",\"guard\":\"%s\",\"turn_held\":%d,\"escaping\":%d,\"searching\":%d,"
               "\"range_halved\":%d,\"wall_steps\":%d,\"fired\":[",
            guard[(unsigned)r->st.guard % 3], r->st.turn_held, r->st.escaping, r->st.searching,
@@ -119,16 +114,13 @@ static void put_robot(vw_buf *b, const vw_robot *r)
     double est[3] = {r->ex, r->ey, r->eth};
     vw_put(b, ",\"pose_from\":\"%s\",\"est\":", truth ? "truth" : "estimate");
     put_nums(b, est, r->have_frame ? 3 : 0);
-    vw_put(b, ",\"t\":");
-    vw_put_num(b, r->t);
+    vw_put_field(b, "t", r->t);
     vw_put(b, ",\"ranges\":");
     put_nums(b, r->range, r->have_frame ? r->n_ranges : 0);
-    vw_put(b, ",\"bumpers\":%d,\"v\":", r->bumpers);
-    vw_put_num(b, r->v);
-    vw_put(b, ",\"w\":");
-    vw_put_num(b, r->w);
-    vw_put(b, ",\"distance\":");
-    vw_put_num(b, r->distance);
+    vw_put(b, ",\"bumpers\":%d", r->bumpers);
+    vw_put_field(b, "v", r->v);
+    vw_put_field(b, "w", r->w);
+    vw_put_field(b, "distance", r->distance);
     vw_put(b, ",\"collisions\":%d,\"touching\":%d,\"reached\":%d,\"client\":%d,\"state\":",
            r->collisions, r->touching, r->reached, r->client);
     if (r->have_state) {
@@ -141,9 +133,9 @@ static void put_robot(vw_buf *b, const vw_robot *r)
 
 void vw_model_snapshot(const vw_model *m, const char *extra, vw_buf *b)
 {
-    vw_put(b, "{\"v\":%llu,\"scene\":%llu,\"t\":", (unsigned long long)m->version,
+    vw_put(b, "{\"v\":%llu,\"scene\":%llu", (unsigned long long)m->version,
            (unsigned long long)m->scene_version);
-    vw_put_num(b, m->t);
+    vw_put_field(b, "t", m->t);
     vw_put(b, ",\"step\":%lld,\"mode\":\"%s\",\"paused\":%d,\"bad\":%llu,\"robots\":[",
            (long long)m->step, mode_name(m->mode), m->paused, (unsigned long long)m->bad);
     for (int i = 0; i < m->n_robots; i++) {

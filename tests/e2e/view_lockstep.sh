@@ -11,11 +11,11 @@
 # VIEW_SCREENSHOT=FILE.png keeps the screenshot (docs/viewer.png is one).
 set -u
 cd "$(dirname "$0")/../.."
+# A private network namespace of its own (tools/in-netns: only lo, with
+# a multicast route for udpm).
 if [ -z "${FGCTL_IN_NETNS:-}" ]; then
-  exec unshare -n env FGCTL_IN_NETNS=1 bash "$0" "$@"
+  exec env FGCTL_IN_NETNS=1 tools/in-netns bash "$0" "$@"
 fi
-if [ "$(ip -o link | wc -l)" -ne 1 ]; then echo "not in a private network namespace"; exit 1; fi
-ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up lo"; exit 1; }
 URL="udpm://239.255.76.67:7667?ttl=0"
 PORT=7668
 BASE="http://127.0.0.1:$PORT"
