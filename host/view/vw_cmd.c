@@ -19,7 +19,7 @@
 #include "lcmtypes/fgctl_control_t.h"
 
 enum { VW_EXIT_OK = 0, VW_EXIT_INPUT = 1, VW_EXIT_USAGE = 2, VW_EXIT_IO = 3 };
-#define VW_MAX_CHANNELS 32
+#define VW_MAX_CHANNELS VW_MAX_ONLY
 
 typedef struct {
     const char *lcm_url, *log_path, *bind, *session;
@@ -71,9 +71,10 @@ static void usage(FILE *f)
             "                   0.0.0.0 opens the page, and its pause button, to the network)\n"
             "  --session ID     watch this run only (default: the first one heard, and the\n"
             "                   next world announced by another session)\n"
-            "  --channel NAME   listen to this channel only (repeatable): FGCTL_WORLD,\n"
-            "                   FGCTL_STATUS, FGCTL_DESC_<robot>, FGCTL_FRAME_<robot>,\n"
-            "                   FGCTL_STATE_<robot>\n"
+            "  --channel NAME   take this channel only (repeatable; live or from a log):\n"
+            "                   FGCTL_WORLD, FGCTL_STATUS, FGCTL_DESC_<robot>,\n"
+            "                   FGCTL_FRAME_<robot>, FGCTL_STATE_<robot>; one that nothing\n"
+            "                   comes on within 5 s is named in a warning\n"
             "  --hz HZ          page updates per second at most (20)\n"
             "  --quiet          no progress lines\n"
             "  -h, --help       this text\n"
@@ -289,12 +290,7 @@ static int open_source(vw_app *a)
                 a->o.lcm_url ? a->o.lcm_url : "(default)");
         return VW_EXIT_IO;
     }
-    if (a->o.n_channels == 0) {
-        lcm_subscribe(a->lcm, "FGCTL_.*", on_lcm, a);
-    }
-    for (int i = 0; i < a->o.n_channels; i++) {
-        lcm_subscribe(a->lcm, a->o.channel[i], on_lcm, a);
-    }
+    lcm_subscribe(a->lcm, "FGCTL_.*", on_lcm, a); /* --channel: the model filters */
     return VW_EXIT_OK;
 }
 
@@ -310,12 +306,32 @@ static void progress(vw_app *a, vw_http *h)
     fflush(stderr);
 }
 
+/* A --channel that nothing came on: a typo, or a robot not in the run. */
+static void warn_unheard(vw_app *a)
+{
+    pthread_mutex_lock(&a->lock);
+    for (int i = 0; i < a->m.n_only; i++) {
+        if (a->m.only_heard[i] == 0) {
+            fprintf(stderr, "sim view: warning: --channel %s: nothing heard on it yet%s\n",
+                    a->m.only[i], a->m.n_robots ? "; robots heard of:" : "");
+            for (int k = 0; k < a->m.n_robots; k++) {
+                fprintf(stderr, " %s", a->m.robot[k].name);
+            }
+            if (a->m.n_robots) {
+                fprintf(stderr, "\n");
+            }
+        }
+    }
+    pthread_mutex_unlock(&a->lock);
+}
+
 static void run(vw_app *a, vw_http *h)
 {
     vw_buf b;
     vw_buf_init(&b);
     const double period = 1.0 / a->o.hz;
-    double last = mono(), last_pub = 0, last_progress = last;
+    double last = mono(), last_pub = 0, last_progress = last, t0 = last;
+    int warned = 0;
     uint64_t published = (uint64_t)-1;
     while (!vw_stop) {
         if (a->lcm != NULL) {
@@ -343,6 +359,10 @@ static void run(vw_app *a, vw_http *h)
         if (due && !b.oom) {
             vw_http_publish(h, b.p, b.n);
         }
+        if (!warned && (now - t0 >= 5 || (a->playing_log && !a->player.playing))) {
+            warned = 1;
+            warn_unheard(a);
+        }
         if (!a->o.quiet && now - last_progress >= 5) {
             last_progress = now;
             progress(a, h);
@@ -364,6 +384,9 @@ int sim_cmd_view(int argc, char **argv)
         return VW_EXIT_USAGE;
     }
     vw_model_init(&a->m, a->o.session);
+    for (int i = 0; i < a->o.n_channels; i++) {
+        (void)vw_model_only(&a->m, a->o.channel[i]); /* parse_args keeps to VW_MAX_CHANNELS */
+    }
     pthread_mutex_init(&a->lock, NULL);
     a->sender_id = (int64_t)getpid() << 16 ^ (int64_t)time(NULL);
     int rc = open_source(a);

@@ -32,9 +32,17 @@ void vw_model_free(vw_model *m)
 void vw_model_reset(vw_model *m)
 {
     uint64_t sv = m->scene_version, v = m->version;
+    int n_only = m->n_only;
+    const char *only[VW_MAX_ONLY];
+    uint64_t heard[VW_MAX_ONLY];
+    memcpy(only, m->only, sizeof only);
+    memcpy(heard, m->only_heard, sizeof heard);
     vw_model_free(m);
     m->scene_version = sv + 1;
     m->version = v + 1;
+    m->n_only = n_only;
+    memcpy(m->only, only, sizeof only);
+    memcpy(m->only_heard, heard, sizeof heard);
 }
 
 int vw_channel_known(const char *ch)
@@ -319,9 +327,33 @@ static int feed_state(vw_model *m, const fgctl_state_t *s)
         }                                                                                         \
     } while (0)
 
+int vw_model_only(vw_model *m, const char *ch)
+{
+    if (m->n_only == VW_MAX_ONLY) {
+        return -1;
+    }
+    m->only[m->n_only++] = ch;
+    return 0;
+}
+
+/* 1 when --channel lets ch in (and counts it). */
+static int only_ok(vw_model *m, const char *ch)
+{
+    for (int i = 0; i < m->n_only; i++) {
+        if (strcmp(m->only[i], ch) == 0) {
+            m->only_heard[i]++;
+            return 1;
+        }
+    }
+    return m->n_only == 0;
+}
+
 int vw_model_feed(vw_model *m, const char *ch, const void *data, size_t len)
 {
     int rc = VW_IGNORED;
+    if (!only_ok(m, ch)) {
+        return VW_IGNORED;
+    }
     if (strcmp(ch, HAL_SIMLCM_WORLD) == 0) {
         VW_FEED(fgctl_world_t, world, feed_world);
     } else if (strcmp(ch, HAL_SIMLCM_STATUS) == 0) {

@@ -25,6 +25,7 @@
 #define VW_TEXT_MAX 192
 #define VW_TRAIL_MAX 4000 /* points per robot; then every other one is dropped */
 #define VW_TRAIL_STEP 0.05 /* m between kept points */
+#define VW_MAX_ONLY 32     /* channels of --channel */
 
 typedef struct {
     char name[HAL_NAME_MAX];
@@ -72,6 +73,10 @@ typedef struct {
     uint64_t version;       /* +1 per message taken */
     uint64_t scene_version; /* +1 when the scene changes (world, a description, a reset) */
     uint64_t taken, bad, other_session, unknown;
+    /* --channel: only these (none: every channel); messages heard on each */
+    int n_only;
+    const char *only[VW_MAX_ONLY];
+    uint64_t only_heard[VW_MAX_ONLY];
 } vw_model;
 
 void vw_model_init(vw_model *m, const char *want_session);
@@ -84,6 +89,9 @@ enum { VW_TAKEN = 0, VW_IGNORED = 1, VW_BAD = -1 };
  * does not draw: FGCTL_HELLO, FGCTL_CMD_*, not FGCTL_*), VW_BAD (it does
  * not decode as its channel's type). */
 int vw_model_feed(vw_model *m, const char *channel, const void *data, size_t len);
+/* Take only the channel ch from now on (and the others already given):
+ * 0, or -1 when there are VW_MAX_ONLY already. ch must outlive m. */
+int vw_model_only(vw_model *m, const char *ch);
 
 /* 1 when ch is a channel of docs/protocol-lcm.md (FGCTL_WORLD, _STATUS,
  * _HELLO, FGCTL_{DESC,FRAME,CMD,STATE}_<robot>). */

@@ -121,6 +121,16 @@ static void test_model_sessions_and_bad_bytes(void **state)
 static void test_channels(void **state)
 {
     (void)state;
+    vw_model m;
+    vw_model_init(&m, NULL);
+    assert_int_equal(vw_model_only(&m, "FGCTL_STATE_a"), 0);
+    assert_int_equal(feed_world(&m, "s1", ""), VW_IGNORED); /* not asked for */
+    assert_int_equal(feed_state(&m, "s1", "a", "BG"), VW_TAKEN);
+    assert_int_equal(m.only_heard[0], 1u);
+    vw_model_reset(&m); /* a log played again keeps the choice */
+    assert_int_equal(m.n_only, 1);
+    assert_int_equal(feed_world(&m, "s1", ""), VW_IGNORED);
+    vw_model_free(&m);
     assert_true(vw_channel_known("FGCTL_WORLD"));
     assert_true(vw_channel_known("FGCTL_STATE_r1"));
     assert_false(vw_channel_known("FGCTL_STATE_"));
