@@ -54,6 +54,10 @@ typedef struct {
     /* The session of a simulator's run (NULL for a real robot, whose
      * frames fgctl itself publishes for the live view: --publish). */
     const char *(*session)(hal_t *h);
+    /* Put an encoded message of the run (the controller's state, kind
+     * "STATE") into the backend's --log, when it keeps one: 1 when it
+     * does (NULL: no log of its own). */
+    int (*record)(hal_t *h, const char *kind, const void *buf, int len);
 } fgctl_backend_t;
 
 int fgctl_infer(int argc, char **argv);

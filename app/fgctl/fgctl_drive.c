@@ -229,24 +229,42 @@ static rb_file_t *default_names(void)
 /* The live view's publisher for this run, or NULL when there is none (a
  * real robot without --publish) or it cannot open (a warning: the view is
  * not worth stopping a robot for). */
+typedef struct {
+    const fgctl_backend_t *be;
+    hal_t *h;
+} record_to_t;
+
+static void record_state(void *user, const char *kind, const void *buf, int len)
+{
+    record_to_t *r = user;
+    (void)r->be->record(r->h, kind, buf, len);
+}
+
 static fgctl_pub *open_publisher(const fgctl_args_t *a, const fgctl_backend_t *be, hal_t *h,
-                                 const hal_robot_desc *robot, const rb_file_t *names)
+                                 const hal_robot_desc *robot, const rb_file_t *names,
+                                 record_to_t *rec)
 {
     /* The simulator's robots always show (their frames are the server's);
-     * a real robot only when asked. */
+     * a real robot when asked, and in its --log. */
     int is_sim = be->session != NULL;
-    if (!is_sim && a->publish == NULL) {
+    int logs = be->record != NULL && a->log_path != NULL;
+    if (!is_sim && a->publish == NULL && !logs) {
         return NULL;
     }
     const char *session = is_sim ? be->session(h) : a->hal;
+    const char *url = a->publish ? a->publish : is_sim ? a->lcm_url : "";
     char err[256];
-    fgctl_pub *p = fgctl_pub_open(a->publish ? a->publish : a->lcm_url, session, !is_sim, names,
-                                  err, sizeof err);
+    fgctl_pub *p = fgctl_pub_open(url, session, !is_sim, names, err, sizeof err);
     if (p == NULL) {
         fprintf(stderr, "fgctl: --publish: %s; driving without the live view\n", err);
         return NULL;
     }
     fgctl_pub_robot(p, robot, a->goal_x, a->goal_y);
+    if (logs) {
+        rec->be = be;
+        rec->h = h;
+        fgctl_pub_sink(p, record_state, rec);
+    }
     return p;
 }
 
@@ -332,7 +350,8 @@ int fgctl_drive(int argc, char **argv)
         o.quiet = a.quiet;
         o.stop_flag = &fgctl_stop_requested;
         rb_file_t *names = file != NULL ? file : default_names();
-        fgctl_pub *pub = open_publisher(&a, be, &hal, &robot, names);
+        record_to_t rec;
+        fgctl_pub *pub = open_publisher(&a, be, &hal, &robot, names, &rec);
         o.on_control = pub != NULL ? fgctl_pub_step : NULL;
         o.user = pub;
         ctl_report_t rep;

@@ -23,4 +23,5 @@ const fgctl_backend_t fgctl_backend_labmate = {
     labmate_create,
     NULL,
     NULL,
+    NULL,
 };

@@ -15,7 +15,8 @@
  *     (HAL_POSE_GLOBAL), carried on by the odometry between fixes; until
  *     the first fix read returns HAL_TIMEOUT ("waiting for the first pose");
  *   - --log: every frame read and every command written (and every stop)
- *     goes to an LCM log (hal/p2os/p2os_lcm.h), closed into place at close.
+ *     goes to an LCM log (hal/p2os/p2os_lcm.h), closed into place at close;
+ *     and the controller's state of every step (p2os_record).
  * The goal is in the frame the robot had at start (odometry), or with
  * --pose-lcm in the localiser's frame.
  */
@@ -283,6 +284,16 @@ static int p2os_create(const fgctl_args_t *a, hal_t *h, char *err, size_t errlen
     return 0;
 }
 
+static int p2os_record(hal_t *h, const char *kind, const void *buf, int len)
+{
+    glue_t *g = h->ctx;
+    if (g == NULL || g->log == NULL) {
+        return 0;
+    }
+    (void)p2os_runlog_event(g->log, kind, buf, len); /* a failure shows at the close */
+    return 1;
+}
+
 const fgctl_backend_t fgctl_backend_p2os = {
     .name = "p2os",
     .usage = "p2os DEVICE       a Pioneer (P2OS) on a serial port, DEVICE /dev/ttyUSB0 (--baud,\n"
@@ -294,4 +305,5 @@ const fgctl_backend_t fgctl_backend_p2os = {
              "                    (docs/p2os.md)",
     .create = p2os_create,
     .goal_from_robot = NULL,
+    .record = p2os_record,
 };

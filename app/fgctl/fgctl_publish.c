@@ -28,6 +28,8 @@ struct fgctl_pub {
     int64_t seq;
     double last_desc; /* wall s */
     unsigned long failed;
+    void (*sink)(void *user, const char *kind, const void *buf, int len);
+    void *sink_user;
 };
 
 static double wall_s(void)
@@ -60,8 +62,8 @@ fgctl_pub *fgctl_pub_open(const char *url, const char *session, int with_frames,
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
-    p->lcm = lcm_create(fgctl_pub_url(url, u, sizeof u));
-    if (p->lcm == NULL) {
+    p->lcm = url != NULL && url[0] == '\0' ? NULL : lcm_create(fgctl_pub_url(url, u, sizeof u));
+    if (p->lcm == NULL && !(url != NULL && url[0] == '\0')) {
         snprintf(err, errlen, "cannot open LCM '%s'", url ? url : "(default)");
         free(p);
         return NULL;
@@ -83,6 +85,12 @@ void fgctl_pub_robot(fgctl_pub *p, const hal_robot_desc *d, double goal_x, doubl
 
 static void publish(fgctl_pub *p, const char *kind, const void *buf, int size)
 {
+    if (p->sink != NULL && strcmp(kind, "STATE") == 0) {
+        p->sink(p->sink_user, kind, buf, size);
+    }
+    if (p->lcm == NULL) {
+        return;
+    }
     char ch[96];
     hal_simlcm_channel(ch, sizeof ch, kind, p->robot.name);
     if (size <= 0 || lcm_publish(p->lcm, ch, buf, (unsigned)size) != 0) {
@@ -208,6 +216,13 @@ void fgctl_pub_step(void *pub, const hal_frame *f, const nav_ctrl_t *c, const na
     pub_state(p, f, &st);
 }
 
+void fgctl_pub_sink(fgctl_pub *p, void (*sink)(void *user, const char *kind, const void *buf,
+                                                int len), void *user)
+{
+    p->sink = sink;
+    p->sink_user = user;
+}
+
 lcm_t *fgctl_pub_lcm(fgctl_pub *p)
 {
     return p->lcm;
@@ -221,7 +236,9 @@ unsigned long fgctl_pub_failed(const fgctl_pub *p)
 void fgctl_pub_close(fgctl_pub *p)
 {
     if (p != NULL) {
-        lcm_destroy(p->lcm);
+        if (p->lcm != NULL) {
+            lcm_destroy(p->lcm);
+        }
         free(p);
     }
 }

@@ -34,7 +34,12 @@ void fgctl_pub_step(void *pub, const hal_frame *f, const nav_ctrl_t *c, const na
 unsigned long fgctl_pub_failed(const fgctl_pub *p);
 void fgctl_pub_close(fgctl_pub *p);
 
-/* Its LCM (tests subscribe to it over memq://). */
+/* Every state published goes to sink too (a backend's --log); with url ""
+ * the publisher opens no LCM and only feeds the sink. */
+void fgctl_pub_sink(fgctl_pub *p, void (*sink)(void *user, const char *kind, const void *buf,
+                                                int len), void *user);
+
+/* Its LCM (tests subscribe to it over memq://; NULL with url ""). */
 struct _lcm_t *fgctl_pub_lcm(fgctl_pub *p);
 
 /* url with ttl=0 added when it is udpm:// without a ttl, into buf. */

@@ -190,6 +190,14 @@ int p2os_runlog_cmd(p2os_runlog *l, const hal_cmd *c, uint32_t frame_seq, int is
     return write_event(l, "CMD", buf, size);
 }
 
+int p2os_runlog_event(p2os_runlog *l, const char *kind, const void *buf, int len)
+{
+    if (l == NULL || kind == NULL || buf == NULL || len <= 0) {
+        return -1;
+    }
+    return write_event(l, kind, (void *)buf, len);
+}
+
 uint64_t p2os_runlog_events(const p2os_runlog *l)
 {
     return l ? l->events : 0;

@@ -44,6 +44,9 @@ p2os_runlog *p2os_runlog_open(const char *path, char *err, size_t errlen);
 int p2os_runlog_desc(p2os_runlog *l, const hal_robot_desc *d, double goal_x, double goal_y);
 int p2os_runlog_frame(p2os_runlog *l, const hal_frame *f);
 int p2os_runlog_cmd(p2os_runlog *l, const hal_cmd *c, uint32_t frame_seq, int is_stop);
+/* Another message of the run, already encoded, on FGCTL_<kind>_<robot>
+ * (fgctl's controller state, kind "STATE"). 0 or -1. */
+int p2os_runlog_event(p2os_runlog *l, const char *kind, const void *buf, int len);
 /* Events written so far. */
 uint64_t p2os_runlog_events(const p2os_runlog *l);
 /* Flush, fsync, rename into place, free. 0, or -1 with err (any earlier

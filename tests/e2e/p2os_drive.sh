@@ -77,6 +77,9 @@ desc=$(echo "$counts" | awk '{print $2}')
 check "one description, a frame per step, a command per frame (+ stops)" $?
 echo "$counts" | grep -q 'robot r1$'
 check "the log names the robot" $?
+states=$(echo "$counts" | awk '{print $10}')
+[ "${states:-0}" -ge $(( ${frames:-0} - 1 )) ] && [ "${states:-0}" -le "${frames:-0}" ]
+check "the controller's state of every step is in the log too ($states for $frames frames; docs/viewer.md)" $?
 
 # Replay it with lcm-logplayer onto udpm in a private network namespace;
 # lcm-logger records what goes by.

@@ -124,6 +124,47 @@ static void test_real_robot_frames(void **state)
     fgctl_state_t_decode_cleanup(&g.last);
 }
 
+static void count_sink(void *user, const char *kind, const void *buf, int len)
+{
+    int *n = user;
+    assert_string_equal(kind, "STATE");
+    fgctl_state_t m;
+    assert_int_equal(fgctl_wire_decode_state(buf, (size_t)len, &m), 0);
+    fgctl_state_t_decode_cleanup(&m);
+    (*n)++;
+}
+
+/* A robot's --log without --publish: the states go to the log only. */
+static void test_sink_without_lcm(void **state)
+{
+    (void)state;
+    char err[256];
+    hal_robot_desc robot;
+    assert_int_equal(hal_robot_by_model("pioneer2dx", &robot), HAL_OK);
+    ctl_rules_t rules = ctl_rules_default();
+    nav_def_t def;
+    nav_ctrl_t c;
+    nav_command_t cmd;
+    assert_int_equal(ctl_nav_def(&robot, &rules, &def, err, sizeof err), 0);
+    assert_int_equal(nav_init(&c, &def), NAV_OK);
+    fgctl_pub *p = fgctl_pub_open("", "p2os", 1, NULL, err, sizeof err);
+    assert_non_null(p);
+    assert_null(fgctl_pub_lcm(p));
+    int n = 0;
+    fgctl_pub_sink(p, count_sink, &n);
+    fgctl_pub_robot(p, &robot, 1.0, 0.0);
+    hal_frame f;
+    hal_frame_clear(&f, &robot);
+    nav_sensors_t s;
+    assert_int_equal(hal_frame_to_nav(&f, &robot, &s), HAL_OK);
+    nav_step(&c, &s, &cmd);
+    fgctl_pub_step(p, &f, &c, &cmd);
+    fgctl_pub_step(p, &f, &c, &cmd);
+    assert_int_equal(n, 2); /* the states, not the frames or the description */
+    assert_int_equal(fgctl_pub_failed(p), 0);
+    fgctl_pub_close(p);
+}
+
 static void test_ttl_zero_by_default(void **state)
 {
     (void)state;
@@ -143,6 +184,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_state_of_each_step),
         cmocka_unit_test(test_real_robot_frames),
+        cmocka_unit_test(test_sink_without_lcm),
         cmocka_unit_test(test_ttl_zero_by_default),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
