@@ -110,6 +110,7 @@ function draw() {
     }
     drawRobot(rb, r, c, P, s);
     ctx.restore();
+    drawLabel(rb, r, P, s);
     const [px, py] = P(r.pose[0], r.pose[1]);
     drawn.push({name: rb.name, px: Math.round(px), py: Math.round(py), x: r.pose[0], y: r.pose[1],
                 inside: px >= 0 && px <= w && py >= 0 && py <= h,
@@ -145,7 +146,11 @@ function drawRobot(rb, r, c, P, s) {
   ctx.strokeStyle = '#fff'; ctx.lineWidth = 3 / s; // heading
   ctx.beginPath(); ctx.moveTo(0, 0); ctx.lineTo(rb.radius * 1.1, 0); ctx.stroke();
   ctx.restore();
-  // beside it: its name, base and speed
+}
+
+// Beside the robot: its name, base and speed.
+function drawLabel(rb, r, P, s) {
+  const [px, py] = P(r.pose[0], r.pose[1]);
   ctx.fillStyle = '#2d3436'; ctx.font = '12px system-ui, sans-serif';
   const st = r.state;
   ctx.fillText(rb.name + (st ? ' ' + st.base + ' ' + fmt(st.v, 2) + ' m/s' + (st.guard !== 'free' ? ' (guard)' : '') : ''),
