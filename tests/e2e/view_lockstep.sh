@@ -80,7 +80,7 @@ capture "$tmp/p2.json"
 check "chromium draws the page (second capture)" $?
 timeout 60 chromium --headless --no-sandbox --disable-gpu --user-data-dir="$tmp/chr" \
   --window-size=1400,820 --virtual-time-budget=4000 --screenshot="$tmp/shot.png" \
-  "$BASE/?frames=4" >/dev/null 2>>"$tmp/chromium.err"
+  "$BASE/?frames=4&paths=1" >/dev/null 2>>"$tmp/chromium.err"
 
 # The controller's own word: the base of each robot's state for the step
 # drawn, from the log (the logger stopped first, so that it is all on disk).

@@ -110,7 +110,7 @@ function draw() {
     }
     drawRobot(rb, r, c, P, s);
     ctx.restore();
-    drawLabel(rb, r, P, s);
+    drawLabel(rb, r, P, s, i);
     const [px, py] = P(r.pose[0], r.pose[1]);
     drawn.push({name: rb.name, px: Math.round(px), py: Math.round(py), x: r.pose[0], y: r.pose[1],
                 inside: px >= 0 && px <= w && py >= 0 && py <= h,
@@ -149,12 +149,14 @@ function drawRobot(rb, r, c, P, s) {
 }
 
 // Beside the robot: its name, base and speed.
-function drawLabel(rb, r, P, s) {
+function drawLabel(rb, r, P, s, i) {
   const [px, py] = P(r.pose[0], r.pose[1]);
+  // every other robot's below it, so that two that meet stay readable
+  const dy = i % 2 ? rb.radius * s + 12 : -rb.radius * s - 2;
   ctx.fillStyle = '#2d3436'; ctx.font = '12px system-ui, sans-serif';
   const st = r.state;
   ctx.fillText(rb.name + (st ? ' ' + st.base + ' ' + fmt(st.v, 2) + ' m/s' + (st.guard !== 'free' ? ' (guard)' : '') : ''),
-               px + rb.radius * s + 4, py - rb.radius * s - 2);
+               px + rb.radius * s + 4, py + dy);
 }
 
 function panel() {
@@ -232,8 +234,11 @@ function onSnapshot(s) {
 function update() { if (!snap) return; header(); draw(); panel(); probe(); }
 
 // ?frames=N: stop listening after N updates, leaving a still (headless
-// captures: chromium --dump-dom waits for the network to go quiet).
-const stopAfter = Number(new URLSearchParams(location.search).get('frames')) || 0;
+// captures: chromium --dump-dom waits for the network to go quiet);
+// ?paths=1: the shortest paths shown from the start.
+const query = new URLSearchParams(location.search);
+const stopAfter = Number(query.get('frames')) || 0;
+if (query.get('paths') === '1') $('paths').checked = true;
 
 function connect() {
   const es = new EventSource('events');
