@@ -3,12 +3,12 @@
 #
 #   build/tests/test_aw       regular files, FIFOs, devices, "-", links (cmocka)
 #   tests/e2e/atomic_write.sh ./sim png -o /dev/full exits 3 and leaves the
-#                             device; --write-world, fclc, fgplot and fgctl
-#                             --log through links, FIFOs, - and full devices
+#                             device; --write-world, fclc and fgctl --log
+#                             through links, FIFOs, - and full devices
 
 $(BUILD)/tests/test_aw: $(BUILD)/san/tests/unit/test_aw.o $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka
 TESTS += $(BUILD)/tests/test_aw tests/e2e/atomic_write.sh
-# (fgplot and fclc by path: mk/rules.mk is read after this file.)
-tests/e2e/atomic_write.sh: $(BUILD)/bin/fgplot $(BUILD)/tools/fclc
+# (fclc by path: mk/rules.mk is read after this file.)
+tests/e2e/atomic_write.sh: $(BUILD)/tools/fclc

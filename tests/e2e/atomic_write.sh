@@ -2,8 +2,8 @@
 # tests/e2e/atomic_write.sh: the programs' outputs through the atomic writer
 # (host/io/aw.h). ./sim png -o /dev/full exits 3 with ENOSPC and leaves the
 # device node alone (it used to rename a PNG over it, as root, and exit 0);
-# so do --write-world, fgplot, trainer eval --png and fgctl --log (a run
-# with the p2os emulator).
+# so do --write-world, trainer eval --png and fgctl --log (a run with the
+# p2os emulator).
 # Outputs through a symbolic link land in its target, the link left a link;
 # a FIFO and - are written in place. The full device is tried on a node of
 # our own first (c 1 7, as root), and /dev/full only when that one survived.
@@ -16,7 +16,6 @@ tmp=$(mktemp -d)
 simpid=""
 cleanup() { [ -n "$simpid" ] && kill "$simpid" 2>/dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
-PLOT=${PLOT:-build/bin/fgplot}
 FCLC=${FCLC:-build/tools/fclc}
 is_full() { [ -c "$1" ] && [ "$(stat -c %t,%T "$1")" = 1,7 ]; }
 
@@ -30,10 +29,6 @@ full_checks() { # device, label
   ./sim --write-world open -o "$1" 2>"$tmp/err"; rc=$?
   check "$2: sim --write-world exits 3 (got $rc)" "$([ $rc = 3 ]; echo $?)"
   is_full "$1"; check "$2: still the device after --write-world" $?
-  printf 'x\ta\n0\t1\n1\t2\n' >"$tmp/d.tsv"
-  "$PLOT" line "$tmp/d.tsv" -o "$1" 2>"$tmp/err"; rc=$?
-  check "$2: fgplot exits 3 (got $rc)" "$([ $rc = 3 ] && grep -q 'No space left' "$tmp/err"; echo $?)"
-  is_full "$1"; check "$2: still the device after fgplot" $?
 }
 own_ok=1
 if mknod "$tmp/full" c 1 7 2>/dev/null; then

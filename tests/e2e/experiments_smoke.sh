@@ -7,22 +7,76 @@ cd "$(dirname "$0")/../.."
 pass=0; fail=0
 check() { if [ "$2" = 0 ]; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL: $1"; fi; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-plot=${PLOT_BIN:-build/bin/fgplot}
+# tools/experiments and tools/figures.py need matplotlib: Debian's python3
+# (the script's first line), not a python3 earlier on PATH.
+py=${PYTHON:-/usr/bin/python3}
 
-# fgplot on its own: a good file, a bad cell, a bad command line.
+# tools/figures.py on its own: a line plot, a bar chart and a contact sheet
+# are PNGs; a bad cell is NAME:LINE, a sheet of a file that is not a PNG is
+# FILE:0; the same data give the same bytes.
 printf 'x\ta\ta:lo\ta:hi\n0\t0.5\t0.4\t0.6\n1\tnan\t-\t-\n2\t0.7\t0.6\t0.8\n' >"$tmp/d.tsv"
-"$plot" line "$tmp/d.tsv" -o "$tmp/d.png" --title t; check "fgplot line exits 0" $?
-[ "$(head -c 8 "$tmp/d.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]; check "fgplot writes a PNG" $?
-printf 'x\ta\n0\tzz\n' >"$tmp/bad.tsv"
-"$plot" bar "$tmp/bad.tsv" -o "$tmp/bad.png" 2>"$tmp/err"; rc=$?
-[ $rc = 1 ] && grep -q "bad.tsv:2:" "$tmp/err" && [ ! -e "$tmp/bad.png" ]; check "fgplot: bad cell is file:line, exit 1, no file" $?
-"$plot" pie "$tmp/d.tsv" -o "$tmp/x.png" 2>/dev/null; [ $? = 2 ]; check "fgplot: bad kind exits 2" $?
+"$py" - "$tmp" <<'PY'
+import os, sys
+sys.path.insert(0, "tools")
+import figures as F
+tmp = sys.argv[1]
+errors = []
+PNG = b"\x89PNG\r\n\x1a\n"
+d = open(os.path.join(tmp, "d.tsv")).read()
+for kind, draw in (("line", F.line), ("bar", F.bar)):
+    png = draw(d, "d.tsv", "t", "x", "y", 0, 1)
+    if png[:8] != PNG or len(png) < 1000:
+        errors.append("%s: not a PNG" % kind)
+    if draw(d, "d.tsv", "t", "x", "y", 0, 1) != png:
+        errors.append("%s: the same data, other bytes" % kind)
+    open(os.path.join(tmp, kind + ".png"), "wb").write(png)
+if F.line(d.replace("0.7", "0.9"), "d.tsv", "t", "x", "y") == F.line(d, "d.tsv", "t", "x", "y"):
+    errors.append("line: other data, the same picture")
+for bad, where in [("x\ta\n0\tzz\n", "bad.tsv:2: cell of column a"),
+                   ("x\ta\n0\t1\t2\n", "bad.tsv:2: 3 cells; expected 2"),
+                   ("x\n0\n", "bad.tsv:1: a header"),
+                   ("x\ta\tb:lo\n0\t1\t2\n", "bad.tsv:1: column b:lo has no series b"),
+                   ("x\ta\n", "bad.tsv:1: no data rows")]:
+    try:
+        F.bar(bad, "bad.tsv", "t", "x", "y")
+        errors.append("bad data drawn: %r" % bad)
+    except ValueError as ex:
+        if where not in str(ex):
+            errors.append("bad data %r: %s" % (bad, ex))
+try:
+    F.line("x\ta\nfoo\t1\n", "bad.tsv", "t", "x", "y")
+    errors.append("line: a label as x drawn")
+except ValueError as ex:
+    if "bad.tsv:2:" not in str(ex):
+        errors.append("line x: %s" % ex)
+s = F.sheet([os.path.join(tmp, "line.png")] * 3, "title", ["a", "b"], cols=2, scale=0.5)
+if s[:8] != PNG:
+    errors.append("sheet: not a PNG")
+try:
+    F.sheet([os.path.join(tmp, "line.png"), os.path.join(tmp, "d.tsv")])
+    errors.append("sheet: a .tsv accepted as a PNG")
+except ValueError as ex:
+    if "d.tsv:0: cannot read as PNG" not in str(ex):
+        errors.append("sheet: %s" % ex)
+for e in errors:
+    print(e)
+sys.exit(1 if errors else 0)
+PY
+check "tools/figures.py: line, bar and sheet are PNGs; bad data is NAME:LINE" $?
+
+# tools/experiments runs by its own first line; with a python3 that has no
+# matplotlib it says so and exits 1 (no traceback).
+[ "$(head -1 tools/experiments)" = "#!/usr/bin/python3" ]; check "tools/experiments runs on Debian's python3" $?
+mkdir -p "$tmp/nompl/matplotlib" && echo 'raise ImportError("no matplotlib here")' >"$tmp/nompl/matplotlib/__init__.py"
+PYTHONPATH="$tmp/nompl" "$py" tools/experiments --help >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc = 1 ] && grep -q "python3-matplotlib" "$tmp/err" && ! grep -q Traceback "$tmp/err"
+check "without matplotlib: exit 1 and the package to install" $?
 
 # The driver's log reader and curves on hand-made logs of the two formats
-# (trainer learn --log, trainer pitt --log), plotted by fgplot.
-python3 - "$tmp" "$plot" <<'PY'
-import importlib.machinery, importlib.util, os, subprocess, sys
-tmp, plot = sys.argv[1], sys.argv[2]
+# (trainer learn --log, trainer pitt --log), and their figure.
+"$py" - "$tmp" <<'PY'
+import importlib.machinery, importlib.util, os, shutil, sys
+tmp = sys.argv[1]
 ld = importlib.machinery.SourceFileLoader("experiments", "tools/experiments")
 spec = importlib.util.spec_from_loader("experiments", ld)
 X = importlib.util.module_from_spec(spec)
@@ -65,25 +119,25 @@ pl = X.read_log(write("p.tsv", P + "1\t500\t0.5\t0.1\t2\n2\t500\t0.7\t0.3\t4\n")
 if [r["best_successes"] for r in pl] != [2, 4]:
     errors.append("pitt log")
 rows = [[x] + list(c["success"]) for x, c in bins]
-t = write("curve.tsv", "x\tBG\tBG:lo\tBG:hi\n" + "".join("\t".join(X.fmt_cell(v) for v in r) + "\n"
-                                                     for r in rows))
-if subprocess.run([plot, "line", t, "-o", os.path.join(tmp, "curve.png")]).returncode != 0 or \
-        open(os.path.join(tmp, "curve.png"), "rb").read(8) != b"\x89PNG\r\n\x1a\n":
-    errors.append("fgplot of a learning curve")
+class A:
+    out, trainer, sim, jobs = tmp, "./trainer", "./sim", 1
+R = X.Runner(A)
+os.makedirs(R.fig, exist_ok=True)
+fig = R.figure("line", "curve", ["x", "BG", "BG:lo", "BG:hi"], rows, "t", "episode", "success",
+               0, 1)
+R.pool.shutdown()
+shutil.rmtree(R.work)
+want = "x\tBG\tBG:lo\tBG:hi\n" + "".join("\t".join(X.fmt_cell(v) for v in r) + "\n" for r in rows)
+if fig != "results/curve.png" or open(os.path.join(tmp, "results", "curve.png"), "rb").read(8) \
+        != b"\x89PNG\r\n\x1a\n" or open(os.path.join(tmp, "results", "curve.tsv")).read() != want:
+    errors.append("the figure of a learning curve and its .tsv")
 for e in errors:
     print(e)
 sys.exit(1 if errors else 0)
 PY
 check "the learning-log reader, the curves and their plot (hand-made logs)" $?
 
-# fgplot sheet: a contact sheet of PNGs; a file that is not a PNG is file:0, exit 1.
-"$plot" sheet -o "$tmp/sheet.png" --cols 2 --labels "a,b" "$tmp/d.png" "$tmp/d.png"; rc=$?
-[ $rc = 0 ] && [ "$(head -c 8 "$tmp/sheet.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]
-check "fgplot sheet writes a PNG" $?
-"$plot" sheet -o "$tmp/sheet2.png" "$tmp/d.tsv" 2>"$tmp/err"; rc=$?
-[ $rc = 1 ] && grep -q "d.tsv:0:" "$tmp/err" && [ ! -e "$tmp/sheet2.png" ]; check "fgplot sheet: not a PNG is file:0, exit 1" $?
-
-tools/experiments --smoke --suite-worlds 2 --trainer "${TRAINER:-./trainer}" --plot "$plot" --out "$tmp/out" >"$tmp/log" 2>&1; rc=$?
+tools/experiments --smoke --suite-worlds 2 --trainer "${TRAINER:-./trainer}" --out "$tmp/out" >"$tmp/log" 2>&1; rc=$?
 check "tools/experiments --smoke exits 0" $rc
 [ $rc = 0 ] || cat "$tmp/log"
 ! grep -qs "(smoke run)" docs/results.md && [ -s "$tmp/out/results.md" ] && [ -d "$tmp/out/results/paths" ]
@@ -91,7 +145,7 @@ check "the smoke run writes into its own directory, not docs/" $?
 
 md="$tmp/out/results.md"
 [ -s "$md" ]; check "results.md written" $?
-python3 - "$tmp/out" <<'PY'
+"$py" - "$tmp/out" <<'PY'
 import os, re, sys
 out = sys.argv[1]
 md = open(os.path.join(out, "results.md")).read()
@@ -210,7 +264,7 @@ check "results.md: every table has its rows, every figure is a PNG" $?
 # --sections suite on a copy whose other content was changed: only the part
 # between the suite's markers is new, the rest byte for byte the same.
 mkdir -p "$tmp/part"
-python3 - "$md" "$tmp/part/results.md" <<'PY'
+"$py" - "$md" "$tmp/part/results.md" <<'PY'
 import sys
 t = open(sys.argv[1]).read()
 b, e = "<!-- section:suite -->", "<!-- /section:suite -->"
@@ -220,10 +274,10 @@ t = ("hand-written line\n" + t[:i] + "other content\n\n" + b + "\nstale\n" + t[j
 open(sys.argv[2], "w").write(t)
 PY
 cp "$tmp/part/results.md" "$tmp/before.md"
-tools/experiments --sections suite --suite-worlds 2 --trainer "${TRAINER:-./trainer}" --plot "$plot" --out "$tmp/part" >"$tmp/log2" 2>&1; rc=$?
+tools/experiments --sections suite --suite-worlds 2 --trainer "${TRAINER:-./trainer}" --out "$tmp/part" >"$tmp/log2" 2>&1; rc=$?
 check "tools/experiments --sections suite exits 0" $rc
 [ $rc = 0 ] || cat "$tmp/log2"
-python3 - "$tmp/before.md" "$tmp/part/results.md" <<'PY'
+"$py" - "$tmp/before.md" "$tmp/part/results.md" <<'PY'
 import sys
 old, new = open(sys.argv[1]).read(), open(sys.argv[2]).read()
 b, e = "<!-- section:suite -->", "<!-- /section:suite -->"
@@ -237,7 +291,7 @@ ls "$tmp/part" | grep -q '\.tmp$'; [ $? = 1 ]; check "--sections suite leaves no
 
 # A page written before the markers: the section goes in before Against the
 # paper; a section there without markers is refused.
-python3 - <<'PY'
+"$py" - <<'PY'
 import importlib.machinery, importlib.util, sys
 ld = importlib.machinery.SourceFileLoader("experiments", "tools/experiments")
 spec = importlib.util.spec_from_loader("experiments", ld)
