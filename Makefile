@@ -77,10 +77,11 @@ $(FW_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(FW_SRCS) $(FW_SAN_HANDLER))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
-# The atomic writer (host/io, aw_ prefix): every file a host program
-# writes goes through it. Here, not in a fragment, because programs of
-# every fragment link it, after their own libraries (it needs only libc).
-AW_SRCS := host/io/aw.c host/io/aw_path.c
+# host/io, linked by programs of every fragment, after their own libraries
+# (it needs only libc): the atomic writer (aw_ prefix), through which every
+# file a host program writes goes, and the number parser (num_ prefix) of
+# command lines and text files. Here, not in a fragment, for that reason.
+AW_SRCS := host/io/aw.c host/io/aw_path.c host/io/num.c
 AW_HOST_LIB := $(BUILD)/host/libaw.a
 AW_SAN_LIB := $(BUILD)/san/libaw.a
 $(patsubst %.c,$(BUILD)/host/%.o,$(AW_SRCS)) $(patsubst %.c,$(BUILD)/san/%.o,$(AW_SRCS)): \
