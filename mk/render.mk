@@ -34,14 +34,15 @@ $(RENDER_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(RENDER_SRCS))
 
 # ---- tests (cmocka, sanitizers) ----
 # test_render also runs ./sim png's command function (with sim_cmd_world.o
-# for sim_load_world_arg).
+# for sim_load_world_arg, sim_opt.o for its option errors).
 RENDER_TEST_LIBS := $(RENDER_SAN_LIB) $(BUILD)/san/libsim.a $(BUILD)/san/libhal.a $(AW_SAN_LIB)
 $(BUILD)/tests/test_path: $(BUILD)/san/tests/unit/test_path.o $(RENDER_TEST_LIBS)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(RENDER_LDLIBS) $(SIM_LDLIBS)
 $(BUILD)/tests/test_render: $(BUILD)/san/tests/unit/test_render.o \
                             $(BUILD)/san/host/simulator/sim_cmd_png.o \
-                            $(BUILD)/san/host/simulator/sim_cmd_world.o $(RENDER_TEST_LIBS)
+                            $(BUILD)/san/host/simulator/sim_cmd_world.o \
+                            $(BUILD)/san/host/simulator/sim_opt.o $(RENDER_TEST_LIBS)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(RENDER_LDLIBS) $(SIM_LDLIBS)
 # test_world_gen checks generated worlds (libsim) with the path search.

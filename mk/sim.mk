@@ -42,6 +42,7 @@ SIM_LIB_SRCS := \
 	host/simulator/sim_demo.c
 SIM_MAIN_SRCS := \
 	host/simulator/sim_main.c \
+	host/simulator/sim_opt.c \
 	host/simulator/sim_cmd_world.c \
 	host/simulator/sim_cmd_run.c \
 	host/simulator/sim_cmd_serve.c \

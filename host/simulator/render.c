@@ -1,6 +1,7 @@
 /* render.c: pictures of worlds and runs with cairo (see render.h). */
 #include "host/simulator/render.h"
 #include "host/io/aw.h"
+#include "host/io/num.h"
 
 #include <cairo.h>
 #include <errno.h>
@@ -848,7 +849,7 @@ int render_run_arg(render_run_t *rr, const char *a, const char *v)
                 RENDER_RUN_USAGE);
         return -1;
     }
-    char *end;
+    char range[64];
     switch (which) {
     case 0:
         rr->png = v;
@@ -856,26 +857,17 @@ int render_run_arg(render_run_t *rr, const char *a, const char *v)
     case 1:
         rr->frames = v;
         break;
-    case 2: {
-        errno = 0;
-        long k = strtol(v, &end, 10);
-        if (end == v || *end || errno || k < 1 || k > 1000000) {
-            fprintf(stderr, "sim: run: --frame-every '%s' is not in 1..1000000 steps\n", v);
-            return -1;
-        }
-        rr->frame_every = (int)k;
-        break;
-    }
-    case 3: {
-        double s = strtod(v, &end);
-        if (end == v || *end || !(s >= RENDER_MIN_SCALE && s <= RENDER_MAX_SCALE)) {
-            fprintf(stderr, "sim: run: --px-per-m '%s' is not in %g..%g\n", v, RENDER_MIN_SCALE,
-                    RENDER_MAX_SCALE);
-            return -1;
-        }
-        rr->px_per_m = s;
-        break;
-    }
+    case 2:
+        return num_opt_int("sim: run", a, v, 1, 1000000, "1..1000000 steps", &rr->frame_every) == 0
+                   ? 1
+                   : -1;
+    case 3:
+        snprintf(range, sizeof range, "%g..%g pixels per metre", RENDER_MIN_SCALE,
+                 RENDER_MAX_SCALE);
+        return num_opt_double("sim: run", a, v, RENDER_MIN_SCALE, RENDER_MAX_SCALE, range,
+                              &rr->px_per_m) == 0
+                   ? 1
+                   : -1;
     default:
         rr->sensors = v;
         break;

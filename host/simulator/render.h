@@ -106,15 +106,15 @@ int render_save_frame(render_t *r, const char *dir, int index, char *err, size_t
  * robot's trajectory, its shortest path dashed, start, goal, final pose,
  * collisions), --frames DIR (DIR/frame-00000.png ... every N control steps,
  * DIR created when missing), --frame-every N (10), --px-per-m P (40),
- * --frame-sensors ROBOT|all (range readings on the frames). In run:
+ * --frame-sensors ROBOT|all (range readings on the frames). In run, whose
+ * getopt_long table has RENDER_RUN_OPTIONS among its options:
  *
  *   render_run_t rr = RENDER_RUN_INIT;      // with the other options
- *   int hook;
- *   ...  } else if ((hook = render_run_arg(&rr, a, v)) != 0) {  // option loop
- *            if (hook < 0) {
+ *   ...  case RENDER_RUN_OPT:               // getopt_long's long index li
+ *            snprintf(name, sizeof name, "--%s", opts[li].name);
+ *            if (render_run_arg(&rr, name, optarg) < 0) {
  *                return SIM_EXIT_USAGE;
  *            }
- *        } else { ... unexpected ...
  *   ...  render_run_step(&rr, s);           // first thing in each control step
  *   ...  int rc = render_run_end(&rr, s) == 0 ? SIM_EXIT_OK : SIM_EXIT_INPUT;
  *                                           // after the report, before sim_destroy
@@ -139,6 +139,15 @@ typedef struct {
 #define RENDER_RUN_INIT {NULL, NULL, 10, 40.0, NULL, NULL}
 #define RENDER_RUN_USAGE \
     "[--png FILE] [--frames DIR] [--frame-every N] [--px-per-m P] [--frame-sensors ROBOT|all]"
+/* The hook's options as entries of a getopt_long table (<getopt.h>), each
+ * returning RENDER_RUN_OPT. */
+#define RENDER_RUN_OPT 0x300
+#define RENDER_RUN_OPTIONS                                                                     \
+    {"png", required_argument, NULL, RENDER_RUN_OPT},                                          \
+        {"frames", required_argument, NULL, RENDER_RUN_OPT},                                   \
+        {"frame-every", required_argument, NULL, RENDER_RUN_OPT},                              \
+        {"px-per-m", required_argument, NULL, RENDER_RUN_OPT},                                 \
+        {"frame-sensors", required_argument, NULL, RENDER_RUN_OPT}
 
 /* Option a with value v (v NULL when a was the last argument): 1 when it
  * was one of the hook's options, 0 when not, -1 when it was but v is

@@ -1,10 +1,12 @@
 /* sim_cmd_png.c: ./sim png: a picture of a world with its robots' starts,
  * goals and shortest paths. */
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/num.h"
 #include "host/simulator/path.h"
 #include "host/simulator/render.h"
 #include "host/simulator/sim_cmds.h"
@@ -29,55 +31,46 @@ static void help(void)
            usage, RENDER_MIN_SCALE, RENDER_MAX_SCALE);
 }
 
-static int parse_double(const char *s, double lo, double hi, double *out)
-{
-    char *end;
-    double v = strtod(s, &end);
-    if (end == s || *end || !(v >= lo && v <= hi)) {
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
 int sim_cmd_png(int argc, char **argv)
 {
     const char *world_arg = NULL, *out = NULL;
     double scale = 40.0, radius = 0.0;
     int paths = 1;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            help();
-            return SIM_EXIT_OK;
-        } else if (strcmp(a, "--no-paths") == 0) {
-            paths = 0;
-            continue;
-        } else if (!v) {
-            fprintf(stderr, "sim: png: %s '%s'\n%s",
-                    a[0] == '-' ? "missing value after" : "unexpected", a, usage);
-            return SIM_EXIT_USAGE;
-        } else if (strcmp(a, "--world") == 0) {
-            world_arg = v;
-        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            out = v;
-        } else if (strcmp(a, "--px-per-m") == 0) {
-            if (parse_double(v, RENDER_MIN_SCALE, RENDER_MAX_SCALE, &scale) != 0) {
-                fprintf(stderr, "sim: png: --px-per-m '%s' is not in %g..%g\n%s", v,
-                        RENDER_MIN_SCALE, RENDER_MAX_SCALE, usage);
+    enum { O_WORLD = 256, O_PX, O_RADIUS, O_NO_PATHS };
+    static const struct option opts[] = {
+        {"world", required_argument, NULL, O_WORLD}, {"output", required_argument, NULL, 'o'},
+        {"px-per-m", required_argument, NULL, O_PX}, {"radius", required_argument, NULL, O_RADIUS},
+        {"no-paths", no_argument, NULL, O_NO_PATHS}, {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    char range[64];
+    snprintf(range, sizeof range, "%g..%g pixels per metre", RENDER_MIN_SCALE, RENDER_MAX_SCALE);
+    optind = 1;
+    opterr = 0;
+    for (int c; (c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1;) {
+        switch (c) {
+        case 'h': help(); return SIM_EXIT_OK;
+        case O_WORLD: world_arg = optarg; break;
+        case 'o': out = optarg; break;
+        case O_NO_PATHS: paths = 0; break;
+        case O_PX:
+            if (num_opt_double("sim: png", "--px-per-m", optarg, RENDER_MIN_SCALE,
+                               RENDER_MAX_SCALE, range, &scale) != 0) {
                 return SIM_EXIT_USAGE;
             }
-        } else if (strcmp(a, "--radius") == 0) {
-            if (parse_double(v, 0.001, 100.0, &radius) != 0) {
-                fprintf(stderr, "sim: png: --radius '%s' is not in 0.001..100 m\n%s", v, usage);
+            break;
+        case O_RADIUS:
+            if (num_opt_double("sim: png", "--radius", optarg, 0.001, 100.0, "0.001..100 m",
+                               &radius) != 0) {
                 return SIM_EXIT_USAGE;
             }
-        } else {
-            fprintf(stderr, "sim: png: unexpected '%s'\n%s", a, usage);
-            return SIM_EXIT_USAGE;
+            break;
+        default: return sim_opt_bad("sim: png", c, argv, usage);
         }
-        i++;
+    }
+    if (optind < argc) {
+        fprintf(stderr, "sim: png: unexpected '%s'\n%s", argv[optind], usage);
+        return SIM_EXIT_USAGE;
     }
     if (!world_arg || !out) {
         fprintf(stderr, "sim: png: %s\n%s", !world_arg ? "no --world" : "no -o FILE.png", usage);

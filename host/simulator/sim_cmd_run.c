@@ -1,11 +1,12 @@
 /* sim_cmd_run.c: ./sim run: a world driven by the demonstration goal seeker. */
-#include <errno.h>
+#include <getopt.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/num.h"
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_cmds.h"
 #include "host/simulator/sim_demo.h"
@@ -15,60 +16,56 @@ static const char *usage =
     "usage: sim run --world FILE|NAME [--seed S] [--steps N] [--dt SECONDS]\n"
     "       " RENDER_RUN_USAGE "\n";
 
-static int parse_u64(const char *s, uint64_t *out)
-{
-    char *end;
-    errno = 0;
-    unsigned long long v = strtoull(s, &end, 0);
-    if (end == s || *end || errno || s[0] == '-') {
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
 int sim_cmd_run(int argc, char **argv)
 {
+    enum { O_WORLD = 256, O_SEED, O_STEPS, O_DT };
+    static const struct option opts[] = {
+        {"world", required_argument, NULL, O_WORLD}, {"seed", required_argument, NULL, O_SEED},
+        {"steps", required_argument, NULL, O_STEPS}, {"dt", required_argument, NULL, O_DT},
+        RENDER_RUN_OPTIONS,                          {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
     const char *world_arg = NULL;
     uint64_t seed = 1, steps = 3000;
     double dt = 0.1;
     render_run_t rr = RENDER_RUN_INIT; /* --png, --frames, ...: render.h */
-    int hook;
-    for (int i = 1; i < argc; i += 2) { /* every option takes a value */
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            printf("%s", usage);
-            return SIM_EXIT_OK;
+    char name[32];
+    optind = 1;
+    opterr = 0;
+    for (int c, li = -1; (c = getopt_long(argc, argv, ":h", opts, &li)) != -1; li = -1) {
+        switch (c) {
+        case 'h': printf("%s", usage); return SIM_EXIT_OK;
+        case O_WORLD: world_arg = optarg; break;
+        case O_SEED:
+            if (num_opt_u64("sim: run", "--seed", optarg, 0, UINT64_MAX, "an unsigned integer",
+                            &seed) != 0) {
+                return SIM_EXIT_USAGE;
+            }
+            break;
+        case O_STEPS:
+            if (num_opt_u64("sim: run", "--steps", optarg, 1, 100000000, "1..100000000 steps",
+                            &steps) != 0) {
+                return SIM_EXIT_USAGE;
+            }
+            break;
+        case O_DT:
+            if (num_opt_double("sim: run", "--dt", optarg, 0.001, 1.0, "0.001..1 seconds", &dt) !=
+                0) {
+                return SIM_EXIT_USAGE;
+            }
+            break;
+        case RENDER_RUN_OPT:
+            snprintf(name, sizeof name, "--%s", opts[li].name);
+            if (render_run_arg(&rr, name, optarg) < 0) {
+                return SIM_EXIT_USAGE;
+            }
+            break;
+        default: return sim_opt_bad("sim: run", c, argv, usage);
         }
-        if (strcmp(a, "--world") == 0 && v) {
-            world_arg = v;
-        } else if (strcmp(a, "--seed") == 0 && v) {
-            if (parse_u64(v, &seed) != 0) {
-                fprintf(stderr, "sim: run: --seed '%s' is not an unsigned integer\n%s", v, usage);
-                return SIM_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--steps") == 0 && v) {
-            if (parse_u64(v, &steps) != 0 || steps < 1 || steps > 100000000) {
-                fprintf(stderr, "sim: run: --steps '%s' is not in 1..100000000\n%s", v, usage);
-                return SIM_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--dt") == 0 && v) {
-            char *end;
-            dt = strtod(v, &end);
-            if (end == v || *end || !(dt >= 0.001 && dt <= 1.0)) {
-                fprintf(stderr, "sim: run: --dt '%s' is not in 0.001..1 seconds\n%s", v, usage);
-                return SIM_EXIT_USAGE;
-            }
-        } else if ((hook = render_run_arg(&rr, a, v)) != 0) {
-            if (hook < 0) {
-                return SIM_EXIT_USAGE;
-            }
-        } else {
-            fprintf(stderr, "sim: run: unexpected '%s'%s\n%s", a, v ? "" : " (or a missing value)",
-                    usage);
-            return SIM_EXIT_USAGE;
-        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "sim: run: unexpected '%s'\n%s", argv[optind], usage);
+        return SIM_EXIT_USAGE;
     }
     if (!world_arg) {
         fprintf(stderr, "sim: run: no --world\n%s", usage);

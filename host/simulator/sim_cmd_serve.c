@@ -1,6 +1,7 @@
 /* sim_cmd_serve.c: ./sim serve: the environment server over LCM
  * (host/simulator/sim_serve.h, docs/protocol-lcm.md). */
-#include <errno.h>
+#include <float.h>
+#include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -8,6 +9,7 @@
 #include <string.h>
 
 #include "hal/sim/hal_sim.h"
+#include "host/io/num.h"
 #include "host/simulator/sim_cmds.h"
 #include "host/simulator/sim_serve.h"
 
@@ -66,27 +68,82 @@ static void on_signal(int sig)
     serve_stop = 1;
 }
 
-static int parse_num(const char *s, double lo, double hi, double *out)
+/* The options into o, *world and *url: 0, 1 after --help, or an exit code
+ * (SIM_EXIT_USAGE, the message on stderr). */
+static int serve_args(int argc, char **argv, sim_serve_opts *po, const char **world,
+                      const char **lcm)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end || errno || !(v >= lo && v <= hi)) {
-        return -1;
+    enum { O_WORLD = 256, O_LCM, O_SESSION, O_SEED, O_RATE, O_MAX_TIME, O_TIMEOUT, O_DROP,
+           O_GOAL_R, O_LOCKSTEP, O_QUIT_DONE, O_QUIET };
+    static const struct option opts[] = {
+        {"world", required_argument, NULL, O_WORLD},
+        {"lcm", required_argument, NULL, O_LCM},
+        {"session", required_argument, NULL, O_SESSION},
+        {"seed", required_argument, NULL, O_SEED},
+        {"rate", required_argument, NULL, O_RATE},
+        {"max-time", required_argument, NULL, O_MAX_TIME},
+        {"timeout", required_argument, NULL, O_TIMEOUT},
+        {"drop-after", required_argument, NULL, O_DROP},
+        {"goal-radius", required_argument, NULL, O_GOAL_R},
+        {"lockstep", no_argument, NULL, O_LOCKSTEP},
+        {"quit-when-done", no_argument, NULL, O_QUIT_DONE},
+        {"quiet", no_argument, NULL, O_QUIET},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    static const char *prog = "sim: serve";
+    optind = 1;
+    opterr = 0;
+    int bad = 0;
+    for (int c; !bad && (c = getopt_long(argc, argv, ":h", opts, NULL)) != -1;) {
+        switch (c) {
+        case 'h': serve_help(stdout); return 1;
+        case O_WORLD: *world = optarg; break;
+        case O_LCM: *lcm = optarg; break;
+        case O_LOCKSTEP: po->lockstep = 1; break;
+        case O_QUIT_DONE: po->quit_when_done = 1; break;
+        case O_QUIET: po->log = NULL; break;
+        case O_SESSION:
+            if (!hal_simlcm_session_ok(optarg)) {
+                fprintf(stderr, "sim: serve: --session '%s': expected 1..63 characters of "
+                                "[A-Za-z0-9_.-]\n", optarg);
+                return SIM_EXIT_USAGE;
+            }
+            po->session = optarg;
+            break;
+        case O_SEED:
+            bad = num_opt_u64(prog, "--seed", optarg, 0, UINT64_MAX, "an unsigned integer",
+                              &po->seed);
+            break;
+        case O_RATE:
+            bad = num_opt_double(prog, "--rate", optarg, 0.1, 1000, "0.1..1000 Hz", &po->rate_hz);
+            break;
+        case O_MAX_TIME: /* > 0 */
+            bad = num_opt_double(prog, "--max-time", optarg, DBL_TRUE_MIN, 1e8,
+                                 "a positive number of seconds (up to 1e8)", &po->max_time);
+            break;
+        case O_TIMEOUT:
+            bad = num_opt_double(prog, "--timeout", optarg, 0.01, 3600, "0.01..3600 s",
+                                 &po->timeout);
+            break;
+        case O_DROP:
+            bad = num_opt_double(prog, "--drop-after", optarg, 0.01, 86400, "0.01..86400 s",
+                                 &po->drop_after);
+            break;
+        case O_GOAL_R:
+            bad = num_opt_double(prog, "--goal-radius", optarg, 0.001, 100, "0.001..100 m",
+                                 &po->goal_radius);
+            break;
+        default: return sim_opt_bad(prog, c, argv, serve_usage);
+        }
     }
-    *out = v;
-    return 0;
-}
-
-static int parse_seed(const char *s, uint64_t *out)
-{
-    char *end;
-    errno = 0;
-    unsigned long long v = strtoull(s, &end, 0);
-    if (end == s || *end || errno || s[0] == '-') {
-        return -1;
+    if (bad) {
+        return SIM_EXIT_USAGE;
     }
-    *out = v;
+    if (optind < argc) {
+        fprintf(stderr, "sim: serve: unexpected '%s'\n%s", argv[optind], serve_usage);
+        return SIM_EXIT_USAGE;
+    }
     return 0;
 }
 
@@ -95,73 +152,9 @@ int sim_cmd_serve(int argc, char **argv)
     sim_serve_opts o = sim_serve_default_opts();
     o.log = stderr;
     const char *world_arg = NULL, *url = NULL;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-            serve_help(stdout);
-            return SIM_EXIT_OK;
-        } else if (strcmp(a, "--lockstep") == 0) {
-            o.lockstep = 1;
-            continue;
-        } else if (strcmp(a, "--quit-when-done") == 0) {
-            o.quit_when_done = 1;
-            continue;
-        } else if (strcmp(a, "--quiet") == 0) {
-            o.log = NULL;
-            continue;
-        } else if (v == NULL) {
-            fprintf(stderr, "sim: serve: unknown option or missing value: '%s'\n%s", a,
-                    serve_usage);
-            return SIM_EXIT_USAGE;
-        } else if (strcmp(a, "--world") == 0) {
-            world_arg = v;
-        } else if (strcmp(a, "--lcm") == 0) {
-            url = v;
-        } else if (strcmp(a, "--session") == 0) {
-            if (!hal_simlcm_session_ok(v)) {
-                fprintf(stderr, "sim: serve: --session '%s': expected 1..63 characters of "
-                                "[A-Za-z0-9_.-]\n", v);
-                return SIM_EXIT_USAGE;
-            }
-            o.session = v;
-        } else if (strcmp(a, "--seed") == 0) {
-            if (parse_seed(v, &o.seed) != 0) {
-                fprintf(stderr, "sim: serve: --seed '%s' is not an unsigned integer\n%s", v,
-                        serve_usage);
-                return SIM_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--rate") == 0) {
-            if (parse_num(v, 0.1, 1000, &o.rate_hz) != 0) {
-                fprintf(stderr, "sim: serve: --rate '%s' is not in 0.1..1000 Hz\n", v);
-                return SIM_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--max-time") == 0) {
-            if (parse_num(v, 0, 1e8, &o.max_time) != 0 || o.max_time <= 0) {
-                fprintf(stderr, "sim: serve: --max-time '%s' is not a positive number of "
-                                "seconds (up to 1e8)\n", v);
-                return SIM_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--timeout") == 0) {
-            if (parse_num(v, 0.01, 3600, &o.timeout) != 0) {
-                fprintf(stderr, "sim: serve: --timeout '%s' is not in 0.01..3600 s\n", v);
-                return SIM_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--drop-after") == 0) {
-            if (parse_num(v, 0.01, 86400, &o.drop_after) != 0) {
-                fprintf(stderr, "sim: serve: --drop-after '%s' is not in 0.01..86400 s\n", v);
-                return SIM_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--goal-radius") == 0) {
-            if (parse_num(v, 0.001, 100, &o.goal_radius) != 0) {
-                fprintf(stderr, "sim: serve: --goal-radius '%s' is not in 0.001..100 m\n", v);
-                return SIM_EXIT_USAGE;
-            }
-        } else {
-            fprintf(stderr, "sim: serve: unknown option '%s'\n%s", a, serve_usage);
-            return SIM_EXIT_USAGE;
-        }
-        i++;
+    int rc = serve_args(argc, argv, &o, &world_arg, &url);
+    if (rc != 0) {
+        return rc == 1 ? SIM_EXIT_OK : rc;
     }
     if (world_arg == NULL) {
         fprintf(stderr, "sim: serve: no --world\n%s", serve_usage);
@@ -195,7 +188,7 @@ int sim_cmd_serve(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    int rc = sim_serve_run(s, &serve_stop);
+    rc = sim_serve_run(s, &serve_stop);
     if (rc == SERVE_EXIT_LCM) {
         fprintf(stderr, "sim: serve: LCM failed%s%s\n", url ? " on " : "", url ? url : "");
     }

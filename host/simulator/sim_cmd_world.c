@@ -1,4 +1,5 @@
 /* sim_cmd_world.c: ./sim list-worlds, write-world, check-world. */
+#include <getopt.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -26,24 +27,29 @@ int sim_cmd_list_worlds(int argc, char **argv)
 
 int sim_cmd_write_world(int argc, char **argv)
 {
+    static const struct option opts[] = {
+        {"output", required_argument, NULL, 'o'},
+        {NULL, 0, NULL, 0},
+    };
+    static const char *usage = "usage: sim --write-world NAME [-o FILE]\n";
     const char *name = NULL, *out = "-";
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "-o") == 0 && i + 1 < argc) {
-            out = argv[++i];
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            fprintf(stderr, "sim: write-world: unknown option '%s'; usage: sim --write-world NAME "
-                            "[-o FILE]\n",
-                    argv[i]);
-            return SIM_EXIT_USAGE;
-        } else if (!name) {
-            name = argv[i];
-        } else {
-            fprintf(stderr, "sim: write-world: one world at a time (got '%s' too)\n", argv[i]);
-            return SIM_EXIT_USAGE;
+    optind = 1;
+    opterr = 0;
+    for (int c; (c = getopt_long(argc, argv, ":o:", opts, NULL)) != -1;) {
+        if (c != 'o') {
+            return sim_opt_bad("sim: write-world", c, argv, usage);
         }
+        out = optarg;
+    }
+    if (optind < argc) {
+        name = argv[optind++];
+    }
+    if (optind < argc) {
+        fprintf(stderr, "sim: write-world: one world at a time (got '%s' too)\n", argv[optind]);
+        return SIM_EXIT_USAGE;
     }
     if (!name) {
-        fprintf(stderr, "sim: write-world: no world; usage: sim --write-world NAME [-o FILE]\n");
+        fprintf(stderr, "sim: write-world: no world; %s", usage);
         return SIM_EXIT_USAGE;
     }
     world_t w;

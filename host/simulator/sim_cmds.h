@@ -20,4 +20,10 @@ int sim_cmd_write_world(int argc, char **argv); /* sim_cmd_world.c */
 int sim_cmd_check_world(int argc, char **argv); /* sim_cmd_world.c */
 int sim_cmd_run(int argc, char **argv);         /* sim_cmd_run.c */
 
+/* Options: getopt_long, optstring ":..." and opterr = 0, numbers through
+ * host/io/num.h. For getopt_long's ':' (a missing value) or '?' (an
+ * unknown option): "PROG: OPT needs a value" or "PROG: unknown option
+ * 'OPT'", then usage, on stderr; returns SIM_EXIT_USAGE (sim_opt.c). */
+int sim_opt_bad(const char *prog, int c, char **argv, const char *usage);
+
 #endif /* SIM_CMDS_H */

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/num.h"
 #include "host/simulator/suite.h"
 
 /* Worlds per split of a family unless a suite says otherwise. */
@@ -54,11 +55,8 @@ static int bad(char *err, size_t n, const char *fname, int line, const char *wha
 
 int suite_parse_count(const char *tok, uint32_t lo, uint32_t hi, uint32_t *v)
 {
-    char *end;
-    errno = 0;
-    unsigned long x = tok ? strtoul(tok, &end, 10) : 0;
-    if (tok == NULL || *tok == '\0' || *tok == '-' || *end != '\0' || errno != 0 || x < lo ||
-        x > hi) {
+    uint64_t x;
+    if (num_u64(tok, lo, hi, &x) != 0) {
         return -1;
     }
     *v = (uint32_t)x;

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/num.h"
 #include "host/simulator/world_parse_i.h"
 
 #define MAX_TOKENS (2 * WORLD_MAX_POLY + 8)
@@ -34,14 +35,7 @@ int wp_err(wp_ctx *c, const char *fmt, ...)
 /* A whole token as a finite number within +-MAX_COORD. */
 int wp_num(const char *t, double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(t, &end);
-    if (end == t || *end != '\0' || errno == ERANGE || !isfinite(v) || fabs(v) > MAX_COORD) {
-        return -1;
-    }
-    *out = v;
-    return 0;
+    return num_double(t, -MAX_COORD, MAX_COORD, out);
 }
 
 /* Numbers tok[0..n-1] into v, or an error naming the statement's usage. */

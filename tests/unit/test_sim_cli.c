@@ -72,6 +72,50 @@ static void test_help_and_usage(void **state)
     assert_int_equal(sim("--list-worlds extra"), 2);
 }
 
+/* The subcommands parse with getopt_long and host/io/num.h: one message
+ * shape, exit 2 for every bad option or value. */
+static void test_options(void **state)
+{
+    (void)state;
+    assert_int_equal(sim("run --world open --steps x"), 2);
+    assert_non_null(strstr(out, "sim: run: --steps 'x' is not a number; expected 1..100000000"));
+    assert_int_equal(sim("run --world open --steps 0"), 2);
+    assert_non_null(strstr(out, "sim: run: --steps '0' is out of range"));
+    assert_int_equal(sim("run --world open --seed 0x10"), 2); /* decimal seeds only */
+    assert_int_equal(sim("run --world open --dt 2"), 2);
+    assert_non_null(strstr(out, "--dt '2' is out of range; expected 0.001..1 seconds"));
+    assert_int_equal(sim("run --world open --frame-every 0"), 2);
+    assert_non_null(strstr(out, "--frame-every '0' is out of range"));
+    assert_int_equal(sim("run --world"), 2);
+    assert_non_null(strstr(out, "sim: run: --world needs a value"));
+    assert_int_equal(sim("run --world open --bogus 1"), 2);
+    assert_non_null(strstr(out, "sim: run: unknown option '--bogus'"));
+    assert_int_equal(sim("run --world open stray"), 2);
+    assert_non_null(strstr(out, "sim: run: unexpected 'stray'"));
+    /* The spellings getopt_long adds: --opt=value, options in any order. */
+    assert_int_equal(sim("run --steps=5 --world=open --seed=2 --dt 0.05"), 0);
+    assert_non_null(strstr(out, "world open, seed 2, 5 steps of 0.05 s"));
+    assert_int_equal(sim("png --world open -o %s/a.png --px-per-m 0", dir), 2);
+    assert_non_null(strstr(out, "sim: png: --px-per-m '0' is out of range"));
+    assert_int_equal(sim("png --world open --radius -1 -o %s/a.png", dir), 2);
+    assert_int_equal(sim("png --world open -o"), 2);
+    assert_non_null(strstr(out, "sim: png: -o needs a value"));
+    assert_int_equal(sim("png --no-paths --output %s/a.png --world open", dir), 0);
+    assert_int_equal(sim("--write-world open -o"), 2);
+    assert_int_equal(sim("--write-world -x open"), 2);
+    assert_non_null(strstr(out, "sim: write-world: unknown option '-x'"));
+    assert_int_equal(sim("--write-world open extra"), 2);
+    assert_int_equal(sim("--write-world -o %s/o.world open", dir), 0);
+    assert_int_equal(sim("--check-world %s/o.world", dir), 0);
+    assert_int_equal(sim("serve --world open --rate 0"), 2);
+    assert_non_null(strstr(out, "sim: serve: --rate '0' is out of range; expected 0.1..1000 Hz"));
+    assert_int_equal(sim("serve --world open --max-time 0"), 2);
+    assert_int_equal(sim("serve --world open --seed -1"), 2);
+    assert_int_equal(sim("serve --world open --timeout"), 2);
+    assert_non_null(strstr(out, "sim: serve: --timeout needs a value"));
+    assert_int_equal(sim("serve --world open stray"), 2);
+}
+
 static void test_list_write_check(void **state)
 {
     (void)state;
@@ -142,6 +186,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help_and_usage),
+        cmocka_unit_test(test_options),
         cmocka_unit_test(test_list_write_check),
         cmocka_unit_test(test_run),
     };
