@@ -1,8 +1,10 @@
 /* fclc.c: the FCL compiler's command line (see fclc.h). */
+#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/num.h"
 #include "host/rules/fclc.h"
 #include "rb_util.h"
 
@@ -94,55 +96,51 @@ static void fclc_default_prefix(const char *path, char out[65])
 
 static int fclc_parse(int argc, char **argv, fclc_args_t *a, int *help)
 {
+    enum { O_PREFIX = 256, O_FLL, O_RES, O_FCL, O_HEADER };
+    static const struct option opts[] = {
+        {"output", required_argument, NULL, 'o'}, {"prefix", required_argument, NULL, O_PREFIX},
+        {"fll", required_argument, NULL, O_FLL},  {"resolution", required_argument, NULL, O_RES},
+        {"fcl", no_argument, NULL, O_FCL},        {"header", no_argument, NULL, O_HEADER},
+        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0},
+    };
     const char *prog = a->prog;
-    for (int i = 1; i < argc; i++) {
-        const char *s = argv[i];
-        if (s == NULL) {
-            continue;
-        }
-        int has_value = i + 1 < argc && argv[i + 1] != NULL;
-        if (strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0) {
-            *help = 1;
-            return 0;
-        } else if (strcmp(s, "-o") == 0 || strcmp(s, "--output") == 0) {
-            if (!has_value) {
-                return fclc_bad_usage(prog, "missing the file after", s);
-            }
-            a->output = argv[++i];
-        } else if (strcmp(s, "--prefix") == 0) {
-            if (!has_value) {
-                return fclc_bad_usage(prog, "missing the name after", s);
-            }
-            a->prefix = argv[++i];
+    optind = 1;
+    opterr = 0;
+    for (int c; (c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1;) {
+        switch (c) {
+        case 'h': *help = 1; return 0;
+        case 'o': a->output = optarg; break;
+        case O_PREFIX:
+            a->prefix = optarg;
             if (!fclc_is_ident(a->prefix)) {
                 return fclc_bad_usage(prog, "the prefix must be a C identifier of at most 64 characters, not", a->prefix);
             }
-        } else if (strcmp(s, "--fll") == 0) {
-            if (!has_value) {
-                return fclc_bad_usage(prog, "missing the block name after", s);
-            }
-            a->block = argv[++i];
-        } else if (strcmp(s, "--resolution") == 0) {
-            if (!has_value) {
-                return fclc_bad_usage(prog, "missing the number after", s);
-            }
-            char *end;
-            long r = strtol(argv[++i], &end, 10);
-            if (*argv[i] == '\0' || *end != '\0' || r < 1 || r > 1000000) {
-                return fclc_bad_usage(prog, "the resolution must be a whole number from 1 to 1000000, not", argv[i]);
+            break;
+        case O_FLL: a->block = optarg; break;
+        case O_RES: {
+            long r;
+            if (num_long(optarg, 1, 1000000, &r) != 0) {
+                return fclc_bad_usage(prog, "the resolution must be a whole number from 1 to 1000000, not", optarg);
             }
             a->resolution = (int)r;
-        } else if (strcmp(s, "--fcl") == 0) {
-            a->fcl = 1;
-        } else if (strcmp(s, "--header") == 0) {
-            a->header = 1;
-        } else if (s[0] == '-' && s[1] != '\0') {
-            return fclc_bad_usage(prog, "unknown option", s);
-        } else if (a->input != NULL) {
-            return fclc_bad_usage(prog, "more than one input file:", s);
-        } else {
-            a->input = s;
+            break;
         }
+        case O_FCL: a->fcl = 1; break;
+        case O_HEADER: a->header = 1; break;
+        case ':': /* optopt: the option whose value is missing */
+            return fclc_bad_usage(prog, optopt == 'o'        ? "missing the file after"
+                                        : optopt == O_PREFIX ? "missing the name after"
+                                        : optopt == O_FLL    ? "missing the block name after"
+                                                             : "missing the number after",
+                                  argv[optind - 1]);
+        default: return fclc_bad_usage(prog, "unknown option", argv[optind - 1]);
+        }
+    }
+    for (; optind < argc; optind++) {
+        if (a->input != NULL) {
+            return fclc_bad_usage(prog, "more than one input file:", argv[optind]);
+        }
+        a->input = argv[optind];
     }
     if (a->input == NULL) {
         return fclc_bad_usage(prog, "missing the input FILE.fcl", NULL);

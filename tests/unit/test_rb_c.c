@@ -233,6 +233,11 @@ static void test_fclc_usage_errors(void **state)
     assert_int_equal(fclc("tests/data/fcl/nav.fcl", "--fll", "BG", "--fcl"), FCLC_USAGE);
     assert_int_equal(fclc("tests/data/fcl/nav.fcl", "--fll", "BG", "--resolution", "0"), FCLC_USAGE);
     assert_int_equal(fclc("tests/data/fcl/nav.fcl", "--fll", "BG", "--resolution", "12x"), FCLC_USAGE);
+    /* getopt_long: --opt=value, options before the file; numbers by host/io/num.h. */
+    assert_int_equal(fclc("--fll=BG", "--resolution=+5", "tests/data/fcl/nav.fcl"), FCLC_USAGE);
+    assert_int_equal(fclc("--fll=BG", "--resolution=50", "--output=/dev/null",
+                          "tests/data/fcl/nav.fcl"), FCLC_OK);
+    assert_int_equal(fclc("tests/data/fcl/nav.fcl", "-x"), FCLC_USAGE);
     assert_int_equal(fclc("tests/data/fcl/nav.fcl", "--fll", "NOPE", "-o", "/dev/null"), FCLC_USAGE);
     assert_int_equal(fclc("tests/data/fcl/no-such.fcl"), FCLC_IO);
     assert_int_equal(fclc("tests/data/fcl/bad/gauss.fcl", "-o", "/dev/null"), FCLC_BAD_INPUT);
