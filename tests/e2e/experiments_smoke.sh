@@ -71,6 +71,9 @@ mkdir -p "$tmp/nompl/matplotlib" && echo 'raise ImportError("no matplotlib here"
 PYTHONPATH="$tmp/nompl" "$py" tools/experiments --help >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc = 1 ] && grep -q "python3-matplotlib" "$tmp/err" && ! grep -q Traceback "$tmp/err"
 check "without matplotlib: exit 1 and the package to install" $?
+tools/experiments --out /dev/full/x >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc = 3 ] && grep -q "^experiments: /dev/full/x[a-z/]*: Not a directory" "$tmp/err"
+check "an output directory that cannot be made: exit 3, PATH: why" $?
 
 # The driver's log reader and curves on hand-made logs of the two formats
 # (trainer learn --log, trainer pitt --log), and their figure.
@@ -131,11 +134,35 @@ want = "x\tBG\tBG:lo\tBG:hi\n" + "".join("\t".join(X.fmt_cell(v) for v in r) + "
 if fig != "results/curve.png" or open(os.path.join(tmp, "results", "curve.png"), "rb").read(8) \
         != b"\x89PNG\r\n\x1a\n" or open(os.path.join(tmp, "results", "curve.tsv")).read() != want:
     errors.append("the figure of a learning curve and its .tsv")
+# The driver's writer, as host/io/aw.h: through a link to its target, the
+# link left; a device in place (a node of our own: c 1 7 is /dev/full's),
+# its error raised (main: exit 3), the node left a device.
+import errno, stat
+os.makedirs(os.path.join(tmp, "real"))
+os.symlink("real/t.tsv", os.path.join(tmp, "link.tsv"))
+X.write_atomic(os.path.join(tmp, "link.tsv"), "x\n")
+if not os.path.islink(os.path.join(tmp, "link.tsv")) or \
+        open(os.path.join(tmp, "real", "t.tsv")).read() != "x\n":
+    errors.append("write_atomic through a link")
+full = os.path.join(tmp, "full")
+try:
+    os.mknod(full, 0o600 | stat.S_IFCHR, os.makedev(1, 7))
+except OSError:
+    full = None  # not root: the device case is atomic_write.sh's
+if full:
+    try:
+        X.write_atomic(full, b"\x89PNG" * 4096)
+        errors.append("write_atomic on a full device: no error")
+    except OSError as ex:
+        if ex.errno != errno.ENOSPC:
+            errors.append("write_atomic on a full device: %s" % ex)
+    if not stat.S_ISCHR(os.stat(full).st_mode):
+        errors.append("write_atomic replaced a device node")
 for e in errors:
     print(e)
 sys.exit(1 if errors else 0)
 PY
-check "the learning-log reader, the curves and their plot (hand-made logs)" $?
+check "the learning-log reader, the curves, their figure and the driver's writer (hand-made logs)" $?
 
 tools/experiments --smoke --suite-worlds 2 --trainer "${TRAINER:-./trainer}" --out "$tmp/out" >"$tmp/log" 2>&1; rc=$?
 check "tools/experiments --smoke exits 0" $rc
