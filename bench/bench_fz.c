@@ -15,6 +15,7 @@
  * Exit codes: 0 done, 1 a file could not be read or an engine not
  * imported, 2 bad usage.
  */
+#include <getopt.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -25,6 +26,7 @@
 #include "firmware/fuzzy/fz.h"
 #include "firmware/nav/nav.h"
 #include "firmware/nav/nav_rules.h"
+#include "host/io/num.h"
 #include "host/rules/rb.h"
 #include "tests/ref/fl_ref.h"
 
@@ -315,29 +317,31 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    static const struct option opts[] = {
+        {"rules", required_argument, NULL, 'r'}, {"runs", required_argument, NULL, 'n'},
+        {"quick", no_argument, NULL, 'q'},       {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
     const char *rules = "rules/expert.fcl";
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (strcmp(argv[i], "--rules") == 0 && i + 1 < argc) {
-            rules = argv[++i];
-        } else if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc) {
-            char *end = NULL;
-            long r = strtol(argv[++i], &end, 10);
-            if (end == NULL || *end != '\0' || r < 1 || r > MAX_RUNS) {
-                fprintf(stderr, "bench_fz: --runs %s: expected an integer 1..%d\n", argv[i],
-                        MAX_RUNS);
+    char range[32];
+    snprintf(range, sizeof range, "an integer 1..%d", MAX_RUNS);
+    for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
+        switch (c) {
+        case 'h': usage(stdout); return 0;
+        case 'r': rules = optarg; break;
+        case 'n':
+            if (num_opt_int("bench_fz", "--runs", optarg, 1, MAX_RUNS, range, &g_runs) != 0) {
                 return 2;
             }
-            g_runs = (int)r;
-        } else if (strcmp(argv[i], "--quick") == 0) {
-            g_target_s = 0.02;
-        } else {
-            fprintf(stderr, "bench_fz: unknown argument '%s'\n", argv[i]);
-            usage(stderr);
-            return 2;
+            break;
+        case 'q': g_target_s = 0.02; break;
+        default: usage(stderr); return 2;
         }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "bench_fz: unknown argument '%s'\n", argv[optind]);
+        usage(stderr);
+        return 2;
     }
 
     static rb_file_t grid, file;

@@ -28,11 +28,16 @@
  *        one; --steps N runs exactly N control steps per case, for
  *        instruction counts under valgrind --tool=callgrind)
  */
+#include <float.h>
+#include <getopt.h>
+#include <limits.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "host/io/num.h"
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_demo.h"
 
@@ -167,12 +172,18 @@ static int usage(void)
 
 int main(int argc, char **argv)
 {
+    static const struct option opts[] = {
+        {"packed", no_argument, NULL, 'p'}, {"steps", required_argument, NULL, 's'},
+        {"help", no_argument, NULL, 'h'},   {NULL, 0, NULL, 0},
+    };
     int packed = 0;
     long fixed_steps = 0;
     double seconds = 1.0;
-    int only = 0, pos = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+    int only = 0;
+    uint64_t steps;
+    for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
+        switch (c) {
+        case 'h':
             printf("usage: bench_sim [--packed] [--steps N] [SECONDS_PER_CASE [CASE]]\n"
                    "  SECONDS_PER_CASE  CPU seconds per case (1.0)\n"
                    "  CASE              1..5: only that case (1, 4, 16, 64 Pioneers, 1 Labmate)\n"
@@ -180,28 +191,27 @@ int main(int argc, char **argv)
                    "  --packed          every robot in one 40 x 40 m world (constant area)\n"
                    "exit status: 0, 1 when a case failed, 2 on bad arguments\n");
             return 0;
-        } else if (strcmp(argv[i], "--packed") == 0) {
-            packed = 1;
-        } else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
-            fixed_steps = atol(argv[++i]);
-            if (fixed_steps < 1) {
+        case 'p': packed = 1; break;
+        case 's':
+            if (num_opt_u64("bench_sim", "--steps", optarg, 1, LONG_MAX, "a count of steps",
+                            &steps) != 0) {
                 return usage();
             }
-        } else if (pos == 0) {
-            seconds = atof(argv[i]);
-            pos++;
-            if (!(seconds > 0.0)) {
-                return usage();
-            }
-        } else if (pos == 1) {
-            only = atoi(argv[i]);
-            pos++;
-            if (only < 1 || only > 5) {
-                return usage();
-            }
-        } else {
-            return usage();
+            fixed_steps = (long)steps;
+            break;
+        default: return usage();
         }
+    }
+    if (optind < argc && num_opt_double("bench_sim", "SECONDS_PER_CASE", argv[optind++],
+                                        DBL_TRUE_MIN, DBL_MAX, "seconds > 0", &seconds) != 0) {
+        return usage();
+    }
+    if (optind < argc &&
+        num_opt_int("bench_sim", "CASE", argv[optind++], 1, 5, "1..5", &only) != 0) {
+        return usage();
+    }
+    if (optind < argc) {
+        return usage();
     }
     sim_def d = sim_default_def();
     printf("bench_sim: 10 Hz control (0.1 s per step), physics sub-step %g s, every sensor on, "

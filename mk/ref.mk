@@ -35,7 +35,7 @@ $(BUILD)/tests/test_fz_grid: $(BUILD)/san/tests/unit/test_fz_grid.o \
 # nav_step runs the compiled default tables (build/gen/default_rules.c from
 # rules/expert.fcl by fclc, see mk/core.mk).
 $(BUILD)/bench/bench_fz: $(BUILD)/host/bench/bench_fz.o $(BUILD)/host/tests/ref/fl_ref.o \
-    $(DEFAULT_RULES_HOST_O) $(REF_RULES_HOST_LIB) $(FW_HOST_LIB)
+    $(DEFAULT_RULES_HOST_O) $(REF_RULES_HOST_LIB) $(FW_HOST_LIB) $(AW_HOST_LIB)
 	@mkdir -p $(@D)
 	$(CXX) -o $@ $^ $(REF_FL_LIBS) -lm
 
