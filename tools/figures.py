@@ -97,7 +97,10 @@ def axes(title, xlabel, ylabel):
     fig = Figure(figsize=(SIZE[0] / DPI, SIZE[1] / DPI), dpi=DPI)
     # Room on the right for the legend, outside the data.
     ax = fig.add_axes([80 / SIZE[0], 70 / SIZE[1], 630 / SIZE[0], 380 / SIZE[1]])
-    ax.set_title(title)
+    # Centred on the figure, not the axes, and smaller when long, so that a
+    # long title (noise-transfer's) stays inside the picture.
+    fig.text(0.5, 1 - 25 / SIZE[1], title, ha="center", va="center",
+             fontsize=max(8.0, min(12.0, 1000.0 / max(1, len(title)))))
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, color="0.88")
