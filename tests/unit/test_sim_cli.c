@@ -73,47 +73,51 @@ static void test_help_and_usage(void **state)
 }
 
 /* The subcommands parse with getopt_long and host/io/num.h: one message
- * shape, exit 2 for every bad option or value. */
+ * shape, exit 2 for every bad option or value. ARGS may use %s for the
+ * temporary directory. */
+static const struct {
+    const char *args;
+    int code;
+    const char *says; /* in the output, or NULL */
+} option_cases[] = {
+    {"run --world open --steps x", 2, "sim: run: --steps 'x' is not a number; expected 1..100000000"},
+    {"run --world open --steps 0", 2, "sim: run: --steps '0' is out of range"},
+    {"run --world open --seed 0x10", 2, "--seed '0x10' is not a number"}, /* decimal only */
+    {"run --world open --dt 2", 2, "--dt '2' is out of range; expected 0.001..1 seconds"},
+    {"run --world open --frame-every 0", 2, "--frame-every '0' is out of range"},
+    {"run --world", 2, "sim: run: --world needs a value"},
+    {"run --world open --bogus 1", 2, "sim: run: unknown option '--bogus'"},
+    {"run --world open stray", 2, "sim: run: unexpected 'stray'"},
+    /* The spellings getopt_long adds: --opt=value, options in any order. */
+    {"run --steps=5 --world=open --seed=2 --dt 0.05", 0, "world open, seed 2, 5 steps of 0.05 s"},
+    {"png --world open -o %s/a.png --px-per-m 0", 2, "sim: png: --px-per-m '0' is out of range"},
+    {"png --world open --radius -1 -o %s/a.png", 2, "sim: png: --radius '-1' is out of range"},
+    {"png --world open -o", 2, "sim: png: -o needs a value"},
+    {"png --no-paths --output %s/a.png --world open", 0, NULL},
+    {"--write-world open -o", 2, "sim: write-world: -o needs a value"},
+    {"--write-world -x open", 2, "sim: write-world: unknown option '-x'"},
+    {"--write-world open extra", 2, "one world at a time (got 'extra' too)"},
+    {"--write-world -o %s/o.world open", 0, NULL},
+    {"--check-world %s/o.world", 0, NULL},
+    {"serve --world open --rate 0", 2, "sim: serve: --rate '0' is out of range; expected 0.1..1000 Hz"},
+    {"serve --world open --max-time 0", 2, "sim: serve: --max-time '0' is out of range"},
+    {"serve --world open --seed -1", 2, "sim: serve: --seed '-1' is not a number"},
+    {"serve --world open --timeout", 2, "sim: serve: --timeout needs a value"},
+    {"serve --world open stray", 2, "sim: serve: unexpected 'stray'"},
+};
+
 static void test_options(void **state)
 {
     (void)state;
-    assert_int_equal(sim("run --world open --steps x"), 2);
-    assert_non_null(strstr(out, "sim: run: --steps 'x' is not a number; expected 1..100000000"));
-    assert_int_equal(sim("run --world open --steps 0"), 2);
-    assert_non_null(strstr(out, "sim: run: --steps '0' is out of range"));
-    assert_int_equal(sim("run --world open --seed 0x10"), 2); /* decimal seeds only */
-    assert_int_equal(sim("run --world open --dt 2"), 2);
-    assert_non_null(strstr(out, "--dt '2' is out of range; expected 0.001..1 seconds"));
-    assert_int_equal(sim("run --world open --frame-every 0"), 2);
-    assert_non_null(strstr(out, "--frame-every '0' is out of range"));
-    assert_int_equal(sim("run --world"), 2);
-    assert_non_null(strstr(out, "sim: run: --world needs a value"));
-    assert_int_equal(sim("run --world open --bogus 1"), 2);
-    assert_non_null(strstr(out, "sim: run: unknown option '--bogus'"));
-    assert_int_equal(sim("run --world open stray"), 2);
-    assert_non_null(strstr(out, "sim: run: unexpected 'stray'"));
-    /* The spellings getopt_long adds: --opt=value, options in any order. */
-    assert_int_equal(sim("run --steps=5 --world=open --seed=2 --dt 0.05"), 0);
-    assert_non_null(strstr(out, "world open, seed 2, 5 steps of 0.05 s"));
-    assert_int_equal(sim("png --world open -o %s/a.png --px-per-m 0", dir), 2);
-    assert_non_null(strstr(out, "sim: png: --px-per-m '0' is out of range"));
-    assert_int_equal(sim("png --world open --radius -1 -o %s/a.png", dir), 2);
-    assert_int_equal(sim("png --world open -o"), 2);
-    assert_non_null(strstr(out, "sim: png: -o needs a value"));
-    assert_int_equal(sim("png --no-paths --output %s/a.png --world open", dir), 0);
-    assert_int_equal(sim("--write-world open -o"), 2);
-    assert_int_equal(sim("--write-world -x open"), 2);
-    assert_non_null(strstr(out, "sim: write-world: unknown option '-x'"));
-    assert_int_equal(sim("--write-world open extra"), 2);
-    assert_int_equal(sim("--write-world -o %s/o.world open", dir), 0);
-    assert_int_equal(sim("--check-world %s/o.world", dir), 0);
-    assert_int_equal(sim("serve --world open --rate 0"), 2);
-    assert_non_null(strstr(out, "sim: serve: --rate '0' is out of range; expected 0.1..1000 Hz"));
-    assert_int_equal(sim("serve --world open --max-time 0"), 2);
-    assert_int_equal(sim("serve --world open --seed -1"), 2);
-    assert_int_equal(sim("serve --world open --timeout"), 2);
-    assert_non_null(strstr(out, "sim: serve: --timeout needs a value"));
-    assert_int_equal(sim("serve --world open stray"), 2);
+    for (size_t i = 0; i < sizeof option_cases / sizeof option_cases[0]; i++) {
+        int code = sim(option_cases[i].args, dir);
+        if (code != option_cases[i].code ||
+            (option_cases[i].says != NULL && strstr(out, option_cases[i].says) == NULL)) {
+            fail_msg("sim %s: exit %d, expected %d and \"%s\"; said: %s", option_cases[i].args,
+                     code, option_cases[i].code, option_cases[i].says ? option_cases[i].says : "",
+                     out);
+        }
+    }
 }
 
 static void test_list_write_check(void **state)
