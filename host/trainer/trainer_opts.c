@@ -1,6 +1,4 @@
 /* trainer_opts.c: the learners' shared command-line pieces (trainer_opts.h). */
-#include <errno.h>
-#include <math.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -10,99 +8,40 @@
 #include "host/rules/rb_util.h"
 #include "host/simulator/world_gen.h"
 #include "host/trainer/learn_suite.h"
+#include "host/trainer/trainer_optab.h"
 #include "host/trainer/trainer_opts.h"
 
 /* The default rule file as text (build/gen/default_fcl.c, tools/embed-text). */
 extern const char fgctl_default_fcl[];
 extern const unsigned long fgctl_default_fcl_len;
 
-int trainer_opt_bad(const char *prog, const char *opt, const char *arg, const char *expected)
+int trainer_opt_world(const char *prog, const char *opt, const char *arg, void *vals,
+                      const optab_row_t *row)
 {
-    fprintf(stderr, "%s: %s '%s': expected %s\n", prog, opt, arg, expected);
-    return -1;
-}
-
-int trainer_opt_count(const char *prog, const char *opt, const char *arg, unsigned long long lo,
-                      unsigned long long hi, unsigned long long *out)
-{
-    char *end;
-    errno = 0;
-    unsigned long long v = strtoull(arg, &end, 10);
-    if (arg[0] < '0' || arg[0] > '9' || *end != '\0' || errno != 0 || v < lo || v > hi) {
-        char what[96];
-        snprintf(what, sizeof what, "a whole number from %llu to %llu", lo, hi);
-        return trainer_opt_bad(prog, opt, arg, what);
+    uint32_t a, b;
+    int fam[LEARN_SUITE_MAX_FAMILIES], n;
+    if (world_gen_parse_range(arg, &a, &b) < 0) {
+        return optab_bad(prog, opt, arg,
+                               "a world file, a built-in name, gen-SEED, or a range gen:N "
+                               "(gen-1 .. gen-N) or gen:A-B (gen-A .. gen-B, A <= B)");
     }
-    *out = v;
+    if (learn_suite_parse(arg, fam, &n) < 0) {
+        return optab_bad(prog, opt, arg,
+                               "suite:FAMILY,... with suite families, each "
+                               "once (docs/suite.md)");
+    }
+    memcpy((char *)vals + row->off, &arg, sizeof arg);
     return 0;
 }
 
-int trainer_opt_num(const char *prog, const char *opt, const char *arg, double lo, double hi,
-                    double *out)
+int trainer_opt_file(const char *prog, const char *opt, const char *arg, void *vals,
+                     const optab_row_t *row)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(arg, &end);
-    if (arg[0] == '\0' || *end != '\0' || errno != 0 || !isfinite(v) || v < lo || v > hi) {
-        char what[96];
-        snprintf(what, sizeof what, "a number from %g to %g", lo, hi);
-        return trainer_opt_bad(prog, opt, arg, what);
+    if (arg[0] == '\0') {
+        return optab_bad(prog, opt, arg, "a file name");
     }
-    *out = v;
+    memcpy((char *)vals + row->off, &arg, sizeof arg);
     return 0;
-}
-
-void trainer_opt_unknown(const char *prog, int c, const char *on)
-{
-    if (c == ':') {
-        fprintf(stderr, "%s: %s needs a value\n", prog, on);
-    } else {
-        fprintf(stderr, "%s: unknown option '%s' (%s --help lists them)\n", prog, on, prog);
-    }
-}
-
-void trainer_opt_extra(const char *prog, const char *arg)
-{
-    fprintf(stderr, "%s: unexpected argument '%s'\n", prog, arg);
-}
-
-int trainer_opt_common(const char *prog, int c, const char *arg, trainer_common_t *o)
-{
-    switch (c) {
-    case TRAINER_OPT_BASE:
-        o->base = learn_base_of(arg);
-        return o->base < 0 ? trainer_opt_bad(prog, "--base", arg, "BG, BL or BR") : 1;
-    case TRAINER_OPT_WORLD: {
-        uint32_t a, b;
-        int fam[LEARN_SUITE_MAX_FAMILIES], n;
-        if (world_gen_parse_range(arg, &a, &b) < 0) {
-            return trainer_opt_bad(prog, "--world", arg,
-                                   "a world file, a built-in name, gen-SEED, or a range gen:N "
-                                   "(gen-1 .. gen-N) or gen:A-B (gen-A .. gen-B, A <= B)");
-        }
-        if (learn_suite_parse(arg, fam, &n) < 0) {
-            return trainer_opt_bad(prog, "--world", arg,
-                                   "suite:FAMILY,... with suite families, each "
-                                   "once (docs/suite.md)");
-        }
-        o->world = arg;
-        return 1;
-    }
-    case TRAINER_OPT_SEED:
-        return trainer_opt_count(prog, "--seed", arg, 0, UINT32_MAX, &o->seed) != 0 ? -1 : 1;
-    case TRAINER_OPT_INIT: o->init = arg; return 1;
-    case TRAINER_OPT_OUT: o->out = arg; return 1;
-    case TRAINER_OPT_LOG:
-        if (arg[0] == '\0') {
-            return trainer_opt_bad(prog, "--log", arg, "a file name");
-        }
-        o->log = arg;
-        return 1;
-    case TRAINER_OPT_JOBS:
-        return trainer_opt_count(prog, "--jobs", arg, 1, o->jobs_max, &o->jobs) != 0 ? -1 : 1;
-    case TRAINER_OPT_QUIET: o->quiet = 1; return 1;
-    default: return 0;
-    }
 }
 
 void trainer_catch_signals(void (*on)(int))

@@ -1,19 +1,17 @@
 /* trainer_pitt.c: `./trainer pitt`: a Pittsburgh-style GA over whole rule
  * bases (pitt.h, docs/pittsburgh.md). */
-#include <errno.h>
 #include <getopt.h>
-#include <math.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "host/rules/rb_util.h"
 #include "host/trainer/pitt.h"
 #include "host/trainer/trainer.h"
+#include "host/trainer/trainer_optab.h"
 #include "host/trainer/trainer_opts.h"
 
 enum { PITT_EXIT_SIGNAL = 5 };
@@ -32,82 +30,131 @@ static void on_signal(int sig)
     atomic_store(&pitt_stop, 1);
 }
 
-static void pitt_usage(FILE *f)
-{
-    pitt_def_t d = pitt_default_def();
-    fprintf(f,
-        "usage: trainer pitt [options]\n"
-        "\n"
-        "Learns one rule base of the controller with a Pittsburgh-style genetic\n"
-        "algorithm: every individual is a complete rule base (one consequent per\n"
-        "antecedent), its fitness its mean reward over episodes in the simulator with\n"
-        "the selector off (the learned base drives), on the episodes, reward and\n"
-        "success definition of the classifier-system learner (trainer learn). Writes\n"
-        "the controller: BG, BL and BR, the learned base replaced by the best\n"
-        "individual of the last generation. See docs/pittsburgh.md.\n"
-        "\n"
-        "  --base BG|BL|BR          the rule base (BG); it picks the training world\n"
-        "  --world FILE|NAME        training world (train-bg, train-bl, train-br by base)\n"
-        "                           gen:A-B: every episode its own generated world gen-K,\n"
-        "                           K drawn from A..B (docs/world-format.md)\n"
-        "  --init FILE.fcl          the variables and the other bases from this file\n"
-        "                           (default: the built-in expert rules); the population\n"
-        "                           starts random whatever the file's block of the base\n"
-        "  --seed S                 the run's seed (1)\n"
-        "  --steps N                stop before a generation would pass N simulated\n"
-        "                           control steps in all (every episode counted)\n"
-        "  --generations G          stop after G generations (%u when neither is given)\n"
-        "  --population P           individuals (%u)\n"
-        "  --episodes-per-eval E    episodes per individual and generation, the same E\n"
-        "                           starts for every individual (%u)\n"
-        "  --fixed-starts           the same E starts in every generation (default: new\n"
-        "                           starts every generation)\n"
-        "  --elite N                the best N go on unchanged (%u)\n"
-        "  --tournament K           tournament size (%u)\n"
-        "  --p-crossover P          a child is a uniform crossover, per antecedent (%.2g)\n"
-        "  --p-mutation P           per gene (term index) of a child (%.2g)\n"
-        "  -o, --out FILE.fcl       the controller (pitt-BASE.fcl)\n"
-        "  --log FILE.tsv           one row per generation: generation, steps,\n"
-        "                           best_fitness, mean_fitness, best_successes\n"
-        "  --jobs J                 evaluation threads (1); the result does not depend on it\n"
-        "  --quiet                  no progress line on stderr\n"
-        "  -h, --help\n"
-        "\n"
-        "Fitness: the mean episode reward (learn_reward, reward units); the best is\n"
-        "ranked by successes first for BG, by reward first for BL/BR.\n"
-        "SIGINT or SIGTERM stops the current generation and writes the best of the\n"
-        "last complete one.\n"
-        "Exit codes: 0 done; 1 bad input (rule file or world: file:line: message);\n"
-        "2 bad command line; 3 a file could not be written; 5 stopped by a signal,\n"
-        "files saved.\n",
-        PITT_DEFAULT_GENERATIONS, (unsigned)d.population, (unsigned)d.episodes,
-        (unsigned)d.elite, (unsigned)d.tournament, d.p_crossover / 65536.0,
-        d.p_mutation / 65536.0);
-}
+/* ---- the options ------------------------------------------------------------ */
 
 #define PROG "trainer pitt"
 
-static int bad_opt(const char *opt, const char *arg, const char *expected)
+typedef struct {
+    pitt_def_t d;
+    int base, quiet;
+    const char *world, *init, *out, *log;
+    unsigned long long seed, jobs, steps, gens;
+    unsigned char given[OPTAB_MAX_IDS];
+} pitt_cli_t;
+
+enum {
+    O_BASE, O_WORLD, O_INIT, O_SEED, O_STEPS, O_GENS, O_POP, O_EPISODES, O_FIXED, O_ELITE,
+    O_TOURN, O_PX, O_PM, O_OUT, O_LOG, O_JOBS, O_QUIET, O_HELP
+};
+
+static const optab_choice_t bases[] = {{"BG", NAV_BG}, {"BL", NAV_BL}, {"BR", NAV_BR}, {NULL, 0}};
+
+#define F(f) OPTAB_FIELD(pitt_cli_t, f)
+
+static const optab_row_t rows[] = {
+    {"base", 0, O_BASE, OPTAB_CHOICE, F(base), .choices = bases,
+     .help = "the rule base (BG); it picks the training world"},
+    {"world", 0, O_WORLD, OPTAB_SET, "FILE|NAME", F(world), .set = trainer_opt_world,
+     .help = "training world (train-bg, train-bl, train-br by base)\n"
+             "gen:A-B: every episode its own generated world gen-K,\n"
+             "K drawn from A..B (docs/world-format.md)"},
+    {"init", 0, O_INIT, OPTAB_STR, "FILE.fcl", F(init),
+     .help = "the variables and the other bases from this file\n"
+             "(default: the built-in expert rules); the population\n"
+             "starts random whatever the file's block of the base"},
+    {"seed", 0, O_SEED, OPTAB_COUNT, "S", F(seed), .max = UINT32_MAX,
+     .help = "the run's seed (1)"},
+    {"steps", 0, O_STEPS, OPTAB_COUNT, "N", F(steps), .min = 1, .max = UINT64_MAX / 2,
+     .help = "stop before a generation would pass N simulated\n"
+             "control steps in all (every episode counted)"},
+    {"generations", 0, O_GENS, OPTAB_COUNT, "G", F(gens), .min = 1, .max = 100000000,
+     .help = "stop after G generations ({} when neither is given)"},
+    {"population", 0, O_POP, OPTAB_COUNT, "P", F(d.population), .min = 2,
+     .max = PITT_MAX_POPULATION, .help = "individuals ({})"},
+    {"episodes-per-eval", 0, O_EPISODES, OPTAB_COUNT, "E", F(d.episodes), .min = 1,
+     .max = PITT_MAX_EPISODES,
+     .help = "episodes per individual and generation, the same E\n"
+             "starts for every individual ({})"},
+    {"fixed-starts", 0, O_FIXED, OPTAB_FLAG, F(d.fixed_starts), .value = 1,
+     .help = "the same E starts in every generation (default: new\n"
+             "starts every generation)"},
+    {"elite", 0, O_ELITE, OPTAB_COUNT, "N", F(d.elite), .max = PITT_MAX_POPULATION,
+     .help = "the best N go on unchanged ({})"},
+    {"tournament", 0, O_TOURN, OPTAB_COUNT, "K", F(d.tournament), .min = 1,
+     .max = PITT_MAX_POPULATION, .help = "tournament size ({})"},
+    {"p-crossover", 0, O_PX, OPTAB_PROB, "P", F(d.p_crossover),
+     .help = "a child is a uniform crossover, per antecedent ({})"},
+    {"p-mutation", 0, O_PM, OPTAB_PROB, "P", F(d.p_mutation),
+     .help = "per gene (term index) of a child ({})"},
+    {"out", 'o', O_OUT, OPTAB_STR, "FILE.fcl", F(out), .help = "the controller (pitt-BASE.fcl)"},
+    {"log", 0, O_LOG, OPTAB_SET, "FILE.tsv", F(log), .set = trainer_opt_file,
+     .help = "one row per generation: generation, steps,\n"
+             "best_fitness, mean_fitness, best_successes"},
+    {"jobs", 0, O_JOBS, OPTAB_COUNT, "J", F(jobs), .min = 1, .max = 256,
+     .help = "evaluation threads (1); the result does not depend on it"},
+    {"quiet", 0, O_QUIET, OPTAB_FLAG, F(quiet), .value = 1, .help = "no progress line on stderr"},
+    {"help", 'h', O_HELP, OPTAB_HELP, .help = NULL},
+};
+
+static const optab_t table = {
+    PROG, rows, (int)(sizeof rows / sizeof rows[0]), 24,
+    "usage: trainer pitt [options]\n"
+    "\n"
+    "Learns one rule base of the controller with a Pittsburgh-style genetic\n"
+    "algorithm: every individual is a complete rule base (one consequent per\n"
+    "antecedent), its fitness its mean reward over episodes in the simulator with\n"
+    "the selector off (the learned base drives), on the episodes, reward and\n"
+    "success definition of the classifier-system learner (trainer learn). Writes\n"
+    "the controller: BG, BL and BR, the learned base replaced by the best\n"
+    "individual of the last generation. See docs/pittsburgh.md.\n"
+    "\n",
+    "\n"
+    "Fitness: the mean episode reward (learn_reward, reward units); the best is\n"
+    "ranked by successes first for BG, by reward first for BL/BR.\n"
+    "SIGINT or SIGTERM stops the current generation and writes the best of the\n"
+    "last complete one.\n"
+    "Exit codes: 0 done; 1 bad input (rule file or world: file:line: message);\n"
+    "2 bad command line; 3 a file could not be written; 5 stopped by a signal,\n"
+    "files saved.\n",
+};
+
+static void cli_defaults(pitt_cli_t *c)
 {
-    return trainer_opt_bad(PROG, opt, arg, expected);
+    memset(c, 0, sizeof *c);
+    c->d = pitt_default_def();
+    c->base = NAV_BG;
+    c->seed = 1;
+    c->jobs = 1;
+    c->gens = PITT_DEFAULT_GENERATIONS; /* when --steps is not given either */
 }
 
-static int count(const char *opt, const char *arg, unsigned long long lo, unsigned long long hi,
-                 unsigned long long *out)
+/* Parse and check argv. -1: go on with c; else the exit code. */
+static int cli_parse(pitt_cli_t *c, int argc, char **argv)
 {
-    return trainer_opt_count(PROG, opt, arg, lo, hi, out);
-}
-
-static int prob(const char *opt, const char *arg, fx_q16_t *out)
-{
-    char *end;
-    errno = 0;
-    double v = strtod(arg, &end);
-    if (arg[0] == '\0' || *end != '\0' || errno != 0 || !isfinite(v) || v < 0 || v > 1) {
-        return bad_opt(opt, arg, "a probability from 0 to 1");
+    cli_defaults(c);
+    switch (optab_parse(&table, argc, argv, c, c->given, 0)) {
+    case OPTAB_GO: break;
+    case OPTAB_HELP_ASKED: {
+        pitt_cli_t defaults;
+        cli_defaults(&defaults);
+        optab_usage(&table, &defaults, stdout);
+        return TRAINER_EXIT_OK;
     }
-    *out = (fx_q16_t)llround(v * 65536.0);
-    return 0;
+    default: return TRAINER_EXIT_USAGE;
+    }
+    if (c->given[O_STEPS] && c->given[O_GENS]) {
+        fprintf(stderr, "trainer pitt: --steps and --generations are two budgets; give one\n");
+        return TRAINER_EXIT_USAGE;
+    }
+    if (c->given[O_STEPS]) {
+        c->gens = 0;
+    }
+    if (c->d.elite >= c->d.population) {
+        fprintf(stderr, "trainer pitt: --elite %u: expected fewer than the population (%u)\n",
+                (unsigned)c->d.elite, (unsigned)c->d.population);
+        return TRAINER_EXIT_USAGE;
+    }
+    return -1;
 }
 
 /* ---- the log -------------------------------------------------------------- */
@@ -218,167 +265,95 @@ static void *progress_thread(void *arg)
 
 /* ---- the command ------------------------------------------------------------ */
 
-enum {
-    O_STEPS = TRAINER_OPT_OWN, O_GENS, O_POP, O_EPISODES, O_FIXED, O_ELITE, O_TOURN, O_PX, O_PM
-};
+enum { GO = -1 };
 
-int trainer_pitt(int argc, char **argv)
-{
-    static const struct option opts[] = {
-        TRAINER_OPTS_COMMON,
-        {"steps", required_argument, NULL, O_STEPS},
-        {"generations", required_argument, NULL, O_GENS},
-        {"population", required_argument, NULL, O_POP},
-        {"episodes-per-eval", required_argument, NULL, O_EPISODES},
-        {"fixed-starts", no_argument, NULL, O_FIXED},
-        {"elite", required_argument, NULL, O_ELITE},
-        {"tournament", required_argument, NULL, O_TOURN},
-        {"p-crossover", required_argument, NULL, O_PX},
-        {"p-mutation", required_argument, NULL, O_PM},
-        {NULL, 0, NULL, 0},
-    };
-    pitt_def_t d = pitt_default_def();
-    trainer_common_t co = {.base = NAV_BG, .seed = 1, .jobs = 1, .jobs_max = 256};
-    unsigned long long steps = 0, gens = 0, u = 0;
-    int given_steps = 0, given_gens = 0;
-    optind = 1;
-    opterr = 0;
-    int c;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        const char *on = argv[optind - 1];
-        c = c == 'o' ? TRAINER_OPT_OUT : c == 'h' ? TRAINER_OPT_HELP : c;
-        int bad = trainer_opt_common(PROG, c, optarg, &co);
-        if (bad != 0) {
-            if (bad < 0) {
-                return TRAINER_EXIT_USAGE;
-            }
-            continue;
-        }
-        switch (c) {
-        case O_STEPS:
-            bad = count("--steps", optarg, 1, UINT64_MAX / 2, &steps);
-            given_steps = 1;
-            break;
-        case O_GENS:
-            bad = count("--generations", optarg, 1, 100000000, &gens);
-            given_gens = 1;
-            break;
-        case O_POP:
-            bad = count("--population", optarg, 2, PITT_MAX_POPULATION, &u);
-            d.population = (uint32_t)u;
-            break;
-        case O_EPISODES:
-            bad = count("--episodes-per-eval", optarg, 1, PITT_MAX_EPISODES, &u);
-            d.episodes = (uint32_t)u;
-            break;
-        case O_ELITE:
-            bad = count("--elite", optarg, 0, PITT_MAX_POPULATION, &u);
-            d.elite = (uint32_t)u;
-            break;
-        case O_TOURN:
-            bad = count("--tournament", optarg, 1, PITT_MAX_POPULATION, &u);
-            d.tournament = (uint32_t)u;
-            break;
-        case O_PX: bad = prob("--p-crossover", optarg, &d.p_crossover); break;
-        case O_PM: bad = prob("--p-mutation", optarg, &d.p_mutation); break;
-        case O_FIXED: d.fixed_starts = 1; break;
-        case TRAINER_OPT_HELP: pitt_usage(stdout); return TRAINER_EXIT_OK;
-        default:
-            trainer_opt_unknown(PROG, c, on);
-            return TRAINER_EXIT_USAGE;
-        }
-        if (bad) {
-            return TRAINER_EXIT_USAGE;
-        }
-    }
-    const int base = co.base, quiet = co.quiet;
-    const unsigned long long seed = co.seed, jobs = co.jobs;
-    const char *world_spec = co.world, *init = co.init, *out = co.out, *log = co.log;
-    if (optind != argc) {
-        trainer_opt_extra(PROG, argv[optind]);
-        return TRAINER_EXIT_USAGE;
-    }
-    if (given_steps && given_gens) {
-        fprintf(stderr, "trainer pitt: --steps and --generations are two budgets; give one\n");
-        return TRAINER_EXIT_USAGE;
-    }
-    if (!given_steps && !given_gens) {
-        gens = PITT_DEFAULT_GENERATIONS;
-    }
-    if (d.elite >= d.population) {
-        fprintf(stderr, "trainer pitt: --elite %u: expected fewer than the population (%u)\n",
-                (unsigned)d.elite, (unsigned)d.population);
-        return TRAINER_EXIT_USAGE;
-    }
+typedef struct {
+    pitt_cli_t cli;
+    const char *out, *world;
     char def_out[64];
-    if (out == NULL) {
-        snprintf(def_out, sizeof def_out, "pitt-%s.fcl", learn_base_name((nav_base_t)base));
-        out = def_out;
+    trainer_inputs_t in;
+    pitt_run_t *run;
+    buf_t lg;            /* the log's text so far */
+    rb_file_t *result;
+} pitt_cmd_t;
+
+/* The output's and the world's names by default, and the run set up. */
+static int set_up(pitt_cmd_t *s)
+{
+    const pitt_cli_t *c = &s->cli;
+    char err[RB_ERR_MAX];
+    s->out = c->out;
+    if (s->out == NULL) {
+        snprintf(s->def_out, sizeof s->def_out, "pitt-%s.fcl", learn_base_name((nav_base_t)c->base));
+        s->out = s->def_out;
     }
-    if (log != NULL && strcmp(log, out) == 0) {
-        fprintf(stderr, "trainer pitt: --out and --log name the same file '%s'\n", out);
+    if (c->log != NULL && strcmp(c->log, s->out) == 0) {
+        fprintf(stderr, "trainer pitt: --out and --log name the same file '%s'\n", s->out);
         return TRAINER_EXIT_USAGE;
     }
-    if (world_spec == NULL) {
-        world_spec = trainer_train_world((nav_base_t)base);
-    }
-
-    char err[RB_ERR_MAX];
-    trainer_inputs_t in;
-    trainer_inputs_init(&in);
-    int rc = TRAINER_EXIT_OK;
-    pitt_run_t *run = NULL;
-    rb_file_t *result = NULL;
-    buf_t lg = {0};
-    if (trainer_load_world(world_spec, NULL, &in, err, sizeof err) != 0 ||
-        trainer_build_rules(init, (nav_base_t)base, 0, &in, err, sizeof err) != 0) {
+    s->world = c->world != NULL ? c->world : trainer_train_world((nav_base_t)c->base);
+    if (trainer_load_world(s->world, NULL, &s->in, err, sizeof err) != 0 ||
+        trainer_build_rules(c->init, (nav_base_t)c->base, 0, &s->in, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
-        rc = TRAINER_EXIT_INPUT;
-        goto done;
+        return TRAINER_EXIT_INPUT;
     }
-    learn_def_t ep = learn_default_def((nav_base_t)base);
-    run = pitt_new(&in.env, &ep, &d, (uint32_t)seed, (int)jobs, err, sizeof err);
-    if (run == NULL) {
+    learn_def_t ep = learn_default_def((nav_base_t)c->base);
+    s->run = pitt_new(&s->in.env, &ep, &c->d, (uint32_t)c->seed, (int)c->jobs, err, sizeof err);
+    if (s->run == NULL) {
         fprintf(stderr, "%s\n", err);
-        rc = TRAINER_EXIT_INPUT;
-        goto done;
+        return TRAINER_EXIT_INPUT;
     }
-    if (buf_add(&lg, "generation\tsteps\tbest_fitness\tmean_fitness\tbest_successes\n") != 0) {
+    if (buf_add(&s->lg, "generation\tsteps\tbest_fitness\tmean_fitness\tbest_successes\n") != 0) {
         fprintf(stderr, "trainer pitt: out of memory\n");
-        rc = TRAINER_EXIT_IO;
-        goto done;
+        return TRAINER_EXIT_IO;
     }
+    return GO;
+}
 
-    pitt_budget_t budget = {steps, (uint32_t)gens};
+/* A generation's row into the log (and the file, with --log): 0, or -1
+ * reported. */
+static int log_generation(pitt_cmd_t *s, const pitt_stats_t *st)
+{
+    char err[RB_ERR_MAX], row[160];
+    snprintf(row, sizeof row, "%u\t%llu\t%.4f\t%.4f\t%u\n", (unsigned)st->generation,
+             (unsigned long long)st->steps, st->best_fitness, st->mean_fitness,
+             (unsigned)st->best.successes);
+    if (buf_add(&s->lg, row) != 0) {
+        fprintf(stderr, "trainer pitt: out of memory\n");
+        return -1;
+    }
+    if (s->cli.log != NULL && rb_write_atomic(s->cli.log, emit_buf, &s->lg, err, sizeof err) != 0) {
+        fprintf(stderr, "trainer pitt: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* Generations until the budget, a signal or an error, with the progress
+ * line on its thread. *io: a log row could not be written. */
+static pitt_gen_t run_generations(pitt_cmd_t *s, int *io)
+{
+    const pitt_cli_t *c = &s->cli;
+    pitt_budget_t budget = {c->steps, (uint32_t)c->gens};
     progress_t pg;
     memset(&pg, 0, sizeof pg);
-    pg.run = run;
+    pg.run = s->run;
     pthread_mutex_init(&pg.lock, NULL);
-    pg.max_steps = steps;
-    pg.max_gen = (uint32_t)gens;
-    pg.per_gen = d.population * d.episodes;
+    pg.max_steps = c->steps;
+    pg.max_gen = (uint32_t)c->gens;
+    pg.per_gen = c->d.population * c->d.episodes;
     pg.t0 = now_s();
     pthread_t pth;
-    int have_pth = !quiet && pthread_create(&pth, NULL, progress_thread, &pg) == 0;
+    int have_pth = !c->quiet && pthread_create(&pth, NULL, progress_thread, &pg) == 0;
 
     atomic_store(&pitt_stop, 0);
     trainer_catch_signals(on_signal);
     pitt_gen_t g;
-    int io = 0;
-    while ((g = pitt_generation(run, &budget, &pitt_stop)) == PITT_GEN_DONE) {
-        const pitt_stats_t *st = pitt_stats(run);
-        char row[160];
-        snprintf(row, sizeof row, "%u\t%llu\t%.4f\t%.4f\t%u\n", (unsigned)st->generation,
-                 (unsigned long long)st->steps, st->best_fitness, st->mean_fitness,
-                 (unsigned)st->best.successes);
-        if (buf_add(&lg, row) != 0) {
-            fprintf(stderr, "trainer pitt: out of memory\n");
-            io = 1;
-            break;
-        }
-        if (log != NULL && rb_write_atomic(log, emit_buf, &lg, err, sizeof err) != 0) {
-            fprintf(stderr, "trainer pitt: %s\n", err);
-            io = 1;
+    *io = 0;
+    while ((g = pitt_generation(s->run, &budget, &pitt_stop)) == PITT_GEN_DONE) {
+        const pitt_stats_t *st = pitt_stats(s->run);
+        if (log_generation(s, st) != 0) {
+            *io = 1;
             break;
         }
         pthread_mutex_lock(&pg.lock);
@@ -399,28 +374,34 @@ int trainer_pitt(int argc, char **argv)
         fputc('\n', stderr);
     }
     pthread_mutex_destroy(&pg.lock);
+    return g;
+}
+
+/* The log and the rules written, the summary; the exit code. */
+static int finish(pitt_cmd_t *s, pitt_gen_t g, int io)
+{
+    const pitt_cli_t *c = &s->cli;
+    char err[RB_ERR_MAX];
     if (g == PITT_GEN_ERROR) {
-        fprintf(stderr, "trainer pitt: %s\n", pitt_error(run));
-        rc = TRAINER_EXIT_IO;
-        goto done;
+        fprintf(stderr, "trainer pitt: %s\n", pitt_error(s->run));
+        return TRAINER_EXIT_IO;
     }
-    const pitt_stats_t *st = pitt_stats(run);
-    if (log != NULL && !io && rb_write_atomic(log, emit_buf, &lg, err, sizeof err) != 0) {
+    const pitt_stats_t *st = pitt_stats(s->run);
+    if (c->log != NULL && !io && rb_write_atomic(c->log, emit_buf, &s->lg, err, sizeof err) != 0) {
         fprintf(stderr, "trainer pitt: %s\n", err);
         io = 1;
     }
-    result = malloc(sizeof *result);
-    if (result == NULL) {
+    s->result = malloc(sizeof *s->result);
+    if (s->result == NULL) {
         fprintf(stderr, "trainer pitt: out of memory\n");
-        rc = TRAINER_EXIT_IO;
-        goto done;
+        return TRAINER_EXIT_IO;
     }
-    if (pitt_rules(run, result, err, sizeof err) != 0 ||
-        rb_save_fcl(result, out, err, sizeof err) != 0) {
+    if (pitt_rules(s->run, s->result, err, sizeof err) != 0 ||
+        rb_save_fcl(s->result, s->out, err, sizeof err) != 0) {
         fprintf(stderr, "trainer pitt: %s\n", err);
         io = 1;
     }
-    const char *bn = learn_base_name((nav_base_t)base);
+    const char *bn = learn_base_name((nav_base_t)c->base);
     if (st->generation == 0) {
         fprintf(stderr, "trainer pitt: no generation was evaluated%s; the rules written are a "
                         "random individual\n",
@@ -429,27 +410,41 @@ int trainer_pitt(int argc, char **argv)
     if (g == PITT_GEN_STOPPED || pitt_signalled) {
         fprintf(stderr, "trainer pitt: stopped %s (seed %llu) in generation %u after %llu "
                         "steps; saved the best of the last complete generation in %s\n",
-                bn, seed, (unsigned)st->generation + 1u, (unsigned long long)st->steps, out);
-        rc = io ? TRAINER_EXIT_IO : PITT_EXIT_SIGNAL;
-        goto done;
+                bn, c->seed, (unsigned)st->generation + 1u, (unsigned long long)st->steps, s->out);
+        return io ? TRAINER_EXIT_IO : PITT_EXIT_SIGNAL;
     }
     printf("pitt %s in %s (seed %llu): %u generations of %u x %u episodes, %llu steps; best of "
            "the last: fitness %.4f, %u/%u %s, %u collisions\n",
-           bn, in.env.world_spec, seed, (unsigned)st->generation, (unsigned)d.population,
-           (unsigned)d.episodes, (unsigned long long)st->steps, st->best_fitness,
-           (unsigned)st->best.successes, (unsigned)d.episodes,
-           base == NAV_BG ? "reached the goal" : "ran their time without a collision",
+           bn, s->in.env.world_spec, c->seed, (unsigned)st->generation, (unsigned)c->d.population,
+           (unsigned)c->d.episodes, (unsigned long long)st->steps, st->best_fitness,
+           (unsigned)st->best.successes, (unsigned)c->d.episodes,
+           c->base == NAV_BG ? "reached the goal" : "ran their time without a collision",
            (unsigned)st->best.collisions);
     if (!io) {
-        printf("wrote %s (%s learned; the other bases from %s)%s%s\n", out, bn, in.env.rules_spec,
-               log != NULL ? " and " : "", log != NULL ? log : "");
+        printf("wrote %s (%s learned; the other bases from %s)%s%s\n", s->out, bn,
+               s->in.env.rules_spec, c->log != NULL ? " and " : "", c->log != NULL ? c->log : "");
     }
-    rc = io ? TRAINER_EXIT_IO : TRAINER_EXIT_OK;
+    return io ? TRAINER_EXIT_IO : TRAINER_EXIT_OK;
+}
 
-done:
-    free(lg.text);
-    free(result);
-    pitt_free(run);
-    trainer_inputs_free(&in);
+int trainer_pitt(int argc, char **argv)
+{
+    pitt_cmd_t s;
+    memset(&s, 0, sizeof s);
+    int rc = cli_parse(&s.cli, argc, argv);
+    if (rc != GO) {
+        return rc;
+    }
+    trainer_inputs_init(&s.in);
+    rc = set_up(&s);
+    if (rc == GO) {
+        int io;
+        pitt_gen_t g = run_generations(&s, &io);
+        rc = finish(&s, g, io);
+    }
+    free(s.lg.text);
+    free(s.result);
+    pitt_free(s.run);
+    trainer_inputs_free(&s.in);
     return rc;
 }
