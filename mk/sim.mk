@@ -27,6 +27,7 @@ SIM_LIB_SRCS := \
 	host/simulator/worlds_builtin.c \
 	host/simulator/gen_util.c \
 	host/simulator/world_gen.c \
+	host/simulator/world_gen_spec.c \
 	host/simulator/clearance.c \
 	host/simulator/cone_geom.c \
 	host/simulator/suite.c \

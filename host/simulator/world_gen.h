@@ -29,12 +29,11 @@
 #include <stdint.h>
 
 #include "host/simulator/world.h"
+#include "host/simulator/world_gen_spec.h" /* the names gen-S and gen:A-B */
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-#define WORLD_GEN_PREFIX "gen-"
 
 /* The family. world_gen_default_def gives the one gen-S names. */
 typedef struct {
@@ -56,18 +55,6 @@ world_gen_def world_gen_default_def(void);
  * definition out of range or out of memory (*w is then empty).
  */
 int world_gen(world_t *w, const world_gen_def *def, uint32_t seed, char *err, size_t err_len);
-
-/* Whether name is "gen-S" with S a decimal seed as above; the seed to *seed. */
-int world_gen_parse_name(const char *name, uint32_t *seed);
-
-/* A range of generated worlds, "gen:N" (gen-1 .. gen-N, N >= 1) or "gen:A-B"
- * (gen-A .. gen-B, A <= B): 1 with *first and *last set, 0 when spec does
- * not start with "gen:", -1 when it does but is malformed (the message
- * WORLD_GEN_RANGE_EXPECTED says what is expected). */
-int world_gen_parse_range(const char *spec, uint32_t *first, uint32_t *last);
-#define WORLD_GEN_RANGE_EXPECTED                                                                   \
-    "expected gen:N (gen-1 .. gen-N, N >= 1) or gen:A-B (gen-A .. gen-B, A <= B), seeds "      \
-    "0..4294967295"
 
 #ifdef __cplusplus
 }

@@ -1,10 +1,11 @@
-/* learn_def.c: the bases' names and a learning run's default settings
- * (learn.h). Apart from learn.c, which runs episodes in the simulator, so
- * that what reads settings (learn_pop.c, its fuzz target) needs no
- * simulator. */
+/* learn_def.c: the bases' names, a learning run's default settings and the
+ * TD learner's (learn_def.h). Apart from learn.c, which runs episodes in the
+ * simulator, so that what reads settings (learn_pop.c, its fuzz target)
+ * needs no simulator. */
+#include <math.h>
 #include <string.h>
 
-#include "host/trainer/learn.h"
+#include "host/trainer/learn_def.h"
 
 static const char *const base_names[NAV_N_BASES] = {"BG", "BL", "BR"};
 
@@ -47,4 +48,55 @@ learn_def_t learn_default_def(nav_base_t base)
 const char *learn_check_name(learn_check_t c)
 {
     return c == LEARN_CHECK_SUITE ? "suite" : c == LEARN_CHECK_VAL ? "val" : "train";
+}
+
+uint64_t learn_hash(const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+fx_q16_t learn_unit_reward(const learn_def_t *d)
+{
+    return d->base == NAV_BG ? d->reward.goal_reward : d->reward.wall_reward;
+}
+
+fx_q16_t learn_td_strength(const learn_def_t *d)
+{
+    fx_q16_t unit = learn_unit_reward(d);
+    double f = (double)d->lcs.f_bid / LCS_RATE_ONE;
+    double keep = 1.0 - (double)d->lcs.discount / 65536.0;
+    keep = keep > 0.01 ? keep : 0.01;
+    double s0 = (double)unit / 65536.0 / ((f > 1e-6 ? f : 1e-6) * keep);
+    double max = (double)LCS_STRENGTH_MAX / 65536.0;
+    s0 = ceil(s0 * 16.0 * (1.0 - 1e-6)) / 16.0; /* up to a sixteenth (f_bid and the discount are rounded) */
+    s0 = s0 > max ? max : s0 < 1.0 / 16 ? 1.0 / 16 : s0;
+    return (fx_q16_t)(s0 * 65536.0 + 0.5);
+}
+
+void learn_def_td(learn_def_t *d)
+{
+    d->lcs.payment = LCS_PAY_BUCKET;
+    d->lcs.f_bid = (lcs_rate_t)(LEARN_TD_F_BID * LCS_RATE_ONE + 0.5);
+    d->lcs.life_tax = 0;
+    d->lcs.per_antecedent = LEARN_K_MESSAGES;
+    d->lcs.initial_strength = learn_td_strength(d);
+    d->lcs.n_gen = 0;
+    d->lcs.no_progress_steps = 0;
+    d->lcs.ga_after_collision = 1;
+    d->episodes = d->base == NAV_BG ? 4000u : 5000u;
+}
+
+uint32_t learn_shape_messages(const fz_engine_t *e)
+{
+    uint32_t n = 1;
+    for (uint8_t o = 0; o < e->n_outputs; o++) {
+        n *= e->outputs[o].n_terms;
+    }
+    return n;
 }

@@ -9,7 +9,7 @@
 
 #include "host/simulator/sim.h"
 #include "host/simulator/world_gen.h"
-#include "host/trainer/learn.h"
+#include "host/trainer/learn_episode.h"
 #include "host/trainer/learn_suite.h"
 
 uint64_t learn_mix64(uint64_t *x)

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "host/rules/rb_util.h"
-#include "host/simulator/world_gen.h"
+#include "host/simulator/world_gen_spec.h"
 #include "host/trainer/learn_pop.h"
 #include "host/trainer/learn_suite.h"
 

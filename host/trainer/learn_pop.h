@@ -20,7 +20,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "host/trainer/learn.h"
+#include "host/trainer/learn_def.h"
 
 /* A classifier system's state: what lcs_t holds beyond its parameters. */
 typedef struct {

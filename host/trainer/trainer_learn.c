@@ -13,7 +13,7 @@
 #include "host/trainer/learn_pop.h"
 #include "host/trainer/learn_vote.h"
 #include "host/trainer/trainer.h"
-#include "host/trainer/trainer_learn.h"
+#include "host/trainer/trainer_learn_opts.h"
 #include "host/trainer/trainer_opts.h"
 
 enum { TRAINER_EXIT_SIGNAL = 5 };

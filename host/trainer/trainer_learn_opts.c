@@ -1,6 +1,6 @@
 /* trainer_learn_opts.c: `./trainer [learn]`'s options: the table (one row
  * per option: parser, --help and validation), the two passes, and the
- * checks between options (trainer_learn.h). */
+ * checks between options (trainer_learn_opts.h). */
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -12,7 +12,7 @@
 #include "host/trainer/learn_suite.h"
 #include "host/trainer/learn_vote.h"
 #include "host/trainer/trainer.h"
-#include "host/trainer/trainer_learn.h"
+#include "host/trainer/trainer_learn_opts.h"
 #include "host/trainer/trainer_opts.h"
 
 #define PROG "trainer"

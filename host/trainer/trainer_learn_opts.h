@@ -1,10 +1,10 @@
 /*
- * trainer_learn.h: `./trainer [learn]`'s command line (trainer_learn_opts.c)
+ * trainer_learn_opts.h: `./trainer [learn]`'s command line (trainer_learn_opts.c)
  * as the run (trainer_learn.c) takes it: the options' values, parsed from
  * the option table and checked against each other.
  */
-#ifndef TRAINER_LEARN_H
-#define TRAINER_LEARN_H
+#ifndef TRAINER_LEARN_OPTS_H
+#define TRAINER_LEARN_OPTS_H
 
 #include "host/trainer/learn.h"
 #include "host/trainer/trainer_optab.h"
@@ -31,4 +31,4 @@ typedef struct {
  * --help, 2 after a message). */
 int learn_cli_parse(learn_cli_t *c, int argc, char **argv);
 
-#endif /* TRAINER_LEARN_H */
+#endif /* TRAINER_LEARN_OPTS_H */
