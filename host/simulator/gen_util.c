@@ -145,6 +145,15 @@ static void turn_obj(const turn_t *t, world_obj *o)
     }
 }
 
+int gen_robot(world_t *w, const char *name, const char *model, double x, double y, double deg,
+              double gx, double gy)
+{
+    return world_add_robot(w, name, model, gen_mm(x), gen_mm(y), gen_mm(deg), gen_mm(gx),
+                           gen_mm(gy)) < 0
+               ? -1
+               : 0;
+}
+
 void gen_turn(world_t *w, int quarter, int mirror)
 {
     turn_t t = {w->width, w->height, quarter & 3, mirror != 0};

@@ -1,8 +1,8 @@
 /*
  * gen_util.h: what every world generator shares (world_gen.c, the benchmark
  * suite's families in suite_*.c): a seeded random stream, millimetre
- * rounding so that a written world is the world built, adding obstacles,
- * and turning a finished world to one of eight orientations.
+ * rounding so that a written world is the world built, adding robots and
+ * obstacles, and turning a finished world to one of eight orientations.
  *
  * Everything is a function of the stream's seed: no global state.
  */
@@ -52,6 +52,11 @@ static inline double gen_mm(double v)
 /* A decimal seed filling [s, stop): digits only, at most UINT32_MAX. 0 with
  * *v set, or -1. (Leading zeros are the caller's to refuse.) */
 int gen_parse_seed(const char *s, const char *stop, uint32_t *v);
+
+/* A robot with its start and goal rounded to the millimetre: 0, or -1 when
+ * out of memory. */
+int gen_robot(world_t *w, const char *name, const char *model, double x, double y, double deg,
+              double gx, double gy);
 
 /* Obstacles in world coordinates, rounded to the millimetre (0, or -1
  * when out of memory). A box turned deg degrees; a wall from (x1, y1) to

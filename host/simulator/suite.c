@@ -52,15 +52,6 @@ int suite_family_find(const char *name)
     return -1;
 }
 
-int suite_robot(world_t *w, const char *name, const char *model, double x, double y, double deg,
-                double gx, double gy)
-{
-    return world_add_robot(w, name, model, gen_mm(x), gen_mm(y), gen_mm(deg), gen_mm(gx),
-                           gen_mm(gy)) < 0
-               ? -1
-               : 0;
-}
-
 /* FNV-1a of the family's name: a family's worlds do not depend on where
  * it stands in the table. */
 static uint64_t name_hash(const char *s)

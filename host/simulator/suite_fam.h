@@ -17,10 +17,6 @@
 #define SUITE_PIONEER "pioneer2dx"
 #define SUITE_LABMATE "labmate"
 
-/* A robot with its start and goal rounded to the millimetre. */
-int suite_robot(world_t *w, const char *name, const char *model, double x, double y, double deg,
-                double gx, double gy);
-
 /* suite_rooms.c */
 int suite_fam_doors(world_t *w, gen_rng *g);
 int suite_fam_corridors(world_t *w, gen_rng *g);

@@ -12,7 +12,7 @@ static int start_and_goal(world_t *w, gen_rng *g, const char *model)
 {
     double h = w->height;
     double sx = gen_uni(g, 0.8, 1.2), gx = w->width - gen_uni(g, 0.8, 1.2);
-    return suite_robot(w, "r1", model, sx, gen_uni(g, 1.5, h - 1.5), gen_uni(g, -60.0, 60.0), gx,
+    return gen_robot(w, "r1", model, sx, gen_uni(g, 1.5, h - 1.5), gen_uni(g, -60.0, 60.0), gx,
                        gen_uni(g, 1.5, h - 1.5));
 }
 

@@ -18,8 +18,8 @@ int suite_fam_head_on(world_t *w, gen_rng *g)
     double c = w->height / 2, x0 = gen_uni(g, 0.7, 1.0), x1 = w->width - gen_uni(g, 0.7, 1.0);
     double lane = 0.1 * (w->height - 1.6); /* nearly symmetric: at most 0.14 m off centre */
     double a = c + gen_uni(g, -lane, lane), b = c + gen_uni(g, -lane, lane);
-    int rc = suite_robot(w, "r1", SUITE_PIONEER, x0, a, gen_uni(g, -10, 10), x1, b);
-    return rc | suite_robot(w, "r2", SUITE_PIONEER, x1, b, 180.0 + gen_uni(g, -10, 10), x0, a);
+    int rc = gen_robot(w, "r1", SUITE_PIONEER, x0, a, gen_uni(g, -10, 10), x1, b);
+    return rc | gen_robot(w, "r2", SUITE_PIONEER, x1, b, 180.0 + gen_uni(g, -10, 10), x0, a);
 }
 
 int suite_fam_junction(world_t *w, gen_rng *g)
@@ -49,7 +49,7 @@ int suite_fam_junction(world_t *w, gen_rng *g)
         double sx = c - dx * reach - dy * lat, sy = c - dy * reach + dx * lat;
         double deg = atan2(dy, dx) * (180.0 / M_PI) + gen_uni(g, -10, 10);
         char nm[8];
-        rc |= suite_robot(w, robot_name(i, nm), SUITE_PIONEER, sx, sy, deg, c + dx * reach,
+        rc |= gen_robot(w, robot_name(i, nm), SUITE_PIONEER, sx, sy, deg, c + dx * reach,
                           c + dy * reach);
     }
     return rc;
@@ -65,7 +65,7 @@ int suite_fam_swap(world_t *w, gen_rng *g)
         double a = phase + 2 * M_PI * i / n;
         double deg = a * (180.0 / M_PI) + 180.0 + gen_uni(g, -10, 10);
         char nm[8];
-        rc |= suite_robot(w, robot_name(i, nm), SUITE_PIONEER, c + rad * cos(a), c + rad * sin(a),
+        rc |= gen_robot(w, robot_name(i, nm), SUITE_PIONEER, c + rad * cos(a), c + rad * sin(a),
                           deg, c - rad * cos(a), c - rad * sin(a));
     }
     return rc;
@@ -80,8 +80,8 @@ int suite_fam_overtake(world_t *w, gen_rng *g)
     double h = w->height, side = gen_int(g, 0, 1) ? 1.0 : -1.0;
     double park_y = h / 2 + side * (h / 2 - 0.45 - gen_uni(g, 0.0, 0.1));
     double park_x = w->width * gen_uni(g, 0.45, 0.55);
-    int rc = suite_robot(w, "r1", SUITE_PIONEER, gen_uni(g, 2.6, 3.2), h / 2, gen_uni(g, -5, 5),
+    int rc = gen_robot(w, "r1", SUITE_PIONEER, gen_uni(g, 2.6, 3.2), h / 2, gen_uni(g, -5, 5),
                          park_x, park_y);
-    return rc | suite_robot(w, "r2", SUITE_PIONEER, 0.8, h / 2 + gen_uni(g, -0.1, 0.1),
+    return rc | gen_robot(w, "r2", SUITE_PIONEER, 0.8, h / 2 + gen_uni(g, -0.1, 0.1),
                             gen_uni(g, -5, 5), w->width - 0.8, h / 2);
 }

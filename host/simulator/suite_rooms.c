@@ -8,7 +8,7 @@
 static int one_robot(world_t *w, gen_rng *g, double sy, double gy)
 {
     double sx = gen_uni(g, 0.7, 1.2), gx = w->width - gen_uni(g, 0.7, 1.2);
-    return suite_robot(w, "r1", SUITE_PIONEER, sx, sy, gen_uni(g, -60.0, 60.0), gx, gy);
+    return gen_robot(w, "r1", SUITE_PIONEER, sx, sy, gen_uni(g, -60.0, 60.0), gx, gy);
 }
 
 /* An upright wall along y at x from y0 to y1, with a door [d0, d1]. */
@@ -108,7 +108,7 @@ int suite_fam_corridors(world_t *w, gen_rng *g)
     double ex = p[legs][0] - p[legs - 1][0], ey = p[legs][1] - p[legs - 1][1];
     double el = hypot(ex, ey);
     double off = gen_uni(g, -0.2, 0.2) * (cw - 0.8);
-    rc |= suite_robot(w, "r1", SUITE_PIONEER, p[0][0] + 0.7, p[0][1] + off, gen_uni(g, -30, 30),
+    rc |= gen_robot(w, "r1", SUITE_PIONEER, p[0][0] + 0.7, p[0][1] + off, gen_uni(g, -30, 30),
                       p[legs][0] - 0.7 * ex / el, p[legs][1] - 0.7 * ey / el);
     return rc;
 }
