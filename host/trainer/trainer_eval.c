@@ -131,156 +131,285 @@ static void eval_usage(FILE *f)
             EVAL_MAX_WORLDS, EVAL_SUITE_PNG_PER_FAMILY);
 }
 
-/* trainer eval with the world list's memory given (freed by the caller). */
-static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
-{
-    static const struct option opts[] = {
-        {"rules", required_argument, NULL, 'r'},   {"world", required_argument, NULL, 'w'},
-        {"seeds", required_argument, NULL, 's'},   {"selector", required_argument, NULL, 'S'},
-        {"time-limit", required_argument, NULL, 't'}, {"json", no_argument, NULL, 'j'},
-        {"png", required_argument, NULL, 'p'},     {"seed-base", required_argument, NULL, 'B'},
-        {"frames", required_argument, NULL, 'f'}, {"frame-every", required_argument, NULL, 'F'},
-        {"px-per-m", required_argument, NULL, 'P'}, {"help", no_argument, NULL, 'h'},
-        {"sonar", required_argument, NULL, 'M'},   {"guard", required_argument, NULL, 'G'},
-        {"leave", required_argument, NULL, 'L'},    {"paper", no_argument, NULL, 'A'},
-        TRAINER_SUITE_OPTIONS,
-        {NULL, 0, NULL, 0},
-    };
-    eval_opts_t o = eval_default_opts();
-    const char *rules_path = NULL;
-    int paper = 0; /* --paper: without --rules, the hand-written rules */
+/* The command line's values. */
+typedef struct {
+    eval_opts_t o;
+    const char *rules_path;
+    int paper; /* --paper: without --rules, the hand-written rules */
+    int json;
     trainer_suite_args_t suite_args;
-    memset(&suite_args, 0, sizeof suite_args);
-    int json = 0;
+} eval_cli_t;
+
+static const struct option eval_options[] = {
+    {"rules", required_argument, NULL, 'r'},   {"world", required_argument, NULL, 'w'},
+    {"seeds", required_argument, NULL, 's'},   {"selector", required_argument, NULL, 'S'},
+    {"time-limit", required_argument, NULL, 't'}, {"json", no_argument, NULL, 'j'},
+    {"png", required_argument, NULL, 'p'},     {"seed-base", required_argument, NULL, 'B'},
+    {"frames", required_argument, NULL, 'f'}, {"frame-every", required_argument, NULL, 'F'},
+    {"px-per-m", required_argument, NULL, 'P'}, {"help", no_argument, NULL, 'h'},
+    {"sonar", required_argument, NULL, 'M'},   {"guard", required_argument, NULL, 'G'},
+    {"leave", required_argument, NULL, 'L'},    {"paper", no_argument, NULL, 'A'},
+    TRAINER_SUITE_OPTIONS,
+    {NULL, 0, NULL, 0},
+};
+
+/* One option c with its value arg: 0 taken, 1 --help printed, -1 reported. */
+static int eval_opt(eval_cli_t *e, world_list_t *wl, int c, const char *arg)
+{
     char *end;
+    switch (c) {
+    case 'r': e->rules_path = arg; break;
+    case 'w':
+        if (add_world_arg(wl, arg) != 0) {
+            return -1;
+        }
+        break;
+    case 's':
+        e->suite_args.seeds_given = 1;
+        e->o.seeds = (int)strtol(arg, &end, 10);
+        if (*end != '\0' || e->o.seeds < 1 || e->o.seeds > 100000) {
+            fprintf(stderr, "trainer eval: --seeds '%s': expected a count from 1\n", arg);
+            return -1;
+        }
+        break;
+    case 'S':
+        if (strcmp(arg, "distance") == 0) {
+            e->o.selector = NAV_SEL_DISTANCE;
+        } else if (strcmp(arg, "bearing") == 0) {
+            e->o.selector = NAV_SEL_BEARING;
+        } else {
+            fprintf(stderr, "trainer eval: --selector '%s': expected distance or bearing\n",
+                    arg);
+            return -1;
+        }
+        break;
+    case 't':
+        e->o.time_limit = strtod(arg, &end);
+        if (*end != '\0' || !(e->o.time_limit > 0)) {
+            fprintf(stderr, "trainer eval: --time-limit '%s': expected seconds > 0\n", arg);
+            return -1;
+        }
+        break;
+    case 'B': {
+        unsigned long long b = strtoull(arg, &end, 10);
+        if (*end != '\0' || arg[0] == '-' || arg[0] == '\0') {
+            fprintf(stderr, "trainer eval: --seed-base '%s': expected an unsigned integer\n",
+                    arg);
+            return -1;
+        }
+        e->o.seed_base = (uint64_t)b;
+        break;
+    }
+    case 'j': e->json = 1; break;
+    case 'G':
+        if (ctl_parse_on_off("trainer eval", "guard", arg, &e->o.no_guard) != 0) {
+            return -1;
+        }
+        break;
+    case 'L':
+        if (ctl_parse_on_off("trainer eval", "leave", arg, &e->o.no_leave) != 0) {
+            return -1;
+        }
+        break;
+    case 'A':
+        e->paper = 1;
+        e->o.no_guard = 1;
+        e->o.no_leave = 1;
+        e->o.sonar_model = SIM_SONAR_RAYS;
+        break;
+    case 'M':
+        if (strcmp(arg, "exact") == 0 || strcmp(arg, "rays") == 0) {
+            e->o.sonar_model = arg[0] == 'e' ? SIM_SONAR_EXACT : SIM_SONAR_RAYS;
+        } else {
+            fprintf(stderr, "trainer eval: --sonar '%s': expected exact or rays\n", arg);
+            return -1;
+        }
+        break;
+    case 'p': e->o.png_dir = arg; break;
+    case 'f': e->o.frames_dir = arg; break;
+    case 'F': {
+        long v = strtol(arg, &end, 10);
+        if (*end != '\0' || v < 1 || v > 1000000) {
+            fprintf(stderr, "trainer eval: --frame-every '%s': expected 1..1000000 steps\n",
+                    arg);
+            return -1;
+        }
+        e->o.frame_every = (int)v;
+        break;
+    }
+    case 'P':
+        e->o.px_per_m = strtod(arg, &end);
+        if (*end != '\0' || !(e->o.px_per_m >= 1.0 && e->o.px_per_m <= 1000.0)) {
+            fprintf(stderr, "trainer eval: --px-per-m '%s': expected 1..1000\n", arg);
+            return -1;
+        }
+        break;
+    case 'h': eval_usage(stdout); return 1;
+    case 1001: case 1002: case 1003: case 1004: case 1005: case 1006: case 1007:
+        if (trainer_suite_arg(&e->suite_args, c, arg) != 0) {
+            return -1;
+        }
+        break;
+    default: eval_usage(stderr); return -1;
+    }
+    return 0;
+}
+
+/* The command line: -1 to go on, else the exit code. */
+static int eval_parse(int argc, char **argv, world_list_t *wl, eval_cli_t *e)
+{
+    memset(e, 0, sizeof *e);
+    e->o = eval_default_opts();
     optind = 1;
     int c;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        switch (c) {
-        case 'r': rules_path = optarg; break;
-        case 'w':
-            if (add_world_arg(wl, optarg) != 0) {
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        case 's':
-            suite_args.seeds_given = 1;
-            o.seeds = (int)strtol(optarg, &end, 10);
-            if (*end != '\0' || o.seeds < 1 || o.seeds > 100000) {
-                fprintf(stderr, "trainer eval: --seeds '%s': expected a count from 1\n", optarg);
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        case 'S':
-            if (strcmp(optarg, "distance") == 0) {
-                o.selector = NAV_SEL_DISTANCE;
-            } else if (strcmp(optarg, "bearing") == 0) {
-                o.selector = NAV_SEL_BEARING;
-            } else {
-                fprintf(stderr, "trainer eval: --selector '%s': expected distance or bearing\n",
-                        optarg);
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        case 't':
-            o.time_limit = strtod(optarg, &end);
-            if (*end != '\0' || !(o.time_limit > 0)) {
-                fprintf(stderr, "trainer eval: --time-limit '%s': expected seconds > 0\n", optarg);
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        case 'B': {
-            unsigned long long b = strtoull(optarg, &end, 10);
-            if (*end != '\0' || optarg[0] == '-' || optarg[0] == '\0') {
-                fprintf(stderr, "trainer eval: --seed-base '%s': expected an unsigned integer\n",
-                        optarg);
-                return TRAINER_EXIT_USAGE;
-            }
-            o.seed_base = (uint64_t)b;
-            break;
-        }
-        case 'j': json = 1; break;
-        case 'G':
-            if (ctl_parse_on_off("trainer eval", "guard", optarg, &o.no_guard) != 0) {
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        case 'L':
-            if (ctl_parse_on_off("trainer eval", "leave", optarg, &o.no_leave) != 0) {
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        case 'A':
-            paper = 1;
-            o.no_guard = 1;
-            o.no_leave = 1;
-            o.sonar_model = SIM_SONAR_RAYS;
-            break;
-        case 'M':
-            if (strcmp(optarg, "exact") == 0 || strcmp(optarg, "rays") == 0) {
-                o.sonar_model = optarg[0] == 'e' ? SIM_SONAR_EXACT : SIM_SONAR_RAYS;
-            } else {
-                fprintf(stderr, "trainer eval: --sonar '%s': expected exact or rays\n", optarg);
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        case 'p': o.png_dir = optarg; break;
-        case 'f': o.frames_dir = optarg; break;
-        case 'F': {
-            long v = strtol(optarg, &end, 10);
-            if (*end != '\0' || v < 1 || v > 1000000) {
-                fprintf(stderr, "trainer eval: --frame-every '%s': expected 1..1000000 steps\n",
-                        optarg);
-                return TRAINER_EXIT_USAGE;
-            }
-            o.frame_every = (int)v;
-            break;
-        }
-        case 'P':
-            o.px_per_m = strtod(optarg, &end);
-            if (*end != '\0' || !(o.px_per_m >= 1.0 && o.px_per_m <= 1000.0)) {
-                fprintf(stderr, "trainer eval: --px-per-m '%s': expected 1..1000\n", optarg);
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        case 'h': eval_usage(stdout); return TRAINER_EXIT_OK;
-        case 1001: case 1002: case 1003: case 1004: case 1005: case 1006: case 1007:
-            if (trainer_suite_arg(&suite_args, c, optarg) != 0) {
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        default: eval_usage(stderr); return TRAINER_EXIT_USAGE;
+    while ((c = getopt_long(argc, argv, "h", eval_options, NULL)) != -1) {
+        int r = eval_opt(e, wl, c, optarg);
+        if (r != 0) {
+            return r > 0 ? TRAINER_EXIT_OK : TRAINER_EXIT_USAGE;
         }
     }
     if (optind != argc) {
         fprintf(stderr, "trainer eval: unexpected argument '%s'\n", argv[optind]);
         return TRAINER_EXIT_USAGE;
     }
-    if (suite_args.suite == NULL && (suite_args.split || suite_args.n_family ||
-                                     suite_args.worlds || suite_args.jobs ||
-                                     suite_args.png_failures)) {
+    const trainer_suite_args_t *sa = &e->suite_args;
+    if (sa->suite == NULL && (sa->split || sa->n_family || sa->worlds || sa->jobs ||
+                              sa->png_failures)) {
         fprintf(stderr, "trainer eval: --split, --family, --worlds, --jobs and --png-failures "
                 "go with --suite; expected --suite NAME|FILE too\n");
         return TRAINER_EXIT_USAGE;
     }
-    if (suite_args.suite != NULL && wl->n > 0) {
+    if (sa->suite != NULL && wl->n > 0) {
         fprintf(stderr, "trainer eval: --suite and --world: expected one of them\n");
         return TRAINER_EXIT_USAGE;
+    }
+    return -1;
+}
+
+/* Per world its result; per robot of every world, one after the other
+ * (world i's from rob[rob_at[i]], n_rob[i] of them), grown as scored. */
+typedef struct {
+    int n;
+    eval_result_t *res;
+    int *n_rob;
+    size_t *rob_at;
+    eval_result_t *scratch; /* [WORLD_MAX_ROBOTS]: one world's robots */
+    eval_result_t *rob;
+    size_t n_rob_all;
+} scores_t;
+
+static void scores_free(scores_t *s)
+{
+    free(s->res);
+    free(s->n_rob);
+    free(s->rob_at);
+    free(s->scratch);
+    free(s->rob);
+}
+
+/* World i scored into s: the exit code. */
+static int score_world(const world_list_t *wl, int i, const ctl_rules_t *rules,
+                       const eval_opts_t *o, int json, scores_t *s)
+{
+    char err[RB_ERR_MAX];
+    world_t w;
+    world_init(&w);
+    int rc = TRAINER_EXIT_OK;
+    int erc = world_load_arg(&w, wl->name[i], err, sizeof err);
+    if (erc == 0) {
+        erc = eval_world_robots(&w, w.name, rules, o, &s->res[i], s->scratch, WORLD_MAX_ROBOTS,
+                                &s->n_rob[i], err, sizeof err);
+    }
+    if (erc != 0) {
+        fprintf(stderr, "%s\n", err);
+        rc = erc == EVAL_ERR_IO ? TRAINER_EXIT_IO : TRAINER_EXIT_INPUT;
+    } else {
+        eval_result_t *more = realloc(s->rob, (s->n_rob_all + (size_t)s->n_rob[i] + 1) * sizeof *s->rob);
+        if (more == NULL) {
+            fprintf(stderr, "trainer eval: out of memory\n");
+            rc = TRAINER_EXIT_INPUT;
+        } else {
+            s->rob = more;
+            memcpy(s->rob + s->n_rob_all, s->scratch, (size_t)s->n_rob[i] * sizeof *s->rob);
+            s->rob_at[i] = s->n_rob_all;
+            s->n_rob_all += (size_t)s->n_rob[i];
+            if (!json) {
+                fprintf(stderr, "\r%d/%d worlds scored ", i + 1, s->n);
+            }
+        }
+    }
+    world_free(&w);
+    return rc;
+}
+
+/* Every world of wl scored, then the table or the JSON: the exit code. */
+static int score_worlds(const world_list_t *wl, const ctl_rules_t *rules, const eval_opts_t *o,
+                        int json)
+{
+    scores_t s;
+    memset(&s, 0, sizeof s);
+    s.n = wl->n;
+    s.res = calloc((size_t)s.n, sizeof *s.res);
+    s.n_rob = calloc((size_t)s.n, sizeof *s.n_rob);
+    s.rob_at = calloc((size_t)s.n, sizeof *s.rob_at);
+    s.scratch = calloc(WORLD_MAX_ROBOTS, sizeof *s.scratch);
+    int rc = TRAINER_EXIT_OK;
+    if (s.res == NULL || s.n_rob == NULL || s.rob_at == NULL || s.scratch == NULL) {
+        fprintf(stderr, "trainer eval: out of memory\n");
+        rc = TRAINER_EXIT_INPUT;
+    }
+    for (int i = 0; i < s.n && rc == TRAINER_EXIT_OK; i++) {
+        rc = score_world(wl, i, rules, o, json, &s);
+    }
+    if (rc == TRAINER_EXIT_OK) {
+        eval_result_t all = eval_overall(s.res, s.n);
+        if (json) {
+            printf("{\"worlds\": [");
+            for (int i = 0; i < s.n; i++) {
+                printf("%s", i ? ", " : "");
+                eval_print_json_robots(stdout, &s.res[i], s.rob + s.rob_at[i], s.n_rob[i]);
+            }
+            printf("], \"overall\": ");
+            eval_print_json(stdout, &all, 1);
+            printf("}\n");
+        } else {
+            fprintf(stderr, "\n");
+            eval_print_table(stdout, s.res, 0, NULL);
+            for (int i = 0; i < s.n; i++) {
+                eval_print_row(stdout, &s.res[i], 0);
+                for (int k = 0; s.n_rob[i] > 1 && k < s.n_rob[i]; k++) {
+                    eval_print_row(stdout, &s.rob[s.rob_at[i] + (size_t)k], 1);
+                }
+            }
+            eval_print_row(stdout, &all, 0);
+        }
+    }
+    scores_free(&s);
+    return rc;
+}
+
+/* trainer eval with the world list's memory given (freed by the caller). */
+static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
+{
+    eval_cli_t e;
+    int rc = eval_parse(argc, argv, wl, &e);
+    if (rc >= 0) {
+        return rc;
     }
     char err[RB_ERR_MAX];
     ctl_rules_t rules;
     rb_file_t *file = NULL;
-    int loaded = paper && rules_path == NULL
+    int loaded = e.paper && e.rules_path == NULL
                      ? trainer_load_hand_rules(&rules, &file, err, sizeof err)
-                     : trainer_load_rules(rules_path, &rules, &file, err, sizeof err);
+                     : trainer_load_rules(e.rules_path, &rules, &file, err, sizeof err);
     if (loaded != 0) {
         fprintf(stderr, "%s\n", err);
         return TRAINER_EXIT_INPUT;
     }
-    if (suite_args.suite != NULL) {
-        int src = trainer_suite_run(&suite_args, &o, &rules, json);
+    if (e.suite_args.suite != NULL) {
+        rc = trainer_suite_run(&e.suite_args, &e.o, &rules, e.json);
         free(file);
-        return src;
+        return rc;
     }
     if (wl->n == 0) {
         for (int i = 0; world_builtin_names[i] != NULL; i++) {
@@ -289,76 +418,7 @@ static int trainer_eval_worlds(int argc, char **argv, world_list_t *wl)
             }
         }
     }
-    int n_worlds = wl->n;
-    /* Per world its result; per robot of every world, one after the other
-     * (world i's from rob[rob_at[i]], n_rob[i] of them), grown as scored. */
-    eval_result_t *res = calloc((size_t)n_worlds, sizeof *res);
-    int *n_rob = calloc((size_t)n_worlds, sizeof *n_rob);
-    size_t *rob_at = calloc((size_t)n_worlds, sizeof *rob_at);
-    eval_result_t *scratch = calloc(WORLD_MAX_ROBOTS, sizeof *scratch);
-    eval_result_t *rob = NULL;
-    size_t n_rob_all = 0;
-    int rc = TRAINER_EXIT_OK;
-    if (res == NULL || n_rob == NULL || rob_at == NULL || scratch == NULL) {
-        fprintf(stderr, "trainer eval: out of memory\n");
-        rc = TRAINER_EXIT_INPUT;
-    }
-    for (int i = 0; i < n_worlds && rc == TRAINER_EXIT_OK; i++) {
-        world_t w;
-        world_init(&w);
-        int erc = world_load_arg(&w, wl->name[i], err, sizeof err);
-        if (erc == 0) {
-            erc = eval_world_robots(&w, w.name, &rules, &o, &res[i], scratch, WORLD_MAX_ROBOTS,
-                                    &n_rob[i], err, sizeof err);
-        }
-        if (erc != 0) {
-            fprintf(stderr, "%s\n", err);
-            rc = erc == EVAL_ERR_IO ? TRAINER_EXIT_IO : TRAINER_EXIT_INPUT;
-        } else {
-            eval_result_t *more = realloc(rob, (n_rob_all + (size_t)n_rob[i] + 1) * sizeof *rob);
-            if (more == NULL) {
-                fprintf(stderr, "trainer eval: out of memory\n");
-                rc = TRAINER_EXIT_INPUT;
-            } else {
-                rob = more;
-                memcpy(rob + n_rob_all, scratch, (size_t)n_rob[i] * sizeof *rob);
-                rob_at[i] = n_rob_all;
-                n_rob_all += (size_t)n_rob[i];
-                if (!json) {
-                    fprintf(stderr, "\r%d/%d worlds scored ", i + 1, n_worlds);
-                }
-            }
-        }
-        world_free(&w);
-    }
-    if (rc == TRAINER_EXIT_OK) {
-        eval_result_t all = eval_overall(res, n_worlds);
-        if (json) {
-            printf("{\"worlds\": [");
-            for (int i = 0; i < n_worlds; i++) {
-                printf("%s", i ? ", " : "");
-                eval_print_json_robots(stdout, &res[i], rob + rob_at[i], n_rob[i]);
-            }
-            printf("], \"overall\": ");
-            eval_print_json(stdout, &all, 1);
-            printf("}\n");
-        } else {
-            fprintf(stderr, "\n");
-            eval_print_table(stdout, res, 0, NULL);
-            for (int i = 0; i < n_worlds; i++) {
-                eval_print_row(stdout, &res[i], 0);
-                for (int k = 0; n_rob[i] > 1 && k < n_rob[i]; k++) {
-                    eval_print_row(stdout, &rob[rob_at[i] + (size_t)k], 1);
-                }
-            }
-            eval_print_row(stdout, &all, 0);
-        }
-    }
-    free(res);
-    free(n_rob);
-    free(rob_at);
-    free(scratch);
-    free(rob);
+    rc = score_worlds(wl, &rules, &e.o, e.json);
     free(file);
     return rc;
 }
