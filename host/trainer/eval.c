@@ -231,6 +231,132 @@ static int eval_any_failed(sim_t *s, const eval_robot_t *r, int n)
 }
 
 /* One simulation: all robots until each is at its goal or time runs out. */
+/* The controllers of a simulation's robots, each with its goal and its
+ * shortest path. 0, or -1 with err. */
+static int eval_setup(sim_t *s, const world_t *w, const ctl_rules_t *rules, const eval_opts_t *o,
+                      eval_robot_t *r, int n, char *err, size_t errlen)
+{
+    for (int i = 0; i < n; i++) {
+        nav_def_t def;
+        const world_robot *wr = sim_robot(s, i);
+        if (ctl_nav_def(&wr->desc, rules, &def, err, errlen) != 0) {
+            return -1;
+        }
+        def.selector = (nav_selector_t)o->selector;
+        def.guard.enabled = o->no_guard ? 0 : 1;
+        def.leave_step_m = o->no_leave ? 0 : def.leave_step_m;
+        (void)nav_init(&r[i].ctrl, &def);
+        nav_set_goal(&r[i].ctrl, hal_to_q16(wr->goal_x), hal_to_q16(wr->goal_y));
+        r[i].clearance = INFINITY;
+        r[i].clear = INFINITY;
+        double len = NAN;
+        if (path_shortest(w, wr->desc.radius, wr->x, wr->y, wr->goal_x, wr->goal_y, &len, NULL,
+                          NULL, 0) != PATH_OK) {
+            len = NAN;
+        }
+        r[i].shortest = len;
+    }
+    return 0;
+}
+
+/* Robot i's pose onto its trail, and where it first touched something. */
+static void eval_mark(sim_t *s, eval_robot_t *r, int i)
+{
+    sim_pose p = sim_truth_pose(s, i);
+    eval_trail_add(&r[i], p.x, p.y);
+    if (!r[i].hit && sim_collisions(s, i) > 0) {
+        r[i].hit = 1;
+        r[i].hit_x = p.x;
+        r[i].hit_y = p.y;
+    }
+}
+
+/* Robot i's control step (none once at its goal: *remaining counts those
+ * still driving). 0, or -1 with err. */
+static int eval_robot_step(sim_t *s, const clear_index *ci, const world_t *w, eval_robot_t *r,
+                           int i, int *remaining, char *err, size_t errlen)
+{
+    const hal_robot_desc *d = sim_robot_desc(s, i);
+    hal_cmd cmd = {0.0, 0.0};
+    if (!r[i].done) {
+        nav_command_t nc;
+        (void)sim_frame(s, i, &r[i].frame);
+        if (hal_frame_to_nav(&r[i].frame, d, &r[i].sensors) != HAL_OK) {
+            snprintf(err, errlen, "%s: robot %s's frame does not fit the controller", w->name,
+                     d->name);
+            return -1;
+        }
+        for (int k = 0; k < r[i].frame.n_ranges; k++) {
+            if (d->sensor[k].kind != HAL_BUMPER && r[i].frame.range[k] < r[i].clearance) {
+                r[i].clearance = r[i].frame.range[k];
+            }
+        }
+        r[i].clear = fmin(r[i].clear, eval_clearance(s, ci, i));
+        nav_step(&r[i].ctrl, &r[i].sensors, &nc);
+        if (nc.status == NAV_AT_GOAL) {
+            r[i].done = 1;
+            r[i].t_goal = sim_time(s);
+            (*remaining)--;
+        } else {
+            cmd.v = (double)nc.v / 65536.0;
+            cmd.w = (double)nc.w_deg / 65536.0 * M_PI / 180.0;
+        }
+    }
+    (void)sim_set_cmd(s, i, &cmd);
+    return 0;
+}
+
+/* Frame number frame of --frames, if there may be one more. */
+static int eval_next_frame(render_t *pic, const world_t *w, sim_t *s, const eval_robot_t *r,
+                           int n, uint64_t seed, const char *fdir, int frame, char *err,
+                           size_t errlen)
+{
+    if (frame > 99999) {
+        snprintf(err, errlen, "%s:0: more than 100000 frames; expected a larger --frame-every",
+                 fdir);
+        return -1;
+    }
+    return eval_frame(pic, w, s, r, n, seed, fdir, frame, err, errlen);
+}
+
+/* The simulation until every robot is at its goal or the time limit, with
+ * --frames' pictures (pic) and the trails (for them and --png). 0, or
+ * eval_frame's code with err; *failed (with err) when a robot's frame did
+ * not fit its controller. */
+static int eval_drive(sim_t *s, const world_t *w, const clear_index *ci, const eval_opts_t *o,
+                      uint64_t seed, eval_robot_t *r, int n, int trails, render_t *pic,
+                      const char *fdir, int *failed, char *err, size_t errlen)
+{
+    *failed = 0;
+    int frame = 0, steps = 0, every = o->frame_every > 0 ? o->frame_every : 10;
+    int remaining = n, rc = 0;
+    while (remaining > 0 && sim_time(s) < o->time_limit) {
+        for (int i = 0; i < n; i++) {
+            if (trails) {
+                eval_mark(s, r, i);
+            }
+            if (eval_robot_step(s, ci, w, r, i, &remaining, err, errlen) != 0) {
+                *failed = 1;
+                return -1;
+            }
+        }
+        /* Frames at steps 0, N, 2N, ... (the poses before the step). */
+        if (pic != NULL && rc == 0 && steps % every == 0) {
+            rc = eval_next_frame(pic, w, s, r, n, seed, fdir, frame++, err, errlen);
+        }
+        sim_step(s, o->control_dt);
+        steps++;
+    }
+    if (pic != NULL && rc == 0) {
+        /* The last frame: the end of the run, collisions marked. */
+        for (int i = 0; i < n; i++) {
+            eval_mark(s, r, i);
+        }
+        rc = eval_next_frame(pic, w, s, r, n, seed, fdir, frame, err, errlen);
+    }
+    return rc;
+}
+
 static int eval_one(const world_t *w, const clear_index *ci, const ctl_rules_t *rules,
                     const eval_opts_t *o, uint64_t seed, const char *png_dir,
                     const char *frames_dir, eval_result_t *acc, eval_result_t *racc,
@@ -251,32 +377,13 @@ static int eval_one(const world_t *w, const clear_index *ci, const ctl_rules_t *
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    for (int i = 0; i < n; i++) {
-        nav_def_t def;
-        const world_robot *wr = sim_robot(s, i);
-        if (ctl_nav_def(&wr->desc, rules, &def, err, errlen) != 0) {
-            free(r);
-            sim_destroy(s);
-            return -1;
-        }
-        def.selector = (nav_selector_t)o->selector;
-        def.guard.enabled = o->no_guard ? 0 : 1;
-        def.leave_step_m = o->no_leave ? 0 : def.leave_step_m;
-        (void)nav_init(&r[i].ctrl, &def);
-        nav_set_goal(&r[i].ctrl, hal_to_q16(wr->goal_x), hal_to_q16(wr->goal_y));
-        r[i].clearance = INFINITY;
-        r[i].clear = INFINITY;
-        double len = NAN;
-        if (path_shortest(w, wr->desc.radius, wr->x, wr->y, wr->goal_x, wr->goal_y, &len, NULL,
-                          NULL, 0) != PATH_OK) {
-            len = NAN;
-        }
-        r[i].shortest = len;
+    if (eval_setup(s, w, rules, o, r, n, err, errlen) != 0) {
+        free(r);
+        sim_destroy(s);
+        return -1;
     }
-    int trails = png_dir != NULL || frames_dir != NULL;
     render_t *pic = NULL;
     char fdir[4096];
-    int frame = 0, steps = 0, every = o->frame_every > 0 ? o->frame_every : 10;
     if (frames_dir != NULL) {
         snprintf(fdir, sizeof fdir, "%s/%s", frames_dir, w->name);
         int dirs = eval_mkdir(frames_dir, err, errlen);
@@ -288,84 +395,17 @@ static int eval_one(const world_t *w, const clear_index *ci, const ctl_rules_t *
             return dirs == 0 ? -1 : dirs;
         }
     }
-    int remaining = n;
-    int rc = 0;
-    while (remaining > 0 && sim_time(s) < o->time_limit) {
-        for (int i = 0; i < n; i++) {
-            if (trails) {
-                sim_pose p = sim_truth_pose(s, i);
-                eval_trail_add(&r[i], p.x, p.y);
-                if (!r[i].hit && sim_collisions(s, i) > 0) {
-                    r[i].hit = 1;
-                    r[i].hit_x = p.x;
-                    r[i].hit_y = p.y;
-                }
-            }
-            const hal_robot_desc *d = sim_robot_desc(s, i);
-            hal_cmd cmd = {0.0, 0.0};
-            if (!r[i].done) {
-                nav_command_t nc;
-                (void)sim_frame(s, i, &r[i].frame);
-                if (hal_frame_to_nav(&r[i].frame, d, &r[i].sensors) != HAL_OK) {
-                    snprintf(err, errlen, "%s: robot %s's frame does not fit the controller",
-                             w->name, d->name);
-                    for (int j = 0; j < n; j++) {
-                        free(r[j].trail);
-                    }
-                    free(r);
-                    render_end(pic);
-                    sim_destroy(s);
-                    return -1;
-                }
-                for (int k = 0; k < r[i].frame.n_ranges; k++) {
-                    if (d->sensor[k].kind != HAL_BUMPER && r[i].frame.range[k] < r[i].clearance) {
-                        r[i].clearance = r[i].frame.range[k];
-                    }
-                }
-                r[i].clear = fmin(r[i].clear, eval_clearance(s, ci, i));
-                nav_step(&r[i].ctrl, &r[i].sensors, &nc);
-                if (nc.status == NAV_AT_GOAL) {
-                    r[i].done = 1;
-                    r[i].t_goal = sim_time(s);
-                    remaining--;
-                } else {
-                    cmd.v = (double)nc.v / 65536.0;
-                    cmd.w = (double)nc.w_deg / 65536.0 * M_PI / 180.0;
-                }
-            }
-            (void)sim_set_cmd(s, i, &cmd);
+    int failed;
+    int rc = eval_drive(s, w, ci, o, seed, r, n, png_dir != NULL || frames_dir != NULL, pic, fdir,
+                        &failed, err, errlen);
+    if (failed) { /* a frame that does not fit: nothing counted */
+        for (int j = 0; j < n; j++) {
+            free(r[j].trail);
         }
-        /* Frames at steps 0, N, 2N, ... (the poses before the step). */
-        if (pic != NULL && rc == 0 && steps % every == 0) {
-            if (frame > 99999) {
-                snprintf(err, errlen, "%s:0: more than 100000 frames; expected a larger "
-                         "--frame-every", fdir);
-                rc = -1;
-            } else {
-                rc = eval_frame(pic, w, s, r, n, seed, fdir, frame++, err, errlen);
-            }
-        }
-        sim_step(s, o->control_dt);
-        steps++;
-    }
-    if (pic != NULL && rc == 0) {
-        /* The last frame: the end of the run, collisions marked. */
-        for (int i = 0; i < n; i++) {
-            sim_pose p = sim_truth_pose(s, i);
-            eval_trail_add(&r[i], p.x, p.y);
-            if (!r[i].hit && sim_collisions(s, i) > 0) {
-                r[i].hit = 1;
-                r[i].hit_x = p.x;
-                r[i].hit_y = p.y;
-            }
-        }
-        if (frame > 99999) {
-            snprintf(err, errlen, "%s:0: more than 100000 frames; expected a larger "
-                     "--frame-every", fdir);
-            rc = -1;
-        } else {
-            rc = eval_frame(pic, w, s, r, n, seed, fdir, frame, err, errlen);
-        }
+        free(r);
+        render_end(pic);
+        sim_destroy(s);
+        return -1;
     }
     render_end(pic);
     if (png_dir != NULL && o->png_failures_only && !eval_any_failed(s, r, n)) {

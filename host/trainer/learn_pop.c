@@ -101,7 +101,8 @@ static void write_classifiers(FILE *f, const learn_pop_t *p, const learn_lcs_sta
     fputs("end\n", f);
 }
 
-int learn_pop_write(FILE *f, const learn_pop_t *p, const rb_block_t *names)
+/* The classifier system's section (docs/lcs.md's format). */
+static void write_lcs(FILE *f, const learn_pop_t *p, const rb_block_t *names)
 {
     const lcs_def_t *d = &p->def.lcs;
     fputs("# fgctl population file: the whole state of a learning run (docs/trainer.md)\n", f);
@@ -139,7 +140,11 @@ int learn_pop_write(FILE *f, const learn_pop_t *p, const rb_block_t *names)
     fprintf(f, "seed %" PRIu32 "\n", d->seed);
     write_counters(f, &p->now);
     write_classifiers(f, p, &p->now, names);
+}
 
+/* The trainer's section: the world, the rule file, the settings, the figures. */
+static void write_trainer(FILE *f, const learn_pop_t *p)
+{
     const learn_def_t *e = &p->def;
     fputs("trainer 1\n", f);
     fprintf(f, "world %s\n", p->world);
@@ -176,44 +181,56 @@ int learn_pop_write(FILE *f, const learn_pop_t *p, const rb_block_t *names)
     fprintf(f, "best_successes %" PRIu32 "\n", p->best.successes);
     fprintf(f, "best_reward_q16 %" PRId64 "\n", p->best.reward);
     fputs("end\n", f);
-    if (p->best.have) {
-        uint32_t n_ante = 1;
-        for (uint8_t i = 0; i < p->n_in; i++) {
-            n_ante *= p->in_terms[i];
+}
+
+/* The best rules checked, one message per antecedent. */
+static void write_best(FILE *f, const learn_pop_t *p, const rb_block_t *names)
+{
+    uint32_t n_ante = 1;
+    for (uint8_t i = 0; i < p->n_in; i++) {
+        n_ante *= p->in_terms[i];
+    }
+    unsigned ib = n_bits(p->in_terms, p->n_in), ob = n_bits(p->out_terms, p->n_out);
+    fprintf(f, "best_rules %" PRIu32 "  # the best rules checked, one per antecedent\n", n_ante);
+    for (uint32_t a = 0; a < n_ante; a++) {
+        uint8_t ti[FZ_MAX_INPUTS];
+        uint32_t rest = a, cond = 0;
+        for (uint8_t k = p->n_in; k-- > 0;) {
+            ti[k] = (uint8_t)(rest % p->in_terms[k]);
+            rest /= p->in_terms[k];
         }
-        unsigned ib = n_bits(p->in_terms, p->n_in), ob = n_bits(p->out_terms, p->n_out);
-        fprintf(f, "best_rules %" PRIu32 "  # the best rules checked, one per antecedent\n", n_ante);
-        for (uint32_t a = 0; a < n_ante; a++) {
-            uint8_t ti[FZ_MAX_INPUTS];
-            uint32_t rest = a, cond = 0;
-            for (uint8_t k = p->n_in; k-- > 0;) {
-                ti[k] = (uint8_t)(rest % p->in_terms[k]);
-                rest /= p->in_terms[k];
-            }
+        for (uint8_t k = 0; k < p->n_in; k++) {
+            cond = (cond << learn_pop_width(p->in_terms[k])) | ti[k];
+        }
+        uint32_t msg = 0;
+        const uint8_t *to = &p->best.rule_out[a * p->n_out];
+        for (uint8_t k = 0; k < p->n_out; k++) {
+            msg = (msg << learn_pop_width(p->out_terms[k])) | to[k];
+        }
+        put_bits(f, cond, ib);
+        fputc(' ', f);
+        put_bits(f, msg, ob);
+        if (names != NULL && names->n_inputs == p->n_in && names->n_outputs == p->n_out) {
+            fputs("  #", f);
             for (uint8_t k = 0; k < p->n_in; k++) {
-                cond = (cond << learn_pop_width(p->in_terms[k])) | ti[k];
+                fprintf(f, " %s", names->in[k].term_name[ti[k]]);
             }
-            uint32_t msg = 0;
-            const uint8_t *to = &p->best.rule_out[a * p->n_out];
+            fputs(" ->", f);
             for (uint8_t k = 0; k < p->n_out; k++) {
-                msg = (msg << learn_pop_width(p->out_terms[k])) | to[k];
+                fprintf(f, " %s", to[k] < names->out[k].var.n_terms ? names->out[k].term_name[to[k]] : "?");
             }
-            put_bits(f, cond, ib);
-            fputc(' ', f);
-            put_bits(f, msg, ob);
-            if (names != NULL && names->n_inputs == p->n_in && names->n_outputs == p->n_out) {
-                fputs("  #", f);
-                for (uint8_t k = 0; k < p->n_in; k++) {
-                    fprintf(f, " %s", names->in[k].term_name[ti[k]]);
-                }
-                fputs(" ->", f);
-                for (uint8_t k = 0; k < p->n_out; k++) {
-                    fprintf(f, " %s", to[k] < names->out[k].var.n_terms ? names->out[k].term_name[to[k]] : "?");
-                }
-            }
-            fputc('\n', f);
         }
-        fputs("end\n", f);
+        fputc('\n', f);
+    }
+    fputs("end\n", f);
+}
+
+int learn_pop_write(FILE *f, const learn_pop_t *p, const rb_block_t *names)
+{
+    write_lcs(f, p, names);
+    write_trainer(f, p);
+    if (p->best.have) {
+        write_best(f, p, names);
     }
     if (p->have_start) {
         fprintf(f, "episode_start  # the classifier system as episode %" PRIu32
@@ -677,10 +694,10 @@ static int rd_best(rd_t *r, learn_pop_t *p)
     return rd_kw(r, "end", 0, "");
 }
 
-static int rd_all(rd_t *r, learn_pop_t *p)
+/* The first lines: the format, the base and the shape of its rules. */
+static int rd_header(rd_t *r, learn_pop_t *p)
 {
-    uint32_t v;
-    int w = 0;
+    uint32_t v = 0;
     if (rd_u32(r, "fgctl-lcs", 1, 1, &v) != 0) {
         return -1;
     }
@@ -696,41 +713,47 @@ static int rd_all(rd_t *r, learn_pop_t *p)
     if (rd_next(r) != 0 || r->n_tok < 1 || strcmp(r->tok[0], "shape") != 0) {
         return r->n_tok == -1 ? -1 : rd_fail(r, "expected 'shape N_INPUTS TERMS... N_OUTPUTS TERMS...'");
     }
-    {
-        int k = 1;
-        char *end;
-        long ni = r->n_tok > k ? strtol(r->tok[k], &end, 10) : -1;
-        if (ni < 1 || ni > FZ_MAX_INPUTS || r->n_tok < k + (int)ni + 2) {
-            return rd_fail(r, "shape: expected N_INPUTS (1..%d), their term counts, N_OUTPUTS "
-                              "(1..%d) and theirs", FZ_MAX_INPUTS, FZ_MAX_OUTPUTS);
-        }
-        p->n_in = (uint8_t)ni;
-        k++;
-        for (int i = 0; i < ni; i++, k++) {
-            long t = strtol(r->tok[k], &end, 10);
-            if (*end != '\0' || t < 1 || t > FZ_MAX_TERMS) {
-                return rd_fail(r, "shape: term count '%s': expected 1..%d", r->tok[k], FZ_MAX_TERMS);
-            }
-            p->in_terms[i] = (uint8_t)t;
-        }
-        long no = strtol(r->tok[k], &end, 10);
-        if (*end != '\0' || no < 1 || no > FZ_MAX_OUTPUTS || r->n_tok != k + 1 + (int)no) {
-            return rd_fail(r, "shape: expected N_OUTPUTS (1..%d) and as many term counts",
-                           FZ_MAX_OUTPUTS);
-        }
-        p->n_out = (uint8_t)no;
-        k++;
-        for (int o = 0; o < no; o++, k++) {
-            long t = strtol(r->tok[k], &end, 10);
-            if (*end != '\0' || t < 1 || t > FZ_MAX_TERMS) {
-                return rd_fail(r, "shape: term count '%s': expected 1..%d", r->tok[k], FZ_MAX_TERMS);
-            }
-            p->out_terms[o] = (uint8_t)t;
-        }
-        if (n_bits(p->in_terms, p->n_in) > 32 || n_bits(p->out_terms, p->n_out) > 16) {
-            return rd_fail(r, "shape: more than 32 antecedent or 16 message bits");
-        }
+    int k = 1;
+    char *end;
+    long ni = r->n_tok > k ? strtol(r->tok[k], &end, 10) : -1;
+    if (ni < 1 || ni > FZ_MAX_INPUTS || r->n_tok < k + (int)ni + 2) {
+        return rd_fail(r, "shape: expected N_INPUTS (1..%d), their term counts, N_OUTPUTS "
+                          "(1..%d) and theirs", FZ_MAX_INPUTS, FZ_MAX_OUTPUTS);
     }
+    p->n_in = (uint8_t)ni;
+    k++;
+    for (int i = 0; i < ni; i++, k++) {
+        long t = strtol(r->tok[k], &end, 10);
+        if (*end != '\0' || t < 1 || t > FZ_MAX_TERMS) {
+            return rd_fail(r, "shape: term count '%s': expected 1..%d", r->tok[k], FZ_MAX_TERMS);
+        }
+        p->in_terms[i] = (uint8_t)t;
+    }
+    long no = strtol(r->tok[k], &end, 10);
+    if (*end != '\0' || no < 1 || no > FZ_MAX_OUTPUTS || r->n_tok != k + 1 + (int)no) {
+        return rd_fail(r, "shape: expected N_OUTPUTS (1..%d) and as many term counts",
+                       FZ_MAX_OUTPUTS);
+    }
+    p->n_out = (uint8_t)no;
+    k++;
+    for (int o = 0; o < no; o++, k++) {
+        long t = strtol(r->tok[k], &end, 10);
+        if (*end != '\0' || t < 1 || t > FZ_MAX_TERMS) {
+            return rd_fail(r, "shape: term count '%s': expected 1..%d", r->tok[k], FZ_MAX_TERMS);
+        }
+        p->out_terms[o] = (uint8_t)t;
+    }
+    if (n_bits(p->in_terms, p->n_in) > 32 || n_bits(p->out_terms, p->n_out) > 16) {
+        return rd_fail(r, "shape: more than 32 antecedent or 16 message bits");
+    }
+    return 0;
+}
+
+/* The classifier system's parameters and state (docs/lcs.md). */
+static int rd_lcs_def(rd_t *r, learn_pop_t *p)
+{
+    uint32_t v = 0;
+    int w = 0;
     lcs_def_t *d = &p->def.lcs;
     *d = lcs_default_def();
     if (rd_u32(r, "per_antecedent", 1, 65535, &v) != 0) {
@@ -770,7 +793,13 @@ static int rd_all(rd_t *r, learn_pop_t *p)
         rd_classifiers(r, p, &p->now) != 0) {
         return -1;
     }
+    return 0;
+}
 
+/* The trainer's section, and the best rules when a check has run. */
+static int rd_trainer(rd_t *r, learn_pop_t *p)
+{
+    uint32_t v = 0;
     learn_def_t *e = &p->def;
     uint64_t h;
     if (rd_u32(r, "trainer", 1, 1, &v) != 0 || rd_rest(r, "world", p->world, sizeof p->world) != 0) {
@@ -839,21 +868,36 @@ static int rd_all(rd_t *r, learn_pop_t *p)
     if (p->best.have && rd_best(r, p) != 0) {
         return -1;
     }
-    e->scratch = 1;
-    if (p->stats.episode_step > 0) {
-        if (rd_kw(r, "episode_start", 0, "(episode_step is not 0)") != 0 ||
-            rd_counters(r, &p->start) != 0 || rd_i64(r, "reward_q16", &p->start.reward) != 0 ||
-            rd_classifiers(r, p, &p->start) != 0) {
-            return -1;
-        }
-        if (p->start.n != p->now.n) {
-            return rd_fail(r, "episode_start has %u classifiers, expected %u like the population",
-                           (unsigned)p->start.n, (unsigned)p->now.n);
-        }
-        if (p->stats.steps < p->stats.episode_step) {
-            return rd_fail(r, "episode_step is more than total_steps");
-        }
-        p->have_start = 1;
+    return 0;
+}
+
+/* episode_start: the classifier system as the current episode began. */
+static int rd_start(rd_t *r, learn_pop_t *p)
+{
+    if (rd_kw(r, "episode_start", 0, "(episode_step is not 0)") != 0 ||
+        rd_counters(r, &p->start) != 0 || rd_i64(r, "reward_q16", &p->start.reward) != 0 ||
+        rd_classifiers(r, p, &p->start) != 0) {
+        return -1;
+    }
+    if (p->start.n != p->now.n) {
+        return rd_fail(r, "episode_start has %u classifiers, expected %u like the population",
+                       (unsigned)p->start.n, (unsigned)p->now.n);
+    }
+    if (p->stats.steps < p->stats.episode_step) {
+        return rd_fail(r, "episode_step is more than total_steps");
+    }
+    p->have_start = 1;
+    return 0;
+}
+
+static int rd_all(rd_t *r, learn_pop_t *p)
+{
+    if (rd_header(r, p) != 0 || rd_lcs_def(r, p) != 0 || rd_trainer(r, p) != 0) {
+        return -1;
+    }
+    p->def.scratch = 1;
+    if (p->stats.episode_step > 0 && rd_start(r, p) != 0) {
+        return -1;
     }
     if (rd_next(r) == 0) {
         return r->n_tok == -1 ? -1 : rd_fail(r, "'%s' after the end, expected nothing more", r->tok[0]);
