@@ -1,5 +1,5 @@
-/* learn_episode.c: one episode of one base in the training world (learn.h,
- * "one episode"): the start pose, the controller, the step's outcome for
+/* learn_episode.c: one episode of one base in the training world
+ * (learn_episode.h): the start pose, the controller, the step's outcome for
  * learn_reward, and a whole episode with fixed rules. Used by the
  * classifier learner (learn.c: its episodes and checks) and by
  * `./trainer pitt` (pitt.c). */

@@ -200,7 +200,7 @@ int pitt_rules_of(const learn_env_t *env, nav_base_t base, const pitt_shape_t *s
     return 0;
 }
 
-/* ---- episodes (learn.h's episode runner, the classifier learner's) ------------- */
+/* ---- episodes (learn_episode.h's runner, the classifier learner's) -------------- */
 
 struct pitt_ctx {
     learn_def_t ep;

@@ -9,7 +9,7 @@
  * classifier system learns. Its genes are n_ante * n_out bytes.
  *
  * Its fitness comes from E episodes with it driving (the selector fixed to
- * the learned base), the episodes of learn.h (the same world, start jitter,
+ * the learned base), learn_episode.h's episodes (the same world, start jitter,
  * time limit, reward learn_reward and success definition as the classifier
  * system's learner): every individual of a generation runs the same E
  * starts (common random numbers), new starts every generation (or the same
@@ -164,7 +164,7 @@ int pitt_rules_of(const learn_env_t *env, nav_base_t base, const pitt_shape_t *s
 int pitt_rules(const pitt_run_t *r, rb_file_t *out, char *err, size_t errlen);
 
 /* One episode of env with genes driving base: index numbers its start and
- * its simulation's seed (with seed). learn.h's episode runner
+ * its simulation's seed (with seed). learn_episode.h's episode runner
  * (learn_episode_run), the one the classifier learner's checks use, with
  * pitt's own simulation seeds. 0, 1 stopped, or -1 with err. */
 typedef struct pitt_ctx pitt_ctx_t;
