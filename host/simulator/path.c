@@ -636,6 +636,160 @@ static geom_vec unit_to(geom_vec from, geom_vec to)
     return u;
 }
 
+/* The search's nodes, 0 the start, 1 the goal, then the corners that are
+ * free and inside the bounds; best-first over them. */
+typedef struct {
+    node_t *nd;
+    int nn;
+    double *gs;   /* [nn]: the best distance found from the start */
+    int *parent;  /* [nn] */
+    char *closed; /* [nn] */
+    heap_t h;
+} search_t;
+
+/* The nodes: the start, the goal and every free corner of c within the
+ * bounds [b0, b1] (x and y alike). 0, or -1 out of memory. */
+static int search_nodes(search_t *q, const cspace_t *c, geom_vec s, geom_vec g, double bx0,
+                        double by0, double bx1, double by1)
+{
+#define IN_BOUNDS(p) ((p).x >= bx0 && (p).x <= bx1 && (p).y >= by0 && (p).y <= by1)
+    q->nd = malloc((size_t)(c->nv + 2) * sizeof *q->nd);
+    if (!q->nd) {
+        return -1;
+    }
+    node_t *nd = q->nd;
+    nd[0].p = s;
+    nd[1].p = g;
+    nd[0].corner = nd[1].corner = 0;
+    int nn = 2;
+    for (int i = 0; i < c->np; i++) {
+        const piece_t *p = &c->pc[i];
+        for (int k = 0; k < p->n; k++) {
+            geom_vec v = c->v[p->first + k];
+            if (!IN_BOUNDS(v) || inside_any(c, v, i)) {
+                continue;
+            }
+            node_t *e = &nd[nn++];
+            e->p = v;
+            e->da = unit_to(v, c->v[p->first + (k + p->n - 1) % p->n]);
+            e->db = unit_to(v, c->v[p->first + (k + 1) % p->n]);
+            e->corner = 1;
+        }
+    }
+#undef IN_BOUNDS
+    q->nn = nn;
+    return 0;
+}
+
+/* Relax the edges from node u (closed now): 0, or -1 out of memory. */
+static int search_expand(search_t *q, cspace_t *c, int u, geom_vec g)
+{
+    const node_t *nd = q->nd;
+    double *gs = q->gs;
+    geom_vec pu = nd[u].p, din = {0.0, 0.0};
+    double din2 = 0.0;
+    int check_taut = nd[u].corner && q->parent[u] >= 0;
+    if (check_taut) {
+        din.x = pu.x - nd[q->parent[u]].p.x;
+        din.y = pu.y - nd[q->parent[u]].p.y;
+        din2 = din.x * din.x + din.y * din.y;
+        check_taut = din2 > 1e-24;
+    }
+    for (int v = 1; v < q->nn; v++) {
+        if (q->closed[v]) {
+            continue;
+        }
+        geom_vec d = {nd[v].p.x - pu.x, nd[v].p.y - pu.y};
+        double dl2 = d.x * d.x + d.y * d.y;
+        int moves = dl2 > 1e-24;
+#ifndef PATH_NO_PRUNE /* -DPATH_NO_PRUNE: the full visibility graph, for checking */
+        /* cheap first: only taut edges can be on a shortest path */
+        if (moves && check_taut && !taut_at(&nd[u], din, din2, d, dl2)) {
+            continue;
+        }
+        if (moves && nd[v].corner && !tangent_at(&nd[v], d, dl2)) {
+            continue;
+        }
+#endif
+        double ng = gs[u] + sqrt(dl2);
+        if (ng >= gs[v] - 1e-12) {
+            continue;
+        }
+        double hv = hypot(g.x - nd[v].p.x, g.y - nd[v].p.y);
+        if (ng + hv >= gs[1] - 1e-12) {
+            continue; /* cannot beat the goal's best */
+        }
+        if (moves && !visible(c, pu, nd[v].p)) {
+            continue;
+        }
+        gs[v] = ng;
+        q->parent[v] = u;
+        if (heap_push(&q->h, ng + hv, v) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* Best-first from the start to the goal: PATH_OK, PATH_NONE or PATH_ERROR. */
+static int search_run(search_t *q, cspace_t *c, geom_vec s, geom_vec g)
+{
+    q->gs = malloc((size_t)q->nn * sizeof *q->gs);
+    q->parent = malloc((size_t)q->nn * sizeof *q->parent);
+    q->closed = calloc((size_t)q->nn, 1);
+    if (!q->gs || !q->parent || !q->closed) {
+        return PATH_ERROR;
+    }
+    for (int i = 0; i < q->nn; i++) {
+        q->gs[i] = INFINITY;
+        q->parent[i] = -1;
+    }
+    q->gs[0] = 0.0;
+    if (heap_push(&q->h, hypot(g.x - s.x, g.y - s.y), 0) != 0) {
+        return PATH_ERROR;
+    }
+    while (q->h.n > 0) {
+        heap_item it = heap_pop(&q->h);
+        int u = it.node;
+        if (q->closed[u]) {
+            continue;
+        }
+        q->closed[u] = 1;
+        last_stats.expanded++;
+        if (u == 1) {
+            return PATH_OK;
+        }
+        if (search_expand(q, c, u, g) != 0) {
+            return PATH_ERROR;
+        }
+    }
+    return PATH_NONE;
+}
+
+/* The path found: its length, its vertex count, its vertices (up to max_n). */
+static void search_path(const search_t *q, double *length, double *xy_out, int *n_out, int max_n)
+{
+    int cnt = 0;
+    for (int v = 1; v >= 0; v = q->parent[v]) {
+        cnt++;
+    }
+    if (length) {
+        *length = q->gs[1];
+    }
+    if (n_out) {
+        *n_out = cnt;
+    }
+    if (xy_out) {
+        int k = cnt - 1;
+        for (int v = 1; v >= 0; v = q->parent[v], k--) {
+            if (k < max_n) {
+                xy_out[2 * k] = q->nd[v].p.x;
+                xy_out[2 * k + 1] = q->nd[v].p.y;
+            }
+        }
+    }
+}
+
 int path_shortest(const world_t *w, double radius, double sx, double sy, double gx, double gy,
                   double *length, double *xy_out, int *n_out, int max_n)
 {
@@ -655,15 +809,13 @@ int path_shortest(const world_t *w, double radius, double sx, double sy, double 
     if (!IN_BOUNDS(s) || !IN_BOUNDS(g)) {
         return PATH_NONE;
     }
+#undef IN_BOUNDS
     cspace_t c;
     memset(&c, 0, sizeof c);
     build(&c, w, radius);
     int rc = PATH_ERROR;
-    node_t *nd = NULL;
-    double *gs = NULL;
-    int *parent = NULL;
-    char *closed = NULL;
-    heap_t h = {NULL, 0, 0};
+    search_t q;
+    memset(&q, 0, sizeof q);
     if (c.oom || build_grid(&c, w->width, w->height) != 0) {
         goto out;
     }
@@ -672,130 +824,21 @@ int path_shortest(const world_t *w, double radius, double sx, double sy, double 
         rc = PATH_NONE;
         goto out;
     }
-    /* nodes: 0 start, 1 goal, then the free corners */
-    nd = malloc((size_t)(c.nv + 2) * sizeof *nd);
-    if (!nd) {
+    if (search_nodes(&q, &c, s, g, bx0, by0, bx1, by1) != 0) {
         goto out;
     }
-    nd[0].p = s;
-    nd[1].p = g;
-    nd[0].corner = nd[1].corner = 0;
-    int nn = 2;
-    for (int i = 0; i < c.np; i++) {
-        const piece_t *p = &c.pc[i];
-        for (int k = 0; k < p->n; k++) {
-            geom_vec q = c.v[p->first + k];
-            if (!IN_BOUNDS(q) || inside_any(&c, q, i)) {
-                continue;
-            }
-            node_t *e = &nd[nn++];
-            e->p = q;
-            e->da = unit_to(q, c.v[p->first + (k + p->n - 1) % p->n]);
-            e->db = unit_to(q, c.v[p->first + (k + 1) % p->n]);
-            e->corner = 1;
-        }
-    }
-#undef IN_BOUNDS
-    last_stats.corners = nn - 2;
-    gs = malloc((size_t)nn * sizeof *gs);
-    parent = malloc((size_t)nn * sizeof *parent);
-    closed = calloc((size_t)nn, 1);
-    if (!gs || !parent || !closed) {
-        goto out;
-    }
-    for (int i = 0; i < nn; i++) {
-        gs[i] = INFINITY;
-        parent[i] = -1;
-    }
-    gs[0] = 0.0;
-    if (heap_push(&h, hypot(g.x - s.x, g.y - s.y), 0) != 0) {
-        goto out;
-    }
-    rc = PATH_NONE;
-    while (h.n > 0) {
-        heap_item it = heap_pop(&h);
-        int u = it.node;
-        if (closed[u]) {
-            continue;
-        }
-        closed[u] = 1;
-        last_stats.expanded++;
-        if (u == 1) {
-            rc = PATH_OK;
-            break;
-        }
-        geom_vec pu = nd[u].p, din = {0.0, 0.0};
-        double din2 = 0.0;
-        int check_taut = nd[u].corner && parent[u] >= 0;
-        if (check_taut) {
-            din.x = pu.x - nd[parent[u]].p.x;
-            din.y = pu.y - nd[parent[u]].p.y;
-            din2 = din.x * din.x + din.y * din.y;
-            check_taut = din2 > 1e-24;
-        }
-        for (int v = 1; v < nn; v++) {
-            if (closed[v]) {
-                continue;
-            }
-            geom_vec d = {nd[v].p.x - pu.x, nd[v].p.y - pu.y};
-            double dl2 = d.x * d.x + d.y * d.y;
-            int moves = dl2 > 1e-24;
-#ifndef PATH_NO_PRUNE /* -DPATH_NO_PRUNE: the full visibility graph, for checking */
-            /* cheap first: only taut edges can be on a shortest path */
-            if (moves && check_taut && !taut_at(&nd[u], din, din2, d, dl2)) {
-                continue;
-            }
-            if (moves && nd[v].corner && !tangent_at(&nd[v], d, dl2)) {
-                continue;
-            }
-#endif
-            double ng = gs[u] + sqrt(dl2);
-            if (ng >= gs[v] - 1e-12) {
-                continue;
-            }
-            double hv = hypot(g.x - nd[v].p.x, g.y - nd[v].p.y);
-            if (ng + hv >= gs[1] - 1e-12) {
-                continue; /* cannot beat the goal's best */
-            }
-            if (moves && !visible(&c, pu, nd[v].p)) {
-                continue;
-            }
-            gs[v] = ng;
-            parent[v] = u;
-            if (heap_push(&h, ng + hv, v) != 0) {
-                rc = PATH_ERROR;
-                goto out;
-            }
-        }
-    }
+    last_stats.corners = q.nn - 2;
+    rc = search_run(&q, &c, s, g);
     if (rc == PATH_OK) {
-        int cnt = 0;
-        for (int v = 1; v >= 0; v = parent[v]) {
-            cnt++;
-        }
-        if (length) {
-            *length = gs[1];
-        }
-        if (n_out) {
-            *n_out = cnt;
-        }
-        if (xy_out) {
-            int k = cnt - 1;
-            for (int v = 1; v >= 0; v = parent[v], k--) {
-                if (k < max_n) {
-                    xy_out[2 * k] = nd[v].p.x;
-                    xy_out[2 * k + 1] = nd[v].p.y;
-                }
-            }
-        }
+        search_path(&q, length, xy_out, n_out, max_n);
     }
 out:
     last_stats.segment_tests = c.tests;
-    free(h.a);
-    free(nd);
-    free(gs);
-    free(parent);
-    free(closed);
+    free(q.h.a);
+    free(q.nd);
+    free(q.gs);
+    free(q.parent);
+    free(q.closed);
     cspace_free(&c);
     return rc;
 }
