@@ -694,6 +694,21 @@ static int rd_best(rd_t *r, learn_pop_t *p)
     return rd_kw(r, "end", 0, "");
 }
 
+/* shape's n term counts from token *k on (moving *k past them), each
+ * 1..FZ_MAX_TERMS. */
+static int rd_term_counts(rd_t *r, int *k, long n, uint8_t *out)
+{
+    char *end;
+    for (long i = 0; i < n; i++, (*k)++) {
+        long t = strtol(r->tok[*k], &end, 10);
+        if (*end != '\0' || t < 1 || t > FZ_MAX_TERMS) {
+            return rd_fail(r, "shape: term count '%s': expected 1..%d", r->tok[*k], FZ_MAX_TERMS);
+        }
+        out[i] = (uint8_t)t;
+    }
+    return 0;
+}
+
 /* The first lines: the format, the base and the shape of its rules. */
 static int rd_header(rd_t *r, learn_pop_t *p)
 {
@@ -722,12 +737,8 @@ static int rd_header(rd_t *r, learn_pop_t *p)
     }
     p->n_in = (uint8_t)ni;
     k++;
-    for (int i = 0; i < ni; i++, k++) {
-        long t = strtol(r->tok[k], &end, 10);
-        if (*end != '\0' || t < 1 || t > FZ_MAX_TERMS) {
-            return rd_fail(r, "shape: term count '%s': expected 1..%d", r->tok[k], FZ_MAX_TERMS);
-        }
-        p->in_terms[i] = (uint8_t)t;
+    if (rd_term_counts(r, &k, ni, p->in_terms) != 0) {
+        return -1;
     }
     long no = strtol(r->tok[k], &end, 10);
     if (*end != '\0' || no < 1 || no > FZ_MAX_OUTPUTS || r->n_tok != k + 1 + (int)no) {
@@ -736,12 +747,8 @@ static int rd_header(rd_t *r, learn_pop_t *p)
     }
     p->n_out = (uint8_t)no;
     k++;
-    for (int o = 0; o < no; o++, k++) {
-        long t = strtol(r->tok[k], &end, 10);
-        if (*end != '\0' || t < 1 || t > FZ_MAX_TERMS) {
-            return rd_fail(r, "shape: term count '%s': expected 1..%d", r->tok[k], FZ_MAX_TERMS);
-        }
-        p->out_terms[o] = (uint8_t)t;
+    if (rd_term_counts(r, &k, no, p->out_terms) != 0) {
+        return -1;
     }
     if (n_bits(p->in_terms, p->n_in) > 32 || n_bits(p->out_terms, p->n_out) > 16) {
         return rd_fail(r, "shape: more than 32 antecedent or 16 message bits");

@@ -33,7 +33,6 @@ enum {
 /* A new run's setting: refused with --population (its file holds them). */
 #define RUN OPTAB_OWN
 
-static const optab_choice_t bases[] = {{"BG", NAV_BG}, {"BL", NAV_BL}, {"BR", NAV_BR}, {NULL, 0}};
 static const optab_choice_t learners[] = {{"paper", 0}, {"td", 1}, {NULL, 0}};
 static const optab_choice_t checks[] = {
     {"train", LEARN_CHECK_TRAIN}, {"val", LEARN_CHECK_VAL}, {"suite", LEARN_CHECK_SUITE}, {NULL, 0}};
@@ -129,7 +128,7 @@ static int set_stop_after(const char *prog, const char *opt, const char *arg, vo
 
 static const optab_row_t rows[] = {
     HEADING("What to learn:"),
-    {"base", 0, O_BASE, OPTAB_CHOICE, F(base), .choices = bases, .flags = RUN | OPTAB_FIRST,
+    {"base", 0, O_BASE, OPTAB_CHOICE, F(base), .choices = trainer_opt_bases, .flags = RUN | OPTAB_FIRST,
      .help = "the rule base (BG); it picks the training world"},
     {"world", 0, O_WORLD, OPTAB_SET, "FILE|NAME", F(world), .set = trainer_opt_world, .flags = RUN,
      .help = "training world (BG: the suite nav's train split, as\n"

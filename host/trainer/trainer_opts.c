@@ -15,6 +15,9 @@
 extern const char fgctl_default_fcl[];
 extern const unsigned long fgctl_default_fcl_len;
 
+const optab_choice_t trainer_opt_bases[] = {
+    {"BG", NAV_BG}, {"BL", NAV_BL}, {"BR", NAV_BR}, {NULL, 0}};
+
 int trainer_opt_world(const char *prog, const char *opt, const char *arg, void *vals,
                       const optab_row_t *row)
 {

@@ -16,15 +16,17 @@
 #include "host/rules/rb.h"
 #include "host/simulator/world.h"
 #include "host/trainer/learn.h"
+#include "host/trainer/trainer_optab.h"
 
 /* Option setters for trainer_optab.h's OPTAB_SET rows, storing the value
  * (const char *) in the row's field: --world (a world file, a built-in
  * name, gen-SEED, gen:A-B, suite:FAMILY,...) and a file name (not empty). */
-struct optab_row;
 int trainer_opt_world(const char *prog, const char *opt, const char *arg, void *vals,
-                      const struct optab_row *row);
+                      const optab_row_t *row);
 int trainer_opt_file(const char *prog, const char *opt, const char *arg, void *vals,
-                     const struct optab_row *row);
+                     const optab_row_t *row);
+/* --base's words: BG, BL, BR (an OPTAB_CHOICE row's choices). */
+extern const optab_choice_t trainer_opt_bases[];
 
 /* SIGINT and SIGTERM to on (a handler that only sets flags) while a run
  * goes on; trainer_release_signals puts the defaults back. */

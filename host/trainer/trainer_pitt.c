@@ -47,12 +47,11 @@ enum {
     O_TOURN, O_PX, O_PM, O_OUT, O_LOG, O_JOBS, O_QUIET, O_HELP
 };
 
-static const optab_choice_t bases[] = {{"BG", NAV_BG}, {"BL", NAV_BL}, {"BR", NAV_BR}, {NULL, 0}};
 
 #define F(f) OPTAB_FIELD(pitt_cli_t, f)
 
 static const optab_row_t rows[] = {
-    {"base", 0, O_BASE, OPTAB_CHOICE, F(base), .choices = bases,
+    {"base", 0, O_BASE, OPTAB_CHOICE, F(base), .choices = trainer_opt_bases,
      .help = "the rule base (BG); it picks the training world"},
     {"world", 0, O_WORLD, OPTAB_SET, "FILE|NAME", F(world), .set = trainer_opt_world,
      .help = "training world (train-bg, train-bl, train-br by base)\n"
