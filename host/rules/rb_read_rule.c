@@ -102,6 +102,108 @@ static int rb_proposition(rb_parser_t *p, rb_blockstate_t *st, int is_output, co
     return 0;
 }
 
+/* The antecedent after IF: propositions joined by AND into ri, up to THEN
+ * (IF ANY THEN: none). */
+static int rb_rule_if(rb_parser_t *p, rb_blockstate_t *st, uint8_t *ri, const char *label)
+{
+    const rb_block_t *b = st->b;
+    char d[64];
+    int first_line = p->tok.line;
+    char first[RB_NAME_MAX];
+    if (rb_unsupported(p) != 0 || rb_p_name(p, first, "an input name") != 0) {
+        return -1;
+    }
+    if (strcasecmp(first, "ANY") == 0 && rb_p_kw(p, "THEN")) {
+        return 0;
+    }
+    for (int have_first = 1;; have_first = 0) {
+        int vi, ti;
+        if (rb_proposition(p, st, 0, have_first ? first : NULL, first_line, &vi, &ti) != 0) {
+            return -1;
+        }
+        if (ri[vi] != FZ_ANY) {
+            return rb_p_fail(p, first_line, "input '%s' is tested twice in rule %s, expected each input at most once",
+                             b->in[vi].name, label);
+        }
+        ri[vi] = (uint8_t)ti;
+        if (rb_p_kw(p, "AND")) {
+            if (rb_p_next(p) != 0) {
+                return -1;
+            }
+            first_line = p->tok.line;
+            continue;
+        }
+        if (rb_p_kw(p, "THEN")) {
+            return 0;
+        }
+        if (rb_unsupported(p) != 0) {
+            return -1;
+        }
+        return rb_p_fail(p, p->tok.line, "expected AND or THEN in rule %s, found %s", label,
+                         rb_p_desc(p, d, sizeof d));
+    }
+}
+
+/* The consequent after THEN: propositions joined by ',' or AND into ro, up
+ * to WITH or ';' (THEN NONE: none). */
+static int rb_rule_then(rb_parser_t *p, rb_blockstate_t *st, uint8_t *ro, const char *label)
+{
+    const rb_block_t *b = st->b;
+    char d[64];
+    int first_line = p->tok.line;
+    char first[RB_NAME_MAX];
+    if (rb_unsupported(p) != 0 || rb_p_name(p, first, "an output name") != 0) {
+        return -1;
+    }
+    if (strcasecmp(first, "NONE") == 0 && (p->tok.type == RB_T_SEMI || rb_p_kw(p, "WITH"))) {
+        return 0;
+    }
+    for (int have_first = 1;; have_first = 0) {
+        int vo, to;
+        if (rb_proposition(p, st, 1, have_first ? first : NULL, first_line, &vo, &to) != 0) {
+            return -1;
+        }
+        if (ro[vo] != FZ_NONE) {
+            return rb_p_fail(p, first_line, "output '%s' is concluded twice in rule %s, expected each output at most once",
+                             b->out[vo].name, label);
+        }
+        ro[vo] = (uint8_t)to;
+        if (p->tok.type == RB_T_COMMA || rb_p_kw(p, "AND")) {
+            if (rb_p_next(p) != 0) {
+                return -1;
+            }
+            first_line = p->tok.line;
+            continue;
+        }
+        if (p->tok.type == RB_T_SEMI || rb_p_kw(p, "WITH")) {
+            return 0;
+        }
+        if (rb_unsupported(p) != 0) {
+            return -1;
+        }
+        return rb_p_fail(p, p->prev_line, "expected ',', WITH or ';' in rule %s, found %s", label,
+                         rb_p_desc(p, d, sizeof d));
+    }
+}
+
+/* WITH w (0 <= w <= 1), or the weight 1. */
+static int rb_rule_weight(rb_parser_t *p, const char *label, fx_q15_t *w)
+{
+    *w = FX_Q15_ONE;
+    if (rb_p_kw(p, "WITH")) {
+        int wl = p->tok.line;
+        double x;
+        if (rb_p_next(p) != 0 || rb_p_number(p, &x, "the rule weight") != 0) {
+            return -1;
+        }
+        if (rb_q15_from_double(x, w) != 0) {
+            return rb_p_fail(p, wl, "rule weight %g in rule %s is out of range, expected 0 <= w <= 1",
+                             x, label);
+        }
+    }
+    return 0;
+}
+
 static int rb_parse_rule(rb_parser_t *p, rb_blockstate_t *st)
 {
     rb_block_t *b = st->b;
@@ -129,96 +231,13 @@ static int rb_parse_rule(rb_parser_t *p, rb_blockstate_t *st)
     uint8_t *ro = &b->rule_out[(size_t)b->n_rules * b->n_outputs];
     memset(ri, FZ_ANY, b->n_inputs);
     memset(ro, FZ_NONE, b->n_outputs);
-    if (rb_p_expect_kw(p, "IF", "after 'RULE n :'") != 0) {
+    if (rb_p_expect_kw(p, "IF", "after 'RULE n :'") != 0 || rb_rule_if(p, st, ri, label) != 0) {
         return -1;
     }
-    /* IF ANY THEN: no antecedent. */
-    int first_line = p->tok.line;
-    char first[RB_NAME_MAX];
-    if (rb_unsupported(p) != 0 || rb_p_name(p, first, "an input name") != 0) {
-        return -1;
-    }
-    int have_first = 1;
-    if (!(strcasecmp(first, "ANY") == 0 && rb_p_kw(p, "THEN"))) {
-        for (;;) {
-            int vi, ti;
-            if (rb_proposition(p, st, 0, have_first ? first : NULL, first_line, &vi, &ti) != 0) {
-                return -1;
-            }
-            have_first = 0;
-            if (ri[vi] != FZ_ANY) {
-                return rb_p_fail(p, first_line, "input '%s' is tested twice in rule %s, expected each input at most once",
-                                 b->in[vi].name, label);
-            }
-            ri[vi] = (uint8_t)ti;
-            if (rb_p_kw(p, "AND")) {
-                if (rb_p_next(p) != 0) {
-                    return -1;
-                }
-                first_line = p->tok.line;
-                continue;
-            }
-            if (rb_p_kw(p, "THEN")) {
-                break;
-            }
-            if (rb_unsupported(p) != 0) {
-                return -1;
-            }
-            return rb_p_fail(p, p->tok.line, "expected AND or THEN in rule %s, found %s", label,
-                             rb_p_desc(p, d, sizeof d));
-        }
-    }
-    if (rb_p_next(p) != 0) { /* THEN */
-        return -1;
-    }
-    first_line = p->tok.line;
-    if (rb_unsupported(p) != 0 || rb_p_name(p, first, "an output name") != 0) {
-        return -1;
-    }
-    have_first = 1;
-    if (!(strcasecmp(first, "NONE") == 0 &&
-          (p->tok.type == RB_T_SEMI || rb_p_kw(p, "WITH")))) {
-        for (;;) {
-            int vo, to;
-            if (rb_proposition(p, st, 1, have_first ? first : NULL, first_line, &vo, &to) != 0) {
-                return -1;
-            }
-            have_first = 0;
-            if (ro[vo] != FZ_NONE) {
-                return rb_p_fail(p, first_line, "output '%s' is concluded twice in rule %s, expected each output at most once",
-                                 b->out[vo].name, label);
-            }
-            ro[vo] = (uint8_t)to;
-            if (p->tok.type == RB_T_COMMA || rb_p_kw(p, "AND")) {
-                if (rb_p_next(p) != 0) {
-                    return -1;
-                }
-                first_line = p->tok.line;
-                continue;
-            }
-            if (p->tok.type == RB_T_SEMI || rb_p_kw(p, "WITH")) {
-                break;
-            }
-            if (rb_unsupported(p) != 0) {
-                return -1;
-            }
-            return rb_p_fail(p, p->prev_line, "expected ',', WITH or ';' in rule %s, found %s", label,
-                             rb_p_desc(p, d, sizeof d));
-        }
-    }
-    fx_q15_t w = FX_Q15_ONE;
-    if (rb_p_kw(p, "WITH")) {
-        int wl = p->tok.line;
-        double x;
-        if (rb_p_next(p) != 0 || rb_p_number(p, &x, "the rule weight") != 0) {
-            return -1;
-        }
-        if (rb_q15_from_double(x, &w) != 0) {
-            return rb_p_fail(p, wl, "rule weight %g in rule %s is out of range, expected 0 <= w <= 1",
-                             x, label);
-        }
-    }
-    if (rb_p_expect(p, RB_T_SEMI, "';'", "at the end of the rule") != 0) {
+    fx_q15_t w;
+    if (rb_p_next(p) != 0 /* THEN */ || rb_rule_then(p, st, ro, label) != 0 ||
+        rb_rule_weight(p, label, &w) != 0 ||
+        rb_p_expect(p, RB_T_SEMI, "';'", "at the end of the rule") != 0) {
         return -1;
     }
     b->rule_weight[b->n_rules] = w;
