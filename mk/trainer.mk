@@ -35,6 +35,9 @@ BINS += trainer
 
 TESTS += tests/e2e/trainer_cli.sh tests/e2e/learned_rules.sh tests/e2e/suite_eval.sh \
          tests/e2e/guard.sh tests/e2e/revise_rules.sh tests/e2e/leave.sh
+# The style's structure rules (tools/code-structure) where they hold: no
+# function over 120 lines, no include or call cycle within a folder.
+TESTS += tests/e2e/code_structure.sh
 
 # ---- learning (host/trainer/learn*.c, docs/trainer.md) ----
 # Unit tests (cmocka, sanitizers): the reward, start poses, determinism,

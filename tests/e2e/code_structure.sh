@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# tests/e2e/code_structure.sh: the style's structure rules where they hold
+# (tools/code-structure: no function over 120 lines, no include or call
+# cycle between the files of a folder), on the built objects. Other
+# folders join the list as they are brought in line (docs/trainer.md,
+# "The code's structure").
+set -u
+cd "$(dirname "$0")/../.."
+exec tools/code-structure host/trainer host/rules host/io lcm \
+  firmware/fixed firmware/fuzzy firmware/nav firmware/lcs
