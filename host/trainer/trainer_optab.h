@@ -24,7 +24,7 @@ typedef enum {
     OPTAB_HEADING, /* no option: name is a heading of --help */
     OPTAB_HELP,    /* --help: optab_parse stops with OPTAB_HELP_ASKED */
     OPTAB_GIVEN,   /* no field: only given[] says it was there */
-    OPTAB_FLAG,    /* no value; the field (an integer) := lo */
+    OPTAB_FLAG,    /* no value; the field (an integer) := value */
     OPTAB_STR,     /* the field (const char *) := the value, as it is */
     OPTAB_COUNT,   /* a whole number from lo to hi (an unsigned field of any width) */
     OPTAB_NUM,     /* a finite number from lo to hi (double) */
