@@ -1,5 +1,6 @@
 /* learn.c: a learning run: episodes in the simulator with the classifier
  * system in the control loop (learn.h, docs/trainer.md). */
+#include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,6 +40,9 @@ struct learn_run {
     learn_stats_t st;
     learn_progress_t prog;
     FILE *log;          /* the learning log (learn_set_log), or NULL */
+    FILE *check_log;    /* the check log (learn_set_check_log), or NULL */
+    double (*now)(void);/* its clock, and the time its seconds count from */
+    double check_t0;
     uint64_t ep_steps0; /* st.steps as the current episode began */
     char err[512];
 };
@@ -212,16 +216,25 @@ uint32_t learn_check_runs(const learn_def_t *def)
     return def->check_episodes * (def->check == LEARN_CHECK_TRAIN ? 1u : n);
 }
 
-/* A check's reward for the whole controller's figures res. */
-static int64_t check_reward(const eval_result_t *res)
+/* One check's figures: what chooses the rules kept, and the check log's row. */
+typedef struct {
+    uint32_t runs, successes, collisions;
+    int64_t reward;
+} check_fig_t;
+
+/* Add the whole controller's figures res to a check's, with its reward. */
+static void check_add(check_fig_t *fig, const eval_result_t *res)
 {
-    return -((int64_t)res->collisions * LEARN_VAL_COLLISION +
-             llround(res->time_s * res->successes * 1000.0));
+    fig->runs += (uint32_t)res->runs;
+    fig->successes += (uint32_t)res->successes;
+    fig->collisions += (uint32_t)res->collisions;
+    fig->reward -= (int64_t)res->collisions * LEARN_VAL_COLLISION +
+                   llround(res->time_s * res->successes * 1000.0);
 }
 
 /* The suite check (LEARN_CHECK_SUITE): cr on validation worlds
  * LEARN_EVAL_WORLDS + 1 .. + check_episodes of the base's families. */
-static int suite_check(learn_run_t *r, const ctl_rules_t *cr, uint32_t *succ, int64_t *reward)
+static int suite_check(learn_run_t *r, const ctl_rules_t *cr, check_fig_t *fig)
 {
     suite_def nav;
     eval_suite_opts_t so;
@@ -239,8 +252,9 @@ static int suite_check(learn_run_t *r, const ctl_rules_t *cr, uint32_t *succ, in
         return -1;
     }
     int rc = eval_suite(&so, &o, cr, res, r->err, sizeof r->err);
-    *succ = rc == 0 ? (uint32_t)res->overall.successes : 0u;
-    *reward = rc == 0 ? check_reward(&res->overall) : 0;
+    if (rc == 0) {
+        check_add(fig, &res->overall);
+    }
     free(res);
     return rc == 0 ? 0 : -1;
 }
@@ -251,7 +265,7 @@ static int suite_check(learn_run_t *r, const ctl_rules_t *cr, uint32_t *succ, in
  * world, or the suite check (suite_check). Successes count; the reward that breaks ties is minus the runs with a
  * collision, then minus the total time to the goal (ms), so that of rules
  * that succeed as often the safer, then the faster, are kept. */
-static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
+static int val_check(learn_run_t *r, check_fig_t *fig)
 {
     ctl_rules_t cr;
     if (ctl_rules_from_file(r->env->rules, r->env->rules_spec, &cr, r->err, sizeof r->err) != 0) {
@@ -259,13 +273,11 @@ static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
     }
     cr.base[r->def.base] = &r->check.engine;
     if (r->def.check == LEARN_CHECK_SUITE) {
-        return suite_check(r, &cr, succ, reward);
+        return suite_check(r, &cr, fig);
     }
     eval_opts_t o = eval_default_opts();
     o.seeds = (int)r->def.check_episodes;
     o.control_dt = r->def.control_dt;
-    *succ = 0;
-    *reward = 0;
     for (int i = 0; world_builtin_val_names[i] != NULL; i++) {
         world_t w;
         world_init(&w);
@@ -278,8 +290,7 @@ static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
         if (rc != 0) {
             return -1;
         }
-        *succ += (uint32_t)res.successes;
-        *reward += check_reward(&res);
+        check_add(fig, &res);
     }
     return 0;
 }
@@ -296,15 +307,22 @@ int learn_check_beats(const learn_def_t *def, uint32_t succ, int64_t reward,
     return reward > best->reward || (reward == best->reward && succ > best->successes);
 }
 
-/* Keep the rules just checked when they beat the best so far. */
-static void keep_if_better(learn_run_t *r, uint32_t succ, int64_t reward)
+/* Keep the rules just checked when they beat the best so far; the check
+ * log's row. */
+static void keep_if_better(learn_run_t *r, const check_fig_t *fig)
 {
-    if (learn_check_beats(&r->def, succ, reward, &r->best)) {
+    int kept = learn_check_beats(&r->def, fig->successes, fig->reward, &r->best);
+    if (kept) {
         r->best.have = 1;
         r->best.episode = r->st.episode;
-        r->best.successes = succ;
-        r->best.reward = reward;
+        r->best.successes = fig->successes;
+        r->best.reward = fig->reward;
         memcpy(r->best.rule_out, r->check_out, (size_t)r->lcs.n_ante * r->lcs.out.n_fields);
+    }
+    if (r->check_log != NULL) {
+        fprintf(r->check_log, "%u\t%llu\t%.3f\t%u\t%u\t%u\t%d\n", (unsigned)r->st.episode,
+                (unsigned long long)r->st.steps, r->now() - r->check_t0, (unsigned)fig->runs,
+                (unsigned)fig->successes, (unsigned)fig->collisions, kept);
     }
 }
 
@@ -318,20 +336,17 @@ static int run_check(learn_run_t *r)
         snprintf(r->err, sizeof r->err, "the classifier system: %s", lcs_status_str(ls));
         return -1;
     }
+    check_fig_t fig = {0};
     if (r->def.check != LEARN_CHECK_TRAIN) {
-        uint32_t succ = 0;
-        int64_t reward = 0;
-        if (val_check(r, &succ, &reward) != 0) {
+        if (val_check(r, &fig) != 0) {
             return -1;
         }
-        keep_if_better(r, succ, reward);
+        keep_if_better(r, &fig);
         return 0;
     }
     nav_def_t nd = r->nav;
     nd.base[r->def.base] = &r->check.engine;
     learn_episode_t e = {.env = r->env, .def = &r->def, .nav = &nd, .scratch = &r->scratch};
-    uint32_t succ = 0;
-    int64_t reward = 0;
     for (uint32_t j = 0; j < r->def.check_episodes; j++) {
         uint32_t index = LEARN_CHECK_INDEX + j;
         learn_episode_result_t res;
@@ -339,10 +354,12 @@ static int run_check(learn_run_t *r)
                               r->err, sizeof r->err) != 0) {
             return -1;
         }
-        succ += res.success ? 1u : 0u;
-        reward += res.reward;
+        fig.runs++;
+        fig.successes += res.success ? 1u : 0u;
+        fig.collisions += res.collision ? 1u : 0u;
+        fig.reward += res.reward;
     }
-    keep_if_better(r, succ, reward);
+    keep_if_better(r, &fig);
     return 0;
 }
 
@@ -358,6 +375,14 @@ static void episode_begin_snapshot(learn_run_t *r)
 void learn_set_log(learn_run_t *r, FILE *f)
 {
     r->log = f;
+}
+
+void learn_set_check_log(learn_run_t *r, FILE *f, double (*now)(void), double t0)
+{
+    assert(f == NULL || now != NULL);
+    r->check_log = f;
+    r->now = now;
+    r->check_t0 = t0;
 }
 
 /* The learning episode ended: the figures, and the check when it is due. */

@@ -109,6 +109,15 @@ fx_q16_t learn_mean_strength(const learn_run_t *r);
  * classifier strength at its end. Tab-separated. NULL: no log. */
 #define LEARN_LOG_HEADER "episode\tsteps\treward\tsuccess\tcollision\tmean_strength\n"
 void learn_set_log(learn_run_t *r, FILE *f);
+/* The check log: from now on, one row per check is written to f (the
+ * caller writes LEARN_CHECK_LOG_HEADER first and closes f): the episodes
+ * learned, the control steps learned, the seconds since t0 on the caller's
+ * clock now() (the one figure that is not reproducible), the check's runs,
+ * successes and runs with a collision, and kept (1: these rules are the
+ * best checked so far). A --check suite or --check val log is a learning
+ * curve measured on validation worlds. NULL: no log. */
+#define LEARN_CHECK_LOG_HEADER "episode\tsteps\tseconds\truns\tsuccesses\tcollisions\tkept\n"
+void learn_set_check_log(learn_run_t *r, FILE *f, double (*now)(void), double t0);
 /* Set the run's length (a resumed run may be extended). */
 void learn_set_episodes(learn_run_t *r, uint32_t episodes);
 

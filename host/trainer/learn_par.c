@@ -84,25 +84,26 @@ typedef struct {
     FILE *f;
 } job_log_t;
 
-static int log_open(learn_batch_t *b, int i, job_log_t *lg, char *err, size_t errlen)
+static int log_open(const learn_batch_t *b, int i, const char *path, const char *header,
+                    job_log_t *lg, char *err, size_t errlen)
 {
     lg->w = NULL;
     lg->f = NULL;
-    if (b->log_path == NULL) {
+    if (path == NULL) {
         return 0;
     }
     char name[4200];
     if (b->n_jobs > 1) {
-        snprintf(name, sizeof name, "%s.%u", b->log_path, (unsigned)b->jobs[i].seed);
+        snprintf(name, sizeof name, "%s.%u", path, (unsigned)b->jobs[i].seed);
     } else {
-        snprintf(name, sizeof name, "%s", b->log_path);
+        snprintf(name, sizeof name, "%s", path);
     }
     lg->w = aw_open(name, err, errlen);
     if (lg->w == NULL) {
         return -1;
     }
     lg->f = aw_file(lg->w);
-    fputs(LEARN_LOG_HEADER, lg->f);
+    fputs(header, lg->f);
     return 0;
 }
 
@@ -133,14 +134,23 @@ static void one_job(learn_batch_t *b, int i)
         j->failed = 1;
         return;
     }
-    job_log_t lg;
-    if (log_open(b, i, &lg, j->err, sizeof j->err) != 0) {
+    job_log_t lg, cl;
+    if (log_open(b, i, b->log_path, LEARN_LOG_HEADER, &lg, j->err, sizeof j->err) != 0) {
+        j->failed = 1;
+        return;
+    }
+    if (log_open(b, i, b->check_log_path, LEARN_CHECK_LOG_HEADER, &cl, j->err,
+                 sizeof j->err) != 0) {
+        if (lg.w != NULL) {
+            aw_abort(lg.w);
+        }
         j->failed = 1;
         return;
     }
     atomic_store(&j->started, 1);
     learn_run_t *r = j->run;
     learn_set_log(r, lg.f);
+    learn_set_check_log(r, cl.f, learn_now, t0);
     const learn_stats_t *st = learn_stats(r);
     j->end = LEARN_FINISHED;
     for (;;) {
@@ -167,7 +177,11 @@ static void one_job(learn_batch_t *b, int i)
     }
     learn_publish(r); /* the progress line reads the published figures */
     learn_set_log(r, NULL);
+    learn_set_check_log(r, NULL, NULL, 0);
     if (log_close(&lg, j->failed ? NULL : j->err, j->failed ? 0 : sizeof j->err) != 0) {
+        j->failed = 1;
+    }
+    if (log_close(&cl, j->failed ? NULL : j->err, j->failed ? 0 : sizeof j->err) != 0) {
         j->failed = 1;
     }
     j->wall_s = learn_now() - t0;

@@ -60,6 +60,9 @@ typedef struct {
      * renamed to LOG when it ends (finished, stopped or failed); with more
      * than one job, job i's is LOG.SEED. NULL: none. */
     const char *log_path;
+    /* The check log (learn_set_check_log), the same way: CHECK_LOG, or
+     * CHECK_LOG.SEED. NULL: none. */
+    const char *check_log_path;
     /* Where a checkpoint of run i goes (save_every), or NULL. */
     int (*checkpoint)(void *user, int i, learn_run_t *run);
     void *user;

@@ -309,6 +309,7 @@ static int run_batch(learn_cmd_t *s)
     b->stop_after_steps = s->cli.stop_after;
     b->save_every = (uint32_t)s->cli.save_every;
     b->log_path = s->cli.log;
+    b->check_log_path = s->cli.check_log;
     s->ck = (ckpt_t){&s->names, b};
     b->checkpoint = checkpoint;
     b->user = &s->ck;

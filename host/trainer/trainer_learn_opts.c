@@ -26,7 +26,7 @@ enum {
     O_NO_PROGRESS, O_MARGIN, O_RUNS, O_KEEP, O_CHECK_EVERY, O_CHECK_EPISODES, O_CHECK,
     O_KEEP_LAST, O_SHAPING, O_DISCOUNT, O_LEARNER, O_COMBINE,
     /* the rest */
-    O_INIT, O_OUT, O_LOG, O_JOBS, O_QUIET, O_HELP, O_POP_IN, O_EPISODES, O_POP_OUT,
+    O_INIT, O_OUT, O_LOG, O_CHECK_LOG, O_JOBS, O_QUIET, O_HELP, O_POP_IN, O_EPISODES, O_POP_OUT,
     O_EVAL_SEEDS, O_SUITE, O_SELF_PLAY, O_SAVE_EVERY, O_STOP_AFTER, O_N_IDS
 };
 
@@ -283,6 +283,11 @@ static const optab_row_t rows[] = {
              "episode steps reward success collision mean_strength\n"
              "(FILE.tmp while learning, FILE at the end or on a\n"
              "signal; with --runs, FILE.SEED for each run)"},
+    {"check-log", 0, O_CHECK_LOG, OPTAB_SET, "FILE", F(check_log), .set = trainer_opt_file,
+     .help = "a learning curve, one tab-separated row per check:\n"
+             "episode steps seconds runs successes collisions kept\n"
+             "(--check suite: measured on validation worlds; written\n"
+             "as --log is)"},
     {"stop-after", 0, O_STOP_AFTER, OPTAB_SET, "N", .set = set_stop_after,
      .help = "stop after N steps in all, as on a signal"},
     {"quiet", 0, O_QUIET, OPTAB_FLAG, F(quiet), .value = 1, .help = "no progress line"},
@@ -367,7 +372,7 @@ static int check_noise_and_resume(learn_cli_t *c)
         if (r != NULL && (r->flags & RUN) && c->given[id]) {
             fprintf(stderr, "trainer: --%s with --population: the population file holds the "
                             "run's settings; expected only --episodes, --init, --out, --pop, "
-                            "--eval-seeds, --save-every, --stop-after, --jobs, --log, "
+                            "--eval-seeds, --save-every, --stop-after, --jobs, --log, --check-log, "
                             "--quiet\n",
                     r->name);
             return -1;

@@ -17,7 +17,7 @@ typedef struct {
     int td;                  /* --learner td */
     const char *world;       /* --world, or --suite's families (NULL: the base's) */
     const char *suite;       /* --suite (BG: nav when neither it nor --world is given) */
-    const char *robot, *init, *out, *log, *pop_in, *pop_out;
+    const char *robot, *init, *out, *log, *check_log, *pop_in, *pop_out;
     unsigned long long seed, jobs, runs, eval_seeds, save_every, stop_after;
     double sigma;            /* --sigma (-1: not given) */
     int keep, scratch, vote, quiet;

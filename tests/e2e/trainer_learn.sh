@@ -222,6 +222,35 @@ $T --episodes 2 --seed 9 $Q -o "$tmp/lx.fcl" --log "$tmp/nodir/l.tsv" >/dev/null
 check "--log into a missing directory: exit 3" "$(is $rc 3)"
 grep -q "$tmp/nodir/l.tsv" "$tmp/err"; check "--log: the failure names the file" $?
 
+# ---- --check-log: one row per check (a learning curve on validation worlds) ----
+$T --episodes 5 --check-every 2 --check-episodes 1 --time-limit 20 --seed 3 --eval-seeds 0 \
+   -o "$tmp/cl.fcl" --check-log "$tmp/cl.tsv" >"$tmp/cl.out" 2>/dev/null
+check "--check-log: exit 0" $?
+check "--check-log: the header" \
+  "$(is "$(head -n 1 "$tmp/cl.tsv")" "$(printf 'episode\tsteps\tseconds\truns\tsuccesses\tcollisions\tkept')")"
+check "--check-log: a row per check (episodes 2, 4 and the last, 5)" \
+  "$(is "$(awk -F'\t' 'NR>1{printf "%s ", $1}' "$tmp/cl.tsv")" "2 4 5 ")"
+awk -F'\t' 'NR>1 { if (NF != 7 || $2 !~ /^[0-9]+$/ || $3 !~ /^[0-9]+\.[0-9]+$/ || $4 != 5 ||
+    $5 > $4 || $6 > $4 || $7 !~ /^[01]$/ || $2 <= last) bad = 1; last = $2 }
+    NR == 2 && $7 != 1 { bad = 1 } END { exit bad }' "$tmp/cl.tsv"
+check "--check-log: every row parses (5 runs: one world of each BG family; the first kept)" $?
+best=$(sed -n 's/.*best checked: after episode \([0-9]*\), \([0-9]*\) of \([0-9]*\) runs.*/\1 \2 \3/p' "$tmp/cl.out")
+check "--check-log: its last kept row is the check the summary names" \
+  "$(is "$(awk -F'\t' 'NR>1 && $7==1 {r=$1" "$5" "$4} END{print r}' "$tmp/cl.tsv")" "$best")"
+check "--check-log: the last row's steps are the run's" \
+  "$(is "$(tail -n 1 "$tmp/cl.tsv" | cut -f2)" "$(awk '$1=="total_steps"{print $2}' "$tmp/cl.pop")")"
+$T --episodes 5 --check-every 2 --check-episodes 1 --time-limit 20 --seed 3 --eval-seeds 0 \
+   --quiet -o "$tmp/cl2.fcl" >/dev/null 2>&1
+cmp -s "$tmp/cl.fcl" "$tmp/cl2.fcl" && cmp -s "$tmp/cl.pop" "$tmp/cl2.pop"
+check "--check-log changes nothing learned" $?
+$T --base BL --episodes 4 --check-every 2 --check-episodes 3 --time-limit 20 --seed 3 $Q \
+   --runs 2 --jobs 2 -o "$tmp/cb.fcl" --check-log "$tmp/cb.tsv" >/dev/null 2>&1
+check "--check-log --runs 2: FILE.S for each seed, train checks of 3 runs" \
+  "$(is "$(cat "$tmp/cb.tsv.3" "$tmp/cb.tsv.4" | awk -F'\t' '$1!="episode"{printf "%s/%s ", $1, $4}')" "2/3 4/3 2/3 4/3 ")"
+$T --episodes 2 --seed 9 $Q -o "$tmp/cx.fcl" --check-log "$tmp/nodir/c.tsv" >/dev/null 2>"$tmp/err"; rc=$?
+check "--check-log into a missing directory: exit 3, the file named" \
+  "$([ $rc = 3 ] && grep -q "$tmp/nodir/c.tsv" "$tmp/err"; echo $?)"
+
 # ---- parallel runs ----
 $T --runs 2 --jobs 2 --episodes 3 --time-limit 20 --seed 4 --eval-seeds 1 --keep-runs --quiet \
    -o "$tmp/p.fcl" >"$tmp/p.out" 2>"$tmp/err"; rc=$?
