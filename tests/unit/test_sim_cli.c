@@ -72,6 +72,54 @@ static void test_help_and_usage(void **state)
     assert_int_equal(sim("--list-worlds extra"), 2);
 }
 
+/* The subcommands parse with getopt_long and host/io/num.h: one message
+ * shape, exit 2 for every bad option or value. ARGS may use %s for the
+ * temporary directory. */
+static const struct {
+    const char *args;
+    int code;
+    const char *says; /* in the output, or NULL */
+} option_cases[] = {
+    {"run --world open --steps x", 2, "sim: run: --steps 'x' is not a number; expected 1..100000000"},
+    {"run --world open --steps 0", 2, "sim: run: --steps '0' is out of range"},
+    {"run --world open --seed 0x10", 2, "--seed '0x10' is not a number"}, /* decimal only */
+    {"run --world open --dt 2", 2, "--dt '2' is out of range; expected 0.001..1 seconds"},
+    {"run --world open --frame-every 0", 2, "--frame-every '0' is out of range"},
+    {"run --world", 2, "sim: run: --world needs a value"},
+    {"run --world open --bogus 1", 2, "sim: run: unknown option '--bogus'"},
+    {"run --world open stray", 2, "sim: run: unexpected 'stray'"},
+    /* The spellings getopt_long adds: --opt=value, options in any order. */
+    {"run --steps=5 --world=open --seed=2 --dt 0.05", 0, "world open, seed 2, 5 steps of 0.05 s"},
+    {"png --world open -o %s/a.png --px-per-m 0", 2, "sim: png: --px-per-m '0' is out of range"},
+    {"png --world open --radius -1 -o %s/a.png", 2, "sim: png: --radius '-1' is out of range"},
+    {"png --world open -o", 2, "sim: png: -o needs a value"},
+    {"png --no-paths --output %s/a.png --world open", 0, NULL},
+    {"--write-world open -o", 2, "sim: write-world: -o needs a value"},
+    {"--write-world -x open", 2, "sim: write-world: unknown option '-x'"},
+    {"--write-world open extra", 2, "one world at a time (got 'extra' too)"},
+    {"--write-world -o %s/o.world open", 0, NULL},
+    {"--check-world %s/o.world", 0, NULL},
+    {"serve --world open --rate 0", 2, "sim: serve: --rate '0' is out of range; expected 0.1..1000 Hz"},
+    {"serve --world open --max-time 0", 2, "sim: serve: --max-time '0' is out of range"},
+    {"serve --world open --seed -1", 2, "sim: serve: --seed '-1' is not a number"},
+    {"serve --world open --timeout", 2, "sim: serve: --timeout needs a value"},
+    {"serve --world open stray", 2, "sim: serve: unexpected 'stray'"},
+};
+
+static void test_options(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < sizeof option_cases / sizeof option_cases[0]; i++) {
+        int code = sim(option_cases[i].args, dir);
+        if (code != option_cases[i].code ||
+            (option_cases[i].says != NULL && strstr(out, option_cases[i].says) == NULL)) {
+            fail_msg("sim %s: exit %d, expected %d and \"%s\"; said: %s", option_cases[i].args,
+                     code, option_cases[i].code, option_cases[i].says ? option_cases[i].says : "",
+                     out);
+        }
+    }
+}
+
 static void test_list_write_check(void **state)
 {
     (void)state;
@@ -142,6 +190,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help_and_usage),
+        cmocka_unit_test(test_options),
         cmocka_unit_test(test_list_write_check),
         cmocka_unit_test(test_run),
     };
