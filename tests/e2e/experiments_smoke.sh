@@ -276,6 +276,22 @@ for s in ("--split test", "for reporting only", "not on the suite's validation s
           "<!-- section:suite -->", "<!-- /section:suite -->", "### 7d."):
     if s not in sec and s not in md:
         errors.append("7: no %r" % s)
+# 8: the learning curves on validation, both learners, both x axes.
+sec = md[md.find("## 8. Learning curves on validation"):md.find("## Against the paper")]
+if rows_after("## 8. Learning curves") != ["paper", "td"]:
+    errors.append("8 rows: %s" % rows_after("## 8. Learning curves"))
+for k in ("successes", "collisions"):
+    for x in ("episodes", "seconds"):
+        f = "results/curve-%s-%s.png" % (k, x)
+        if f not in sec:
+            errors.append("8: no %s" % f)
+        else:
+            head = open(os.path.join(out, f.replace(".png", ".tsv"))).readline()
+            if head != "x\tpaper\tpaper:lo\tpaper:hi\ttd\ttd:lo\ttd:hi\n":
+                errors.append("8: %s header %r" % (f, head))
+for s in ("**validation** worlds 6-15", "--check-log", "<!-- section:curves -->"):
+    if s not in sec and s not in md:
+        errors.append("8: no %r" % s)
 # Every .tsv next to a figure has a header and rows.
 for f in os.listdir(os.path.join(out, "results")):
     if f.endswith(".tsv"):
