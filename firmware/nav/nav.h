@@ -47,9 +47,9 @@ typedef enum {
 /* Which sensors make up each group: bit i of sonar_mask[g] puts sonar i in
  * group g, bit j of ir_mask[g] puts IR sensor j in it. */
 typedef struct {
-    uint8_t n_groups;
     uint32_t sonar_mask[NAV_MAX_GROUPS];
     uint16_t ir_mask[NAV_MAX_GROUPS];
+    uint8_t n_groups; /* last: no padding after the masks (docs/firmware.md, RAM) */
 } nav_groups_t;
 
 /* The clearance guard (nav_guard.c): whatever the rule bases ask for, the
@@ -118,23 +118,27 @@ typedef enum {
 typedef struct {
     const fz_engine_t *base[NAV_N_BASES]; /* BG, BL, BR */
     nav_groups_t groups;
+    /* The small fields side by side, so that the target packs them into
+     * two words (docs/firmware.md, RAM). */
     nav_selector_t selector;
     nav_base_t fixed_base;           /* with NAV_SEL_FIXED */
+    uint8_t adapt_range;             /* halve l_max in narrow places (1) */
+    uint8_t left_group, right_group; /* the groups that detect "narrow" */
+    uint16_t wall_timeout_steps;     /* BL/BR back to BG after this many control steps of
+                                        wall following, the distance memory restarted
+                                        there, the next bout on the other side and twice
+                                        as long (NAV_WALL_TIMEOUT_STEPS; at most 65535,
+                                        109 min at 10 Hz); 0: never (the paper) */
+    uint16_t narrow_ms;              /* how long both sides must be near (2000; at most
+                                        65535 ms) */
     fx_q16_t bearing_enter_deg;      /* bearing selector: to avoidance above (145) */
     fx_q16_t bearing_exit_deg;       /* bearing selector: back to BG below (45) */
     fx_q16_t memory_margin_m;        /* distance selector: growth that counts (0.05) */
-    uint32_t wall_timeout_steps;     /* BL/BR back to BG after this many control steps of
-                                        wall following, the distance memory restarted
-                                        there, the next bout on the other side and twice
-                                        as long (NAV_WALL_TIMEOUT_STEPS); 0: never (the paper) */
     fx_q16_t leave_step_m;           /* distance selector: BL/BR back to BG when the clear
                                         way towards the goal would bring the robot this
                                         much nearer than the memorised distance (DistBug;
                                         NAV_LEAVE_STEP_M, Q15.16 m); 0: never (the paper) */
     fx_q16_t range_max_m;            /* l_max, the Distance variable's range (sensor range) */
-    uint8_t adapt_range;             /* halve l_max in narrow places (1) */
-    uint8_t left_group, right_group; /* the groups that detect "narrow" */
-    uint32_t narrow_ms;              /* how long both sides must be near (2000) */
     fx_q16_t goal_tolerance_m;       /* at the goal within this (0.2) */
     fx_q16_t wheel_base_m;           /* distance between the wheels */
     fx_q16_t v_max;                  /* |linear speed| limit, m/s */
@@ -189,13 +193,13 @@ typedef struct {
     nav_base_t active;
     uint8_t primed;      /* mem_dist holds a value */
     uint8_t escaping;    /* BL/BR runs because the guard held BG (nav_select_held) */
+    uint8_t flip;        /* 1: follow the wall on the side away from the goal's bearing */
     uint16_t held_steps; /* steps in a row the guard has held BG at a standstill */
+    uint8_t tries;       /* timeouts since the last progress: the timeout is
+                            wall_timeout_steps << tries */
     fx_q16_t mem_dist;   /* distance-memory selector: the memorised distance */
     uint32_t wall_steps; /* steps of BL/BR since BG last ran (set to 0 when priming) */
     fx_q16_t best_dist;  /* the nearest the robot has been to the goal, m */
-    uint8_t flip;        /* 1: follow the wall on the side away from the goal's bearing */
-    uint8_t tries;       /* timeouts since the last progress: the timeout is
-                            wall_timeout_steps << tries */
 } nav_select_t;
 
 /* The leave step of nav_default_def: 1.1 m, chosen on the suite's
@@ -211,7 +215,8 @@ typedef struct {
 
 /* The adaptive Distance range. */
 typedef struct {
-    uint32_t narrow_for_ms; /* how long both sides have been near */
+    uint16_t narrow_for_ms; /* how long both sides have been near (saturates at
+                               UINT16_MAX, which is no less than any narrow_ms) */
     uint8_t halved;         /* l_max is halved now */
 } nav_range_t;
 
@@ -227,12 +232,12 @@ typedef struct {
     nav_select_t sel;
     nav_range_t range;
     nav_drive_t drive;
-    nav_guard_mem_t guard_mem;
     uint32_t last_t_ms;
-    uint8_t have_t;
     fx_q16_t goal_dist;         /* the last step's distance to the goal, m */
-    fx_q16_t goal_bearing_deg;  /* and bearing to it, degrees */
-    fx_q16_t in[FZ_MAX_INPUTS]; /* the last engine inputs, for inspection */
+    fx_q16_t in[FZ_MAX_INPUTS]; /* the last engine inputs, for inspection; in[0]
+                                   is the last step's bearing to the goal, degrees */
+    nav_guard_mem_t guard_mem;  /* 18 bytes, 2-aligned: have_t fills its tail */
+    uint8_t have_t;
     fz_work_t work;
 } nav_ctrl_t;
 
@@ -286,7 +291,8 @@ void nav_select_held(nav_select_t *s, const nav_def_t *d, int held, fx_q16_t bea
 void nav_select_leave(nav_select_t *s, const nav_def_t *d, fx_q16_t dist, fx_q16_t free_m);
 
 /* The engine inputs from the sensors: in[0] = bearing, in[1..] = group
- * ranges scaled to the nominal Distance range and clamped to it. */
+ * ranges scaled to the nominal Distance range and clamped to it. Also sets
+ * c->goal_dist; nav_step passes c->in, whose in[0] is the bearing it keeps. */
 void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_t *in);
 
 /* The clearance guard on the rules' linear speed *v (m/s; their turn is

@@ -15,8 +15,10 @@ fx_q16_t nav_range_update(nav_range_t *r, const nav_def_t *d, fx_q16_t left, fx_
         return full;
     }
     if (left < half && right < half) {
-        uint32_t t = r->narrow_for_ms + dt_ms;
-        r->narrow_for_ms = (t < r->narrow_for_ms) ? UINT32_MAX : t;
+        /* Saturating at UINT16_MAX: narrow_ms is a uint16_t, so a time
+         * that reached it stays there. */
+        uint32_t room = UINT16_MAX - (uint32_t)r->narrow_for_ms;
+        r->narrow_for_ms = dt_ms >= room ? UINT16_MAX : (uint16_t)(r->narrow_for_ms + dt_ms);
         if (r->narrow_for_ms >= d->narrow_ms) {
             r->halved = 1;
         }

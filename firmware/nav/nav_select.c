@@ -67,7 +67,7 @@ static nav_base_t nav_avoid_side(const nav_select_t *s, fx_q16_t bearing_deg)
 
 static uint32_t nav_timeout(const nav_select_t *s, const nav_def_t *d)
 {
-    return d->wall_timeout_steps << s->tries;
+    return (uint32_t)d->wall_timeout_steps << s->tries;
 }
 
 static void nav_progress(nav_select_t *s, fx_q16_t dist)

@@ -146,7 +146,6 @@ void nav_reset(nav_ctrl_t *c)
     c->last_t_ms = 0;
     c->have_t = 0;
     c->goal_dist = 0;
-    c->goal_bearing_deg = 0;
     for (uint8_t i = 0; i < FZ_MAX_INPUTS; i++) {
         c->in[i] = 0;
     }
@@ -183,8 +182,7 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
     fx_q16_t dy = fx_q16_sub(c->goal_y, s->y);
     fx_q16_t towards_goal_deg = 0;
     fx_polar(dx, dy, &c->goal_dist, &towards_goal_deg);
-    c->goal_bearing_deg = fx_wrap_deg(fx_q16_sub(towards_goal_deg, fx_wrap_deg(s->theta_deg)));
-    in[0] = c->goal_bearing_deg;
+    in[0] = fx_wrap_deg(fx_q16_sub(towards_goal_deg, fx_wrap_deg(s->theta_deg)));
 
     fx_q16_t r[NAV_MAX_GROUPS];
     for (uint8_t g = 0; g < d->groups.n_groups && g < NAV_MAX_GROUPS; g++) {
@@ -220,7 +218,7 @@ __attribute__((noinline)) static void nav_step_leave(nav_ctrl_t *c, const nav_se
     fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
     uint32_t present = nav_guard_read(&c->def.guard, s, reading);
     nav_select_leave(&c->sel, &c->def, c->goal_dist,
-                     nav_guard_free_towards(&c->def.guard, reading, present, c->goal_bearing_deg));
+                     nav_guard_free_towards(&c->def.guard, reading, present, c->in[0]));
 }
 
 void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
@@ -241,13 +239,13 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     if (s->bumpers != 0u) {
         nav_halt(c, cmd, NAV_BUMPED);
         cmd->goal_dist = c->goal_dist;
-        cmd->goal_bearing_deg = c->goal_bearing_deg;
+        cmd->goal_bearing_deg = c->in[0];
         return;
     }
 
     nav_perceive(c, s, dt, c->in);
     cmd->goal_dist = c->goal_dist;
-    cmd->goal_bearing_deg = c->goal_bearing_deg;
+    cmd->goal_bearing_deg = c->in[0];
     if (c->goal_dist <= c->def.goal_tolerance_m) {
         nav_halt(c, cmd, NAV_AT_GOAL);
         return;
@@ -256,7 +254,7 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     if (c->sel.active != NAV_BG) { /* only a wall follower leaves */
         nav_step_leave(c, s);
     }
-    nav_base_t b = nav_select_update(&c->sel, &c->def, c->goal_dist, c->goal_bearing_deg);
+    nav_base_t b = nav_select_update(&c->sel, &c->def, c->goal_dist, c->in[0]);
     FW_ASSERT(b < NAV_N_BASES && c->def.base[b] != 0); /* nav_init checked every base */
     fx_q16_t out[FZ_MAX_OUTPUTS];
     out[0] = 0; /* LinVel and RotVel: fz_eval writes every output */
@@ -268,7 +266,7 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     nav_guard_turn_seen(&c->def.guard, reading, out[0], &out[1], cmd);
     nav_select_held(&c->sel, &c->def,
                     cmd->guard == NAV_GUARD_LIMITED && cmd->v_limit < NAV_HELD_SPEED,
-                    c->goal_bearing_deg);
+                    c->in[0]);
     cmd->escaping = c->sel.escaping;
     cmd->searching = c->sel.tries;
     nav_drive_update(&c->drive, &c->def, out[0], out[1], dt, cmd);

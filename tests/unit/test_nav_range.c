@@ -38,9 +38,18 @@ static void test_disabled_and_timer_saturates(void **state)
     d.adapt_range = 0;
     assert_int_equal(nav_range_update(&r, &d, 0, 0, 100000), q16(3));
     d.adapt_range = 1;
-    r.narrow_for_ms = UINT32_MAX - 5;
+    r.narrow_for_ms = UINT16_MAX - 5;
     assert_int_equal(nav_range_update(&r, &d, 0, 0, 100), q16(1.5));
-    assert_int_equal(r.narrow_for_ms, UINT32_MAX);
+    assert_int_equal(r.narrow_for_ms, UINT16_MAX);
+    /* A gap that would wrap a 32-bit sum saturates too. */
+    r.narrow_for_ms = 100;
+    assert_int_equal(nav_range_update(&r, &d, 0, 0, UINT32_MAX), q16(1.5));
+    assert_int_equal(r.narrow_for_ms, UINT16_MAX);
+    /* The largest narrow_ms is still reached. */
+    r = (nav_range_t){0};
+    d.narrow_ms = UINT16_MAX;
+    assert_int_equal(nav_range_update(&r, &d, 0, 0, UINT16_MAX - 1u), q16(3));
+    assert_int_equal(nav_range_update(&r, &d, 0, 0, 1), q16(1.5));
 }
 
 int main(void)
