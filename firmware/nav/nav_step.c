@@ -221,6 +221,19 @@ __attribute__((noinline)) static void nav_step_leave(nav_ctrl_t *c, const nav_se
                      nav_guard_free_towards(&c->def.guard, reading, present, c->in[0]));
 }
 
+/* The guard on the rules' (v, w) in out[0..1]. Its readings in a frame of
+ * its own (not inlined), for the same reason: in nav_step's frame they
+ * lay under the inference, the deepest path (512 bytes with them). */
+__attribute__((noinline)) static void nav_step_guard(nav_ctrl_t *c, const nav_sensors_t *s,
+                                                     uint32_t dt, fx_q16_t *out,
+                                                     nav_command_t *cmd)
+{
+    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
+    uint32_t present = nav_guard_read(&c->def.guard, s, reading);
+    nav_guard_forward(&c->guard_mem, &c->def, &c->drive, reading, present, dt, &out[0], cmd);
+    nav_guard_turn_seen(&c->def.guard, reading, out[0], &out[1], cmd);
+}
+
 void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
 {
     FW_REQUIRE(c != 0 && s != 0 && cmd != 0);
@@ -260,10 +273,7 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     out[0] = 0; /* LinVel and RotVel: fz_eval writes every output */
     out[1] = 0;
     (void)fz_eval(c->def.base[b], &c->work, c->in, out);
-    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
-    uint32_t present = nav_guard_read(&c->def.guard, s, reading);
-    nav_guard_forward(&c->guard_mem, &c->def, &c->drive, reading, present, dt, &out[0], cmd);
-    nav_guard_turn_seen(&c->def.guard, reading, out[0], &out[1], cmd);
+    nav_step_guard(c, s, dt, out, cmd);
     nav_select_held(&c->sel, &c->def,
                     cmd->guard == NAV_GUARD_LIMITED && cmd->v_limit < NAV_HELD_SPEED,
                     c->in[0]);
