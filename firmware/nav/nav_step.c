@@ -5,31 +5,41 @@
 /* Below this bound the guard holds the robot at a standstill. */
 #define NAV_HELD_SPEED FX_Q16_RATIO(5, 100)
 
-/* The guard on, without beams: a robot description gives them. */
-static nav_guard_def_t nav_guard_default_def(void)
+/* Copy n bytes. The core's only copies are of definitions, once, at set-up;
+ * a byte loop (which -Os -ffreestanding leaves a loop) keeps libc's
+ * 308-byte memcpy out of the image (docs/firmware.md, text). */
+static void nav_copy(void *dst, const void *src, uint32_t n)
 {
-    nav_guard_def_t g;
-    g.enabled = 1;
-    g.n_beams = 0;
+    unsigned char *d = dst;
+    const unsigned char *s = src;
+    for (uint32_t i = 0; i < n; i++) {
+        d[i] = s[i];
+    }
+}
+
+/* The guard on, without beams: a robot description gives them. */
+static void nav_guard_default_def(nav_guard_def_t *g)
+{
+    g->enabled = 1;
+    g->n_beams = 0;
     for (uint8_t k = 0; k < NAV_GUARD_MAX_BEAMS; k++) {
-        g.beam[k].sensor = 0;
-        g.beam[k].x_cm = 0;
-        g.beam[k].y_cm = 0;
-        g.beam[k].cos_q7 = 0;
-        g.beam[k].sin_q7 = 0;
-        g.beam[k].range_dm = 0;
+        g->beam[k].sensor = 0;
+        g->beam[k].x_cm = 0;
+        g->beam[k].y_cm = 0;
+        g->beam[k].cos_q7 = 0;
+        g->beam[k].sin_q7 = 0;
+        g->beam[k].range_dm = 0;
     }
-    g.cos_step_q14 = 16287; /* 6.25 degrees: a quarter of a 25-degree sonar */
-    g.sin_step_q14 = 1784;
-    g.half_width_m = FX_Q16_RATIO(24, 100);
-    g.front_m = FX_Q16_RATIO(2, 10);
-    g.stop_gap_m = FX_Q16_RATIO(2, 10);
-    g.backoff_m = FX_Q16_RATIO(12, 100);
-    g.backoff_speed = FX_Q16_RATIO(1, 10);
+    g->cos_step_q14 = 16287; /* 6.25 degrees: a quarter of a 25-degree sonar */
+    g->sin_step_q14 = 1784;
+    g->half_width_m = FX_Q16_RATIO(24, 100);
+    g->front_m = FX_Q16_RATIO(2, 10);
+    g->stop_gap_m = FX_Q16_RATIO(2, 10);
+    g->backoff_m = FX_Q16_RATIO(12, 100);
+    g->backoff_speed = FX_Q16_RATIO(1, 10);
     for (uint8_t k = 0; k < NAV_GUARD_SECTORS; k++) {
-        g.body_cm[k] = 0;
+        g->body_cm[k] = 0;
     }
-    return g;
 }
 
 nav_def_t nav_default_def(void)
@@ -61,7 +71,7 @@ nav_def_t nav_default_def(void)
     d.w_max_deg = FX_Q16_INT(90);
     d.wheel_max = FX_Q16_RATIO(6, 10);
     d.accel_max = FX_Q16_RATIO(5, 10);
-    d.guard = nav_guard_default_def();
+    nav_guard_default_def(&d.guard);
     return d;
 }
 
@@ -109,7 +119,7 @@ nav_status_code_t nav_init(nav_ctrl_t *c, const nav_def_t *def)
     if (s != NAV_OK) {
         return s;
     }
-    c->def = *def;
+    nav_copy(&c->def, def, sizeof c->def);
     c->goal_x = 0;
     c->goal_y = 0;
     nav_reset(c);
