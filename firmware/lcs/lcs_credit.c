@@ -100,8 +100,10 @@ static void lcs_credit_reward(lcs_t *s, uint16_t w, int64_t r, lcs_report_t *rep
     rep->reward_clipped += clip;
 }
 
-/* Bids and reward over the antecedents that fired in w. */
-static void lcs_credit_fired(lcs_t *s, const fz_work_t *w, fx_q16_t reward, lcs_report_t *rep)
+/* Bids and reward over the antecedents that fired in w. Not inlined: its
+ * chain (next) in lcs_reinforce's frame lay under lcs_ga_run, the
+ * classifier system's deepest path (500 bytes with it, docs/firmware.md). */
+__attribute__((noinline)) static void lcs_credit_fired(lcs_t *s, const fz_work_t *w, fx_q16_t reward, lcs_report_t *rep)
 {
     int64_t sum = 0;
     fx_q15_t top = 0;
