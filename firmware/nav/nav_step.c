@@ -5,31 +5,41 @@
 /* Below this bound the guard holds the robot at a standstill. */
 #define NAV_HELD_SPEED FX_Q16_RATIO(5, 100)
 
-/* The guard on, without beams: a robot description gives them. */
-static nav_guard_def_t nav_guard_default_def(void)
+/* Copy n bytes. The core's only copies are of definitions, once, at set-up;
+ * a byte loop (which -Os -ffreestanding leaves a loop) keeps libc's
+ * 308-byte memcpy out of the image (docs/firmware.md, text). */
+static void nav_copy(void *dst, const void *src, uint32_t n)
 {
-    nav_guard_def_t g;
-    g.enabled = 1;
-    g.n_beams = 0;
+    unsigned char *d = dst;
+    const unsigned char *s = src;
+    for (uint32_t i = 0; i < n; i++) {
+        d[i] = s[i];
+    }
+}
+
+/* The guard on, without beams: a robot description gives them. */
+static void nav_guard_default_def(nav_guard_def_t *g)
+{
+    g->enabled = 1;
+    g->n_beams = 0;
     for (uint8_t k = 0; k < NAV_GUARD_MAX_BEAMS; k++) {
-        g.beam[k].sensor = 0;
-        g.beam[k].x_cm = 0;
-        g.beam[k].y_cm = 0;
-        g.beam[k].cos_q7 = 0;
-        g.beam[k].sin_q7 = 0;
-        g.beam[k].range_dm = 0;
+        g->beam[k].sensor = 0;
+        g->beam[k].x_cm = 0;
+        g->beam[k].y_cm = 0;
+        g->beam[k].cos_q7 = 0;
+        g->beam[k].sin_q7 = 0;
+        g->beam[k].range_dm = 0;
     }
-    g.cos_step_q14 = 16287; /* 6.25 degrees: a quarter of a 25-degree sonar */
-    g.sin_step_q14 = 1784;
-    g.half_width_m = FX_Q16_RATIO(24, 100);
-    g.front_m = FX_Q16_RATIO(2, 10);
-    g.stop_gap_m = FX_Q16_RATIO(2, 10);
-    g.backoff_m = FX_Q16_RATIO(12, 100);
-    g.backoff_speed = FX_Q16_RATIO(1, 10);
+    g->cos_step_q14 = 16287; /* 6.25 degrees: a quarter of a 25-degree sonar */
+    g->sin_step_q14 = 1784;
+    g->half_width_m = FX_Q16_RATIO(24, 100);
+    g->front_m = FX_Q16_RATIO(2, 10);
+    g->stop_gap_m = FX_Q16_RATIO(2, 10);
+    g->backoff_m = FX_Q16_RATIO(12, 100);
+    g->backoff_speed = FX_Q16_RATIO(1, 10);
     for (uint8_t k = 0; k < NAV_GUARD_SECTORS; k++) {
-        g.body_cm[k] = 0;
+        g->body_cm[k] = 0;
     }
-    return g;
 }
 
 nav_def_t nav_default_def(void)
@@ -61,7 +71,7 @@ nav_def_t nav_default_def(void)
     d.w_max_deg = FX_Q16_INT(90);
     d.wheel_max = FX_Q16_RATIO(6, 10);
     d.accel_max = FX_Q16_RATIO(5, 10);
-    d.guard = nav_guard_default_def();
+    nav_guard_default_def(&d.guard);
     return d;
 }
 
@@ -109,7 +119,7 @@ nav_status_code_t nav_init(nav_ctrl_t *c, const nav_def_t *def)
     if (s != NAV_OK) {
         return s;
     }
-    c->def = *def;
+    nav_copy(&c->def, def, sizeof c->def);
     c->goal_x = 0;
     c->goal_y = 0;
     nav_reset(c);
@@ -146,7 +156,6 @@ void nav_reset(nav_ctrl_t *c)
     c->last_t_ms = 0;
     c->have_t = 0;
     c->goal_dist = 0;
-    c->goal_bearing_deg = 0;
     for (uint8_t i = 0; i < FZ_MAX_INPUTS; i++) {
         c->in[i] = 0;
     }
@@ -183,8 +192,7 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
     fx_q16_t dy = fx_q16_sub(c->goal_y, s->y);
     fx_q16_t towards_goal_deg = 0;
     fx_polar(dx, dy, &c->goal_dist, &towards_goal_deg);
-    c->goal_bearing_deg = fx_wrap_deg(fx_q16_sub(towards_goal_deg, fx_wrap_deg(s->theta_deg)));
-    in[0] = c->goal_bearing_deg;
+    in[0] = fx_wrap_deg(fx_q16_sub(towards_goal_deg, fx_wrap_deg(s->theta_deg)));
 
     fx_q16_t r[NAV_MAX_GROUPS];
     for (uint8_t g = 0; g < d->groups.n_groups && g < NAV_MAX_GROUPS; g++) {
@@ -220,7 +228,20 @@ __attribute__((noinline)) static void nav_step_leave(nav_ctrl_t *c, const nav_se
     fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
     uint32_t present = nav_guard_read(&c->def.guard, s, reading);
     nav_select_leave(&c->sel, &c->def, c->goal_dist,
-                     nav_guard_free_towards(&c->def.guard, reading, present, c->goal_bearing_deg));
+                     nav_guard_free_towards(&c->def.guard, reading, present, c->in[0]));
+}
+
+/* The guard on the rules' (v, w) in out[0..1]. Its readings in a frame of
+ * its own (not inlined), for the same reason: in nav_step's frame they
+ * lay under the inference, the deepest path (512 bytes with them). */
+__attribute__((noinline)) static void nav_step_guard(nav_ctrl_t *c, const nav_sensors_t *s,
+                                                     uint32_t dt, fx_q16_t *out,
+                                                     nav_command_t *cmd)
+{
+    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
+    uint32_t present = nav_guard_read(&c->def.guard, s, reading);
+    nav_guard_forward(&c->guard_mem, &c->def, &c->drive, reading, present, dt, &out[0], cmd);
+    nav_guard_turn_seen(&c->def.guard, reading, out[0], &out[1], cmd);
 }
 
 void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
@@ -241,13 +262,13 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     if (s->bumpers != 0u) {
         nav_halt(c, cmd, NAV_BUMPED);
         cmd->goal_dist = c->goal_dist;
-        cmd->goal_bearing_deg = c->goal_bearing_deg;
+        cmd->goal_bearing_deg = c->in[0];
         return;
     }
 
     nav_perceive(c, s, dt, c->in);
     cmd->goal_dist = c->goal_dist;
-    cmd->goal_bearing_deg = c->goal_bearing_deg;
+    cmd->goal_bearing_deg = c->in[0];
     if (c->goal_dist <= c->def.goal_tolerance_m) {
         nav_halt(c, cmd, NAV_AT_GOAL);
         return;
@@ -256,19 +277,16 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     if (c->sel.active != NAV_BG) { /* only a wall follower leaves */
         nav_step_leave(c, s);
     }
-    nav_base_t b = nav_select_update(&c->sel, &c->def, c->goal_dist, c->goal_bearing_deg);
+    nav_base_t b = nav_select_update(&c->sel, &c->def, c->goal_dist, c->in[0]);
     FW_ASSERT(b < NAV_N_BASES && c->def.base[b] != 0); /* nav_init checked every base */
     fx_q16_t out[FZ_MAX_OUTPUTS];
     out[0] = 0; /* LinVel and RotVel: fz_eval writes every output */
     out[1] = 0;
     (void)fz_eval(c->def.base[b], &c->work, c->in, out);
-    fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
-    uint32_t present = nav_guard_read(&c->def.guard, s, reading);
-    nav_guard_forward(&c->guard_mem, &c->def, &c->drive, reading, present, dt, &out[0], cmd);
-    nav_guard_turn_seen(&c->def.guard, reading, out[0], &out[1], cmd);
+    nav_step_guard(c, s, dt, out, cmd);
     nav_select_held(&c->sel, &c->def,
                     cmd->guard == NAV_GUARD_LIMITED && cmd->v_limit < NAV_HELD_SPEED,
-                    c->goal_bearing_deg);
+                    c->in[0]);
     cmd->escaping = c->sel.escaping;
     cmd->searching = c->sel.tries;
     nav_drive_update(&c->drive, &c->def, out[0], out[1], dt, cmd);
