@@ -77,10 +77,13 @@ $(FW_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(FW_SRCS) $(FW_SAN_HANDLER))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
-# The atomic writer (host/io, aw_ prefix): every file a host program
-# writes goes through it. Here, not in a fragment, because programs of
-# every fragment link it, after their own libraries (it needs only libc).
-AW_SRCS := host/io/aw.c host/io/aw_path.c
+# The host's I/O (host/io): the atomic writer (aw_), through which every
+# file a host program writes goes, and the clock, serial lines, TCP and
+# pseudo-terminals (hio_) that the robot backends, their emulators, the
+# tests and the benchmarks share. Here, not in a fragment, because
+# programs of every fragment link it, after their own libraries (it needs
+# only libc). AW_*_LIB is its name on every link line.
+AW_SRCS := $(wildcard host/io/aw*.c host/io/hio_*.c)
 AW_HOST_LIB := $(BUILD)/host/libaw.a
 AW_SAN_LIB := $(BUILD)/san/libaw.a
 $(patsubst %.c,$(BUILD)/host/%.o,$(AW_SRCS)) $(patsubst %.c,$(BUILD)/san/%.o,$(AW_SRCS)): \

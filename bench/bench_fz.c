@@ -27,6 +27,7 @@
 #include "firmware/nav/nav_rules.h"
 #include "host/rules/rb.h"
 #include "tests/ref/fl_ref.h"
+#include "host/io/hio_clock.h"
 
 #define N_INPUTS 4096
 #define REF_RES_HIGH 20000 /* as in tests/unit/test_vs_fuzzylite.c */
@@ -36,13 +37,6 @@ static int g_runs = 7;
 static double g_target_s = 0.1; /* per run */
 
 /* ---- timing -------------------------------------------------------------- */
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -59,9 +53,9 @@ static double measure(body_fn body, void *ctx, long *per_run_out)
 {
     long n = 1;
     for (;;) { /* calibrate */
-        double t0 = now_s();
+        double t0 = hio_now();
         body(ctx, n);
-        double dt = now_s() - t0;
+        double dt = hio_now() - t0;
         if (dt >= g_target_s / 4 || n >= (1L << 30)) {
             n = (long)((double)n * g_target_s / (dt > 1e-9 ? dt : 1e-9));
             break;
@@ -73,9 +67,9 @@ static double measure(body_fn body, void *ctx, long *per_run_out)
     }
     double ns[MAX_RUNS];
     for (int r = 0; r < g_runs; r++) {
-        double t0 = now_s();
+        double t0 = hio_now();
         body(ctx, n);
-        ns[r] = (now_s() - t0) * 1e9 / (double)n;
+        ns[r] = (hio_now() - t0) * 1e9 / (double)n;
     }
     qsort(ns, (size_t)g_runs, sizeof ns[0], cmp_double);
     if (per_run_out != NULL) {

@@ -9,18 +9,12 @@
 #include <unistd.h>
 
 #include "host/trainer/learn.h"
+#include "host/io/hio_clock.h"
 
 extern const char fgctl_default_fcl[];
 extern const unsigned long fgctl_default_fcl_len;
 
 #define BENCH_STEPS 200000u
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + (double)t.tv_nsec * 1e-9;
-}
 
 typedef struct {
     const learn_env_t *env;
@@ -41,9 +35,9 @@ static void *run(void *arg)
         fprintf(stderr, "bench_learn: %s\n", err);
         exit(1);
     }
-    double t0 = now();
+    double t0 = hio_now();
     (void)learn_run_until(r, NULL, BENCH_STEPS);
-    j->secs = now() - t0;
+    j->secs = hio_now() - t0;
     j->steps = learn_stats(r)->steps;
     learn_free(r);
     return NULL;
@@ -83,7 +77,7 @@ int main(void)
     int jobs = n > 1 ? (int)(n > 8 ? 8 : n) : 1;
     job_t js[8];
     pthread_t th[8];
-    double t0 = now();
+    double t0 = hio_now();
     for (int i = 0; i < jobs; i++) {
         js[i] = (job_t){&env[0], NAV_BG, (uint32_t)(i + 1), 0, 0};
         pthread_create(&th[i], NULL, run, &js[i]);
@@ -93,7 +87,7 @@ int main(void)
         pthread_join(th[i], NULL);
         total += js[i].steps;
     }
-    double secs = now() - t0;
+    double secs = hio_now() - t0;
     printf("learn BG in train-bg, %d runs on %d threads: %8.0f steps/s in all\n", jobs, jobs,
            (double)total / secs);
     for (int k = 0; k < 2; k++) {

@@ -43,7 +43,7 @@ LABMATE_SIM_SRCS := host/simulator/sim_labmate.c host/simulator/sim_cmd_labmate.
 LABMATE_UNIT := codec slcan poll socketcan engine
 LABMATE_UNIT_BINS := $(patsubst %,$(BUILD)/tests/test_labmate_%,$(LABMATE_UNIT))
 $(LABMATE_UNIT_BINS): $(BUILD)/tests/test_labmate_%: $(BUILD)/san/tests/unit/test_labmate_%.o \
-                      $(LABMATE_SAN_LIB) $(BUILD)/san/libhal.a
+                      $(LABMATE_SAN_LIB) $(BUILD)/san/libhal.a $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka $(LABMATE_LDLIBS) -lm
 TESTS += $(LABMATE_UNIT_BINS)

@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "hal/labmate/lm_transport.h"
+#include "host/io/hio_clock.h"
 
 typedef struct {
     lm_link_spec spec;
@@ -23,17 +24,10 @@ typedef struct {
     char err[512];
 } lmctx;
 
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static double op_now(void *p)
 {
     lmctx *c = p;
-    return mono() - c->t0;
+    return hio_now() - c->t0;
 }
 
 static int link_failed(lmctx *c)
@@ -273,7 +267,7 @@ int hal_labmate_init(hal_t *h, const char *device, long baud, char *err, size_t 
              c->spec.kind == LM_LINK_SLCAN ? "slcan" : "socketcan", c->spec.path);
     c->desc = hal_robot_labmate();
     c->open_timeout = 3.0;
-    c->t0 = mono();
+    c->t0 = hio_now();
     h->ops = &hal_labmate_ops;
     h->ctx = c;
     return HAL_OK;

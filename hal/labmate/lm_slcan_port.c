@@ -26,18 +26,17 @@
  * picks up at the next CR, so the frames after them are kept.
  */
 #include <errno.h>
-#include <fcntl.h>
 #include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <termios.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "hal/labmate/lm_slcan.h"
 #include "hal/labmate/lm_slcan_poll.h"
 #include "hal/labmate/lm_transport.h"
+#include "host/io/hio_clock.h"
+#include "host/io/hio_serial.h"
 
 #define RXQ 256
 #define OUTBUF 4096
@@ -59,13 +58,6 @@ typedef struct {
     double now;      /* the last tick's time (the caller's clock) */
     lm_bus_state state;
 } slport;
-
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
 
 static int fail(slport *p, const char *what, int e)
 {
@@ -310,8 +302,8 @@ static void sl_close(lm_transport *t)
     }
     if (p->t.fd >= 0) {
         (void)put(p, "C\r", 2);
-        double end = mono() + 0.2;
-        while (p->on > 0 && mono() < end) {
+        double end = hio_now() + 0.2;
+        while (p->on > 0 && hio_now() < end) {
             if (flush_out(p) != 0) {
                 break;
             }
@@ -321,26 +313,6 @@ static void sl_close(lm_transport *t)
         close(p->t.fd);
     }
     free(p);
-}
-
-static int baud_speed(long baud, speed_t *s)
-{
-    static const struct {
-        long b;
-        speed_t s;
-    } tab[] = {
-        {9600, B9600},       {19200, B19200},     {38400, B38400},     {57600, B57600},
-        {115200, B115200},   {230400, B230400},   {460800, B460800},   {500000, B500000},
-        {576000, B576000},   {921600, B921600},   {1000000, B1000000}, {1152000, B1152000},
-        {1500000, B1500000}, {2000000, B2000000}, {3000000, B3000000}, {4000000, B4000000},
-    };
-    for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++) {
-        if (tab[i].b == baud) {
-            *s = tab[i].s;
-            return 0;
-        }
-    }
-    return -1;
 }
 
 /* Send a command and wait for its answer: 1 accepted, 0 refused (BEL),
@@ -356,7 +328,7 @@ static int command(slport *p, const char *cmd, char kind, double timeout, uint8_
     if (put(p, line, n) != 0 || flush_out(p) != 0) {
         return -2;
     }
-    double end = mono() + timeout;
+    double end = hio_now() + timeout;
     for (;;) {
         uint8_t buf[256];
         ssize_t r = read(p->t.fd, buf, sizeof buf);
@@ -383,7 +355,7 @@ static int command(slport *p, const char *cmd, char kind, double timeout, uint8_
                 return 1;
             }
         }
-        double left = end - mono();
+        double left = end - hio_now();
         if (left <= 0) {
             return -1;
         }
@@ -394,12 +366,12 @@ static int command(slport *p, const char *cmd, char kind, double timeout, uint8_
 
 static void drain(slport *p, double seconds)
 {
-    double end = mono() + seconds;
+    double end = hio_now() + seconds;
     uint8_t buf[512];
     for (;;) {
         while (read(p->t.fd, buf, sizeof buf) > 0) {
         }
-        double left = end - mono();
+        double left = end - hio_now();
         if (left <= 0) {
             break;
         }
@@ -427,43 +399,28 @@ lm_transport *lm_slcan_open(const lm_link_spec *spec, char *err, size_t errlen)
     p->state = LM_BUS_UNKNOWN;
     snprintf(p->path, sizeof p->path, "%s", spec->path);
     lm_sl_reader_init(&p->rd);
-    speed_t sp;
-    if (baud_speed(spec->baud, &sp) != 0) {
+    if (!hio_serial_rate_ok(spec->baud)) {
         snprintf(err, errlen, "--baud %ld is not a serial speed; expected e.g. 115200 or 1000000",
                  spec->baud);
         free(p);
         return NULL;
     }
-    p->t.fd = open(spec->path, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    hio_serial_err why;
+    p->t.fd = hio_serial_open(spec->path, spec->baud, &why);
     if (p->t.fd < 0) {
-        snprintf(err, errlen, "cannot open %s: %s", spec->path, strerror(errno));
+        if (why == HIO_SER_OPEN) {
+            snprintf(err, errlen, "cannot open %s: %s", spec->path, strerror(errno));
+        } else if (why == HIO_SER_NOTTY) {
+            snprintf(err, errlen, "%s is not a serial device (an SLCAN adapter is a tty, e.g. "
+                                  "/dev/ttyACM0)",
+                     spec->path);
+        } else {
+            snprintf(err, errlen, "cannot set up %s at %ld baud: %s", spec->path, spec->baud,
+                     strerror(errno));
+        }
         free(p);
         return NULL;
     }
-    struct termios tio;
-    if (!isatty(p->t.fd) || tcgetattr(p->t.fd, &tio) != 0) {
-        snprintf(err, errlen, "%s is not a serial device (an SLCAN adapter is a tty, e.g. "
-                              "/dev/ttyACM0)",
-                 spec->path);
-        close(p->t.fd);
-        free(p);
-        return NULL;
-    }
-    cfmakeraw(&tio);
-    tio.c_cflag |= CLOCAL | CREAD;
-    tio.c_cflag &= ~(tcflag_t)CRTSCTS;
-    tio.c_cc[VMIN] = 0;
-    tio.c_cc[VTIME] = 0;
-    cfsetispeed(&tio, sp);
-    cfsetospeed(&tio, sp);
-    if (tcsetattr(p->t.fd, TCSANOW, &tio) != 0) {
-        snprintf(err, errlen, "cannot set up %s at %ld baud: %s", spec->path, spec->baud,
-                 strerror(errno));
-        close(p->t.fd);
-        free(p);
-        return NULL;
-    }
-    (void)tcflush(p->t.fd, TCIOFLUSH);
 
     /* End any half-typed command; forget whatever the adapter says to it. */
     if (put(p, "\r\r\r", 3) != 0 || flush_out(p) != 0) {

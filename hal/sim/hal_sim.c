@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "lcm/fgctl_wire.h"
+#include "host/io/hio_clock.h"
 
 
 /* lcm_handle_timeout, a signal's interruption (EINTR) counted as a timeout. */
@@ -74,13 +75,6 @@ typedef struct {
     lcm_subscription_t *sub_world;
     char err[512];
 } ctx_t;
-
-static double wall(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
 
 static int set_err(ctx_t *c, int rc, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static int set_err(ctx_t *c, int rc, const char *fmt, ...)
@@ -358,7 +352,7 @@ static void on_desc(const lcm_recv_buf_t *rb, const char *ch, const fgctl_desc_t
     c->desc_t = m->t;
     c->desc_client_id = m->client_id;
     c->ended = m->ended;
-    c->last_heard = wall();
+    c->last_heard = hio_now();
 }
 
 static void on_world(const lcm_recv_buf_t *rb, const char *ch, const fgctl_world_t *m, void *user)
@@ -370,7 +364,7 @@ static void on_world(const lcm_recv_buf_t *rb, const char *ch, const fgctl_world
         return;
     }
     if (c->have_session) {
-        c->last_heard = wall();
+        c->last_heard = hio_now();
     }
     int found = hal_simlcm_world_robots(m, c->robot, c->world_robots, sizeof c->world_robots);
     snprintf(c->world_name, sizeof c->world_name, "%.63s", m->world);
@@ -418,7 +412,7 @@ static void on_frame(const lcm_recv_buf_t *rb, const char *ch, const fgctl_frame
     if (m->seq < c->last_seq || (c->have_pending && m->seq <= c->pending_seq)) {
         return; /* stale or repeated */
     }
-    c->last_heard = wall();
+    c->last_heard = hio_now();
     if (m->seq == c->last_seq) {
         /* A repeat of the frame we returned: a lockstep server still waits.
          * If we answered, the answer may have been lost: say it again. */
@@ -502,11 +496,11 @@ static int op_open(void *p)
     if (!c->sub_desc || !c->sub_frame || !c->sub_world) {
         return set_err(c, HAL_ERR_IO, "cannot subscribe on LCM %s", url_text(c));
     }
-    const double t0 = wall();
+    const double t0 = hio_now();
     const double deadline = t0 + c->open_timeout;
     double next_hello = t0;
     for (;;) {
-        double t = wall();
+        double t = hio_now();
         if (c->have_desc && (c->desc_client_id == 0 || c->desc_client_id == c->client_id)) {
             break;
         }
@@ -547,7 +541,7 @@ static int op_open(void *p)
             next_hello = t + HELLO_EVERY;
         }
         double until = next_hello < deadline ? next_hello : deadline;
-        int ms = (int)ceil((until - wall()) * 1000.0);
+        int ms = (int)ceil((until - hio_now()) * 1000.0);
         if (handle_lcm(c->lcm, ms > 0 ? ms : 0) < 0) {
             return set_err(c, HAL_ERR_IO, "LCM %s failed while waiting for the simulator",
                            url_text(c));
@@ -555,7 +549,7 @@ static int op_open(void *p)
     }
     c->open = 1;
     c->now = c->desc_t;
-    c->last_heard = wall();
+    c->last_heard = hio_now();
     c->err[0] = '\0';
     return HAL_OK;
 }
@@ -616,7 +610,7 @@ static int op_read(void *p, hal_frame *out, double timeout)
     if (!c->open) {
         return set_err(c, HAL_ERR_STATE, "read: not open");
     }
-    const double t0 = wall();
+    const double t0 = hio_now();
     const double deadline = timeout < 0 ? INFINITY : t0 + timeout;
     for (;;) {
         /* Take everything queued, so the frame returned is the newest. */
@@ -641,7 +635,7 @@ static int op_read(void *p, hal_frame *out, double timeout)
             return set_err(c, HAL_ERR_IO, "the simulator on %s ended the run (session %s)",
                            url_text(c), c->session);
         }
-        double t = wall();
+        double t = hio_now();
         if (t - c->last_heard > c->dead_after) {
             if (c->other_session[0]) {
                 return set_err(c, HAL_ERR_IO,
@@ -725,7 +719,7 @@ static int64_t new_client_id(void)
 {
     uint64_t v = 0;
     if (getrandom(&v, sizeof v, 0) != (ssize_t)sizeof v) {
-        v = (uint64_t)getpid() * 0x9E3779B97F4A7C15ull ^ (uint64_t)(wall() * 1e9);
+        v = (uint64_t)getpid() * 0x9E3779B97F4A7C15ull ^ (uint64_t)(hio_now() * 1e9);
     }
     v &= 0x7FFFFFFFFFFFFFFFull;
     return v ? (int64_t)v : 1;

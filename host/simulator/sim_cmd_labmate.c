@@ -21,6 +21,7 @@
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_cmds.h"
 #include "host/simulator/sim_labmate.h"
+#include "host/io/hio_clock.h"
 
 static volatile sig_atomic_t lm_quit, lm_toggle_hb, lm_toggle_passive;
 
@@ -77,13 +78,6 @@ static void usage(FILE *f)
             "\n"
             "Exit codes: 0 ended by a signal or the time limit, 1 bad input (the world, a\n"
             "robot that is not a labmate), 2 usage, 3 the pseudo-terminal failed.\n");
-}
-
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
 static void log_line(void *user, double t, const char *msg)
@@ -296,7 +290,7 @@ int sim_cmd_labmate(int argc, char **argv)
     fflush(stdout);
 
     const double step = sim_labmate_default_def().step;
-    double base = mono();
+    double base = hio_now();
     uint64_t k = 0;
     int rc = SIM_EXIT_OK;
     uint8_t buf[4096];
@@ -321,7 +315,7 @@ int sim_cmd_labmate(int argc, char **argv)
                                                 : "fault cleared: the adapter is error active");
             }
         }
-        double now = mono();
+        double now = hio_now();
         double due = base + (double)(k + 1) * step;
         if (now >= due) {
             if (now - due > 0.5) {
@@ -344,7 +338,7 @@ int sim_cmd_labmate(int argc, char **argv)
         if (sim_labmate_pending(m) > 0) {
             pfd.events |= POLLOUT;
         }
-        double wait = base + (double)(k + 1) * step - mono();
+        double wait = base + (double)(k + 1) * step - hio_now();
         int ms = wait > 0 ? (int)(wait * 1000.0) : 0;
         int pr = poll(&pfd, 1, ms);
         if (pr < 0 && errno != EINTR) {

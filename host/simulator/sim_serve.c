@@ -23,6 +23,7 @@
 #include "lcmtypes/fgctl_hello_t.h"
 #include "lcmtypes/fgctl_status_t.h"
 #include "lcmtypes/fgctl_world_t.h"
+#include "host/io/hio_clock.h"
 
 
 /* lcm_handle_timeout, a signal's interruption (EINTR) counted as a timeout. */
@@ -85,16 +86,9 @@ struct sim_serve {
     sim_serve_counts counts;
 };
 
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static double wall_now(const sim_serve_t *s)
 {
-    return s->o.clock ? s->o.clock(s->o.clock_user) : mono();
+    return s->o.clock ? s->o.clock(s->o.clock_user) : hio_now();
 }
 
 static void logf_(const sim_serve_t *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -627,7 +621,7 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
     } else {
         uint64_t v = 0;
         if (getrandom(&v, sizeof v, 0) != (ssize_t)sizeof v) {
-            v = (uint64_t)getpid() * 0x9E3779B97F4A7C15ull ^ (uint64_t)(mono() * 1e9);
+            v = (uint64_t)getpid() * 0x9E3779B97F4A7C15ull ^ (uint64_t)(hio_now() * 1e9);
         }
         snprintf(s->session, sizeof s->session, "s%012" PRIx64, (uint64_t)(v & 0xFFFFFFFFFFFFull));
     }

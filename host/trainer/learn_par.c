@@ -11,13 +11,7 @@
 #include "host/io/aw.h"
 #include "host/trainer/eval_suite.h"
 #include "host/trainer/learn_par.h"
-
-double learn_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + (double)t.tv_nsec * 1e-9;
-}
+#include "host/io/hio_clock.h"
 
 int learn_eval_rules(const ctl_rules_t *rules, int seeds, learn_eval_t *out, char *err,
                      size_t errlen)
@@ -123,7 +117,7 @@ static int log_close(job_log_t *lg, char *err, size_t errlen)
 static void one_job(learn_batch_t *b, int i)
 {
     learn_job_t *j = &b->jobs[i];
-    double t0 = learn_now();
+    double t0 = hio_now();
     if (b->resume != NULL) {
         j->run = learn_resume(b->env, b->resume, j->err, sizeof j->err);
     } else {
@@ -170,7 +164,7 @@ static void one_job(learn_batch_t *b, int i)
     if (log_close(&lg, j->failed ? NULL : j->err, j->failed ? 0 : sizeof j->err) != 0) {
         j->failed = 1;
     }
-    j->wall_s = learn_now() - t0;
+    j->wall_s = hio_now() - t0;
     if (j->end != LEARN_FINISHED) {
         return;
     }
@@ -249,7 +243,7 @@ static void print_progress(learn_batch_t *b, double t0, const uint32_t *ep0, int
         eps_total += total;
         n_done += atomic_load(&j->finished);
     }
-    double el = learn_now() - t0;
+    double el = hio_now() - t0;
     char elapsed[32], left[32];
     fmt_time(elapsed, sizeof elapsed, el);
     uint64_t todo = eps_total > eps ? eps_total - eps : 0;
@@ -307,7 +301,7 @@ void learn_batch_run(learn_batch_t *b)
     if (started == 0) {
         worker(&pool); /* no threads: run here */
     }
-    double t0 = learn_now(), last = 0;
+    double t0 = hio_now(), last = 0;
     for (;;) {
         int done = 1;
         for (int i = 0; i < b->n_jobs; i++) {
@@ -316,7 +310,7 @@ void learn_batch_run(learn_batch_t *b)
         if (b->signalled != NULL && *b->signalled) {
             atomic_store(&b->stop, 1);
         }
-        double now = learn_now();
+        double now = hio_now();
         if (b->progress != NULL && ep0 != NULL && (done || now - last >= 0.25)) {
             print_progress(b, t0, ep0, done);
             last = now;

@@ -74,7 +74,4 @@ typedef struct {
  * or stopped; jobs[i] tell how each went. */
 void learn_batch_run(learn_batch_t *b);
 
-/* Seconds on the monotonic clock. */
-double learn_now(void);
-
 #endif /* LEARN_PAR_H */

@@ -15,6 +15,7 @@
 #include "host/trainer/pitt.h"
 #include "host/trainer/trainer.h"
 #include "host/trainer/trainer_opts.h"
+#include "host/io/hio_clock.h"
 
 enum { PITT_EXIT_SIGNAL = 5 };
 
@@ -159,17 +160,10 @@ typedef struct {
     double t0;
 } progress_t;
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 static void print_progress(progress_t *p, int final)
 {
     pthread_mutex_lock(&p->lock);
-    double el = now_s() - p->t0;
+    double el = hio_now() - p->t0;
     uint32_t ep = pitt_episodes_done(p->run);
     double frac = 0;
     if (p->max_steps > 0) {
@@ -357,7 +351,7 @@ int trainer_pitt(int argc, char **argv)
     pg.max_steps = steps;
     pg.max_gen = (uint32_t)gens;
     pg.per_gen = d.population * d.episodes;
-    pg.t0 = now_s();
+    pg.t0 = hio_now();
     pthread_t pth;
     int have_pth = !quiet && pthread_create(&pth, NULL, progress_thread, &pg) == 0;
 

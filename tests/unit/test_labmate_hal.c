@@ -30,6 +30,7 @@
 #include "hal/labmate/lm_transport.h"
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_labmate.h"
+#include "host/io/hio_clock.h"
 
 static const char *world_text = "world lm-hal\n"
                                 "bounds 12 6\n"
@@ -49,23 +50,16 @@ typedef struct {
     sim_labmate_status st; /* a copy, under mu */
 } emu;
 
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static void *emu_main(void *p)
 {
     emu *e = p;
     const double step = sim_labmate_default_def().step;
-    double base = mono();
+    double base = hio_now();
     long k = 0;
     uint8_t buf[4096];
     while (!atomic_load(&e->stop)) {
         sim_labmate_set_faults(e->m, atomic_load(&e->faults));
-        double now = mono();
+        double now = hio_now();
         if (now >= base + (double)(k + 1) * step) {
             if (now - (base + (double)(k + 1) * step) > 0.5) {
                 base = now - (double)k * step;

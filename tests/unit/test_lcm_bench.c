@@ -14,13 +14,7 @@
 
 #include "hal/sim/hal_sim.h"
 #include "host/simulator/sim_serve.h"
-
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "host/io/hio_clock.h"
 
 static int run_case(const char *world_name, double seconds)
 {
@@ -50,7 +44,7 @@ static int run_case(const char *world_name, double seconds)
     /* the robots turn on the spot: nothing ends the run */
     hal_cmd c = {0.0, 0.5};
     long frames = 0;
-    double t0 = mono(), t = t0;
+    double t0 = hio_now(), t = t0;
     uint64_t steps0 = sim_steps(sim_serve_sim(s));
     while (t - t0 < seconds) {
         for (int i = 0; i < n; i++) {
@@ -62,7 +56,7 @@ static int run_case(const char *world_name, double seconds)
             frames++;
             hal_write(&h[i], &c);
         }
-        t = mono();
+        t = hio_now();
     }
     uint64_t steps = sim_steps(sim_serve_sim(s)) - steps0;
     printf("memq lockstep %-9s %d robot%s: %8.0f frames/s, %7.0f steps/s (%.0fx real time at "

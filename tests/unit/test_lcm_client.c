@@ -15,13 +15,7 @@
 #include <time.h>
 
 #include "hal/sim/hal_sim.h"
-
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
+#include "host/io/hio_clock.h"
 
 static int answer(int argc, char **argv)
 {
@@ -82,7 +76,7 @@ static int answer(int argc, char **argv)
             break;
         }
         if (n == 0) {
-            t0 = mono();
+            t0 = hio_now();
         }
         n++;
         if (silent_after < 0 || n <= silent_after) {
@@ -96,7 +90,7 @@ static int answer(int argc, char **argv)
             break;
         }
     }
-    double dt = mono() - t0;
+    double dt = hio_now() - t0;
     printf("frames %ld in %.3f s: %.0f frames/s\n", n, dt, n > 1 && dt > 0 ? (double)(n - 1) / dt : 0.0);
     hal_close(&h);
     return rc;

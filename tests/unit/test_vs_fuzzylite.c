@@ -60,6 +60,7 @@
 #include "firmware/fuzzy/fz.h"
 #include "host/rules/rb.h"
 #include "tests/ref/fl_ref.h"
+#include "host/io/hio_clock.h"
 
 /* fuzzylite's centroid resolution for the comparison, and the finer one
  * that shows the reference is converged. */
@@ -587,8 +588,7 @@ static long compare(const char *label, const fz_engine_t *e, fl_ref_t *ref, cons
         assert_true(fl_ref_output_default(ref, o) == dbl(e->outputs[o].default_value));
     }
     memset(st, 0, sizeof *st);
-    struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    double t0 = hio_now();
     fz_work_t w;
     long reported = 0;
     long worst_k[FZ_MAX_OUTPUTS] = {0};
@@ -670,8 +670,7 @@ static long compare(const char *label, const fz_engine_t *e, fl_ref_t *ref, cons
         printf(" out%d max %.5f%% mean %.6f%%", o, 100.0 * st->max_err[o],
                st->n_err[o] ? 100.0 * st->sum_err[o] / (double)st->n_err[o] : 0.0);
     }
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    double secs = hio_now() - t0;
     printf(" (of range; tolerance %.2f%%; %.1f s)\n", 100.0 * TOL_FRAC, secs);
     /* Show the worst case when it comes within a fifth of the tolerance. */
     for (int o = 0; o < no; o++) {
