@@ -10,7 +10,8 @@
 #   build/fuzz/fuzz_p2os           make fuzz (clang, libFuzzer)
 # (mk/p2os.mk is read after mk/lcm.mk and before mk/sim.mk.)
 
-P2OS_CORE_SRCS := hal/p2os/p2os_packet.c hal/p2os/p2os_cmd.c hal/p2os/p2os_sip.c hal/p2os/p2os_io.c
+P2OS_CORE_SRCS := hal/p2os/p2os_packet.c hal/p2os/p2os_cmd.c hal/p2os/p2os_sip.c hal/p2os/p2os_io.c \
+                  hal/p2os/p2os_engine.c hal/p2os/p2os_eng_run.c
 P2OS_SRCS := $(P2OS_CORE_SRCS) hal/p2os/hal_p2os.c hal/p2os/p2os_lcm.c
 P2OS_HOST_LIB := $(BUILD)/host/libp2os.a
 P2OS_SAN_LIB := $(BUILD)/san/libp2os.a
@@ -45,19 +46,21 @@ SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_p2os_motion.c \
 # ---- tests (cmocka, sanitizers) ----
 # test_p2os_packet: the codec against packets built by hand from the
 #                   protocol description; test_p2os_sip: SIPs, odometry,
-#                   models, motion arguments; test_p2os_conn: the backend
+#                   models, motion arguments; test_p2os_engine: the protocol
+#                   engine on a fake clock (no pty, no thread), the test its
+#                   link and robot; test_p2os_conn: the backend
 #                   against the emulator over a pty and TCP (a thread runs the
 #                   emulator in real time), failures, the control loop;
 #                   test_p2os_log: the LCM run log and the external pose.
 P2OS_EMU_SAN_OBJS := $(BUILD)/san/host/simulator/sim_p2os.o \
     $(BUILD)/san/host/simulator/sim_p2os_motion.o $(BUILD)/san/host/simulator/sim_p2os_cmdtab.o
-P2OS_TEST_NAMES := test_p2os_packet test_p2os_sip test_p2os_conn test_p2os_log
+P2OS_TEST_NAMES := test_p2os_packet test_p2os_sip test_p2os_engine test_p2os_conn test_p2os_log
 P2OS_TEST_BINS := $(patsubst %,$(BUILD)/tests/%,$(P2OS_TEST_NAMES))
 # test_p2os_conn opens TCP ports: it runs in a network namespace of its own.
 P2OS_TESTS := $(filter-out $(BUILD)/tests/test_p2os_conn,$(P2OS_TEST_BINS)) tests/e2e/p2os_conn.sh
 tests/e2e/p2os_conn.sh: $(BUILD)/tests/test_p2os_conn
 
-$(BUILD)/tests/test_p2os_packet $(BUILD)/tests/test_p2os_sip: $(BUILD)/tests/%: \
+$(BUILD)/tests/test_p2os_packet $(BUILD)/tests/test_p2os_sip $(BUILD)/tests/test_p2os_engine: $(BUILD)/tests/%: \
     $(BUILD)/san/tests/unit/%.o $(P2OS_SAN_LIB) $(BUILD)/san/libhal.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
@@ -99,7 +102,7 @@ TESTS += $(P2OS_TESTS)
 # the subclasses MobileSim showed, an unknown one, a TCP reset right after
 # accept (tests/e2e/p2os_fake.py plays those robots).
 P2OS_PROBE := $(BUILD)/tests/p2os_probe
-$(P2OS_PROBE): $(BUILD)/san/tests/e2e/p2os_probe.o $(P2OS_SAN_LIB) $(AW_SAN_LIB)
+$(P2OS_PROBE): $(BUILD)/san/tests/e2e/p2os_probe.o $(P2OS_SAN_LIB) $(BUILD)/san/libhal.a $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lm
 P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh \

@@ -54,7 +54,7 @@
  *               keepalive seconds. Not sent while the link is lost (HAL_OK).
  *               Non-finite: the robot is stopped, HAL_ERR_ARG.
  *   stop        STOP now (and the stored command becomes zero).
- *   now         CLOCK_MONOTONIC seconds; sleep_until keeps reading packets.
+ *   now         hio_now() (host/io/hio_clock.h); sleep_until keeps reading packets.
  *   close       STOP, then CLOSE, waits for them to leave, closes the port.
  */
 #ifndef HAL_P2OS_H
@@ -63,25 +63,14 @@
 #include <stdint.h>
 
 #include "hal/hal.h"
-#include "hal/p2os/p2os_io.h"
-#include "hal/p2os/p2os_sip.h"
+#include "hal/p2os/p2os_engine.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef struct {
-    long baud;            /* serial: the first rate tried (9600) */
-    int autobaud;         /* serial: try the others when nothing answers (1) */
-    double sync_timeout;  /* s to wait for each SYNC answer (0.5) */
-    int sync_tries;       /* unanswered SYNCs per baud rate before the next (3) */
-    double open_timeout;  /* s to wait for the first SIP after OPEN (2) */
-    double link_timeout;  /* s without a SIP: the link is lost (0.5) */
-    double keepalive;     /* s: re-send the velocity, or PULSE (0.5) */
-    int use_vel2;         /* drive with VEL2 instead of VEL + RVEL (0) */
-    const char *subclass; /* use this model's factors whatever the robot says
-                             (NULL: the robot's subclass, which must be known) */
-} hal_p2os_opts;
+/* The options: p2os_engine.h's (baud, autobaud, timeouts, VEL2, subclass). */
+typedef p2os_eng_opts hal_p2os_opts;
 
 hal_p2os_opts hal_p2os_default_opts(void);
 
@@ -91,36 +80,9 @@ hal_p2os_opts hal_p2os_default_opts(void);
  * HAL_ERR_IO (out of memory) with err. */
 int hal_p2os_init(hal_t *h, const char *device, const hal_p2os_opts *o, char *err, size_t errlen);
 
-/* What the robot said about itself, valid after open. */
-typedef struct {
-    char name[HAL_NAME_MAX];     /* SYNC2: the robot's name */
-    char cls[HAL_NAME_MAX];      /* its class ("Pioneer") */
-    char subclass[HAL_NAME_MAX]; /* its subclass ("p2dx") */
-    int known_subclass;          /* the robot's subclass is in the table */
-    int subclass_override;       /* the factors are the subclass option's */
-    const p2os_params *params;   /* the conversion factors in use */
-    p2os_link_kind link;         /* serial port, pseudo-terminal or TCP */
-    long baud;                   /* serial: the rate it answered at (a pty
-                                    ignores it); TCP: 0 */
-    char device[256];
-} hal_p2os_info;
-
-/* Counters since init. */
-typedef struct {
-    uint64_t sips;          /* information packets taken */
-    uint64_t bad_sips;      /* SIP-typed packets that did not parse */
-    uint64_t other_packets; /* packets of other types (ignored) */
-    uint64_t bad_packets;   /* bad checksums and byte counts seen by the parser */
-    uint64_t skipped_bytes; /* bytes outside packets */
-    uint64_t bytes_in, bytes_out;
-    uint64_t commands;      /* command packets sent */
-    uint64_t link_losses;   /* times the link was lost */
-    uint64_t reconnects;    /* times it came back */
-    uint64_t open_retries;  /* links reopened during open's handshake */
-    int motors_on;          /* the last SIP's flags */
-    int sonars_on;
-    double battery_v;
-} hal_p2os_stats;
+/* What the robot said about itself, valid after open; counters since init. */
+typedef p2os_eng_info hal_p2os_info;
+typedef p2os_eng_stats hal_p2os_stats;
 
 /* HAL_OK, or HAL_ERR_ARG when h is not a p2os backend (HAL_ERR_STATE
  * before open for the info). */

@@ -2,7 +2,6 @@
 #include "hal/p2os/p2os_io.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -12,54 +11,10 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
-#include <sys/stat.h>
-#include <sys/sysmacros.h>
 #include <termios.h>
-#include <time.h>
 #include <unistd.h>
-
-const long p2os_bauds[] = {9600, 19200, 38400, 57600, 115200, 0};
-
-int p2os_baud_ok(long baud)
-{
-    for (int i = 0; p2os_bauds[i] != 0; i++) {
-        if (p2os_bauds[i] == baud) {
-            return 1;
-        }
-    }
-    return 0;
-}
-
-static speed_t speed_of(long baud)
-{
-    switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    default: return B0;
-    }
-}
-
-double p2os_clock(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-void p2os_sleep(double s)
-{
-    if (!(s > 0)) {
-        return;
-    }
-    struct timespec ts;
-    ts.tv_sec = (time_t)s;
-    ts.tv_nsec = (long)((s - (double)ts.tv_sec) * 1e9);
-    while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
-    }
-}
+#include "host/io/hio_clock.h"
+#include "host/io/hio_serial.h"
 
 void p2os_io_init(p2os_io *io)
 {
@@ -72,32 +27,6 @@ int p2os_io_is_open(const p2os_io *io)
     return io->fd >= 0;
 }
 
-const char *p2os_link_name(p2os_link_kind k)
-{
-    switch (k) {
-    case P2OS_LINK_PTY: return "pseudo-terminal";
-    case P2OS_LINK_TCP: return "TCP";
-    case P2OS_LINK_SERIAL: break;
-    }
-    return "serial port";
-}
-
-/* A pseudo-terminal takes any baud rate and ignores it. Linux numbers the
- * Unix 98 pty slaves (/dev/pts/N) with majors 136..143 and the master
- * multiplexer /dev/ptmx is 5:2; a symlink to either is still a pty. */
-static p2os_link_kind tty_kind(int fd)
-{
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISCHR(st.st_mode)) {
-        return P2OS_LINK_SERIAL;
-    }
-    unsigned ma = major(st.st_rdev), mi = minor(st.st_rdev);
-    if ((ma >= 136 && ma <= 143) || (ma == 5 && mi == 2)) {
-        return P2OS_LINK_PTY;
-    }
-    return P2OS_LINK_SERIAL;
-}
-
 static int set_err(char *err, size_t len, const char *fmt, const char *a, const char *b)
 {
     if (err && len) {
@@ -106,33 +35,28 @@ static int set_err(char *err, size_t len, const char *fmt, const char *a, const 
     return -1;
 }
 
-static int serial_setup(p2os_io *io, long baud, char *err, size_t errlen)
+/* What went wrong setting up the line, in this backend's words. */
+static int serial_fail(const char *name, hio_serial_err why, long baud, char *err, size_t errlen)
 {
-    struct termios t;
-    if (tcgetattr(io->fd, &t) != 0) {
-        return set_err(err, errlen, "%s: not a serial port (%s); expected a tty such as /dev/ttyS0 or "
-                       "tcp:HOST:PORT", io->name, strerror(errno));
+    if (why == HIO_SER_OPEN) {
+        const char *hint = errno == ENOENT ? "; is the adapter plugged in and the name right?"
+                           : errno == EACCES ? "; add yourself to the dialout group"
+                           : errno == EBUSY ? "; another program has it open" : "";
+        char what[160];
+        snprintf(what, sizeof what, "%s%s", strerror(errno), hint);
+        return set_err(err, errlen, "%s: cannot open: %s", name, what);
     }
-    cfmakeraw(&t);
-    t.c_cflag &= ~(tcflag_t)(CSIZE | PARENB | CSTOPB | CRTSCTS);
-    t.c_cflag |= CS8 | CLOCAL | CREAD;
-    t.c_iflag &= ~(tcflag_t)(IXON | IXOFF | IXANY);
-    t.c_cc[VMIN] = 0;
-    t.c_cc[VTIME] = 0;
-    speed_t sp = speed_of(baud);
-    if (sp == B0 || cfsetispeed(&t, sp) != 0 || cfsetospeed(&t, sp) != 0) {
+    if (why == HIO_SER_NOTTY) {
+        return set_err(err, errlen, "%s: not a serial port (%s); expected a tty such as /dev/ttyS0 or "
+                       "tcp:HOST:PORT", name, strerror(errno));
+    }
+    if (why == HIO_SER_RATE || !p2os_baud_ok(baud)) {
         char b[32];
         snprintf(b, sizeof b, "%ld", baud);
         return set_err(err, errlen, "%s: baud rate %s not supported; expected 9600, 19200, 38400, "
-                       "57600 or 115200", io->name, b);
+                       "57600 or 115200", name, b);
     }
-    if (tcsetattr(io->fd, TCSANOW, &t) != 0) {
-        return set_err(err, errlen, "%s: cannot configure the serial port: %s", io->name,
-                       strerror(errno));
-    }
-    tcflush(io->fd, TCIOFLUSH);
-    io->baud = baud;
-    return 0;
+    return set_err(err, errlen, "%s: cannot configure the serial port: %s", name, strerror(errno));
 }
 
 static int tcp_open(p2os_io *io, const char *spec, char *err, size_t errlen)
@@ -212,29 +136,15 @@ int p2os_io_open(p2os_io *io, const char *device, long baud, char *err, size_t e
     if (strncmp(device, "tcp:", 4) == 0) {
         return tcp_open(io, device + 4, err, errlen);
     }
-    if (!p2os_baud_ok(baud)) {
-        char b[32];
-        snprintf(b, sizeof b, "%ld", baud);
-        return set_err(err, errlen, "%s: baud rate %s not supported; expected 9600, 19200, 38400, "
-                       "57600 or 115200", device, b);
-    }
-    int fd = open(device, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    hio_serial_err why = HIO_SER_RATE;
+    int fd = p2os_baud_ok(baud) ? hio_serial_open(device, baud, &why) : -1;
     if (fd < 0) {
-        const char *hint = errno == ENOENT ? "; is the adapter plugged in and the name right?"
-                           : errno == EACCES ? "; add yourself to the dialout group"
-                           : errno == EBUSY ? "; another program has it open" : "";
-        char why[160];
-        snprintf(why, sizeof why, "%s%s", strerror(errno), hint);
-        return set_err(err, errlen, "%s: cannot open: %s", device, why);
+        return serial_fail(device, why, baud, err, errlen);
     }
     io->fd = fd;
     io->is_tcp = 0;
-    io->kind = tty_kind(fd);
-    if (serial_setup(io, baud, err, errlen) != 0) {
-        close(fd);
-        io->fd = -1;
-        return -1;
-    }
+    io->kind = hio_is_pty(fd) ? P2OS_LINK_PTY : P2OS_LINK_SERIAL;
+    io->baud = baud;
     /* Keep other programs off the port while we drive. */
     (void)ioctl(fd, TIOCEXCL);
     return 0;
@@ -248,7 +158,12 @@ int p2os_io_set_baud(p2os_io *io, long baud, char *err, size_t errlen)
     if (io->is_tcp) {
         return 0;
     }
-    return serial_setup(io, baud, err, errlen);
+    hio_serial_err why = HIO_SER_RATE;
+    if (!p2os_baud_ok(baud) || hio_serial_setup(io->fd, baud, &why) != 0) {
+        return serial_fail(io->name, why, baud, err, errlen);
+    }
+    io->baud = baud;
+    return 0;
 }
 
 void p2os_io_flush_input(p2os_io *io)
@@ -270,7 +185,7 @@ int p2os_io_write(p2os_io *io, const uint8_t *b, size_t n, char *err, size_t err
         return set_err(err, errlen, "%s: not open%s", io->name, "");
     }
     size_t done = 0;
-    double give_up = p2os_clock() + 1.0;
+    double give_up = hio_now() + 1.0;
     while (done < n) {
         ssize_t w = io->is_tcp ? send(io->fd, b + done, n - done, MSG_NOSIGNAL)
                                : write(io->fd, b + done, n - done);
@@ -283,7 +198,7 @@ int p2os_io_write(p2os_io *io, const uint8_t *b, size_t n, char *err, size_t err
             continue;
         }
         if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-            double left = give_up - p2os_clock();
+            double left = give_up - hio_now();
             if (left <= 0) {
                 return set_err(err, errlen, "%s: write: the link does not take data (output "
                                "blocked for 1 s)%s", io->name, "");
@@ -337,15 +252,7 @@ void p2os_io_close(p2os_io *io)
 {
     if (io->fd >= 0) {
         if (!io->is_tcp) {
-            /* Let the last commands (STOP, CLOSE) leave, but never hang
-             * on a port whose other end is gone. */
-            for (int i = 0; i < 50; i++) {
-                int pending = 0;
-                if (ioctl(io->fd, TIOCOUTQ, &pending) != 0 || pending <= 0) {
-                    break;
-                }
-                p2os_sleep(0.01);
-            }
+            hio_serial_drain(io->fd); /* let STOP and CLOSE leave */
         }
         close(io->fd);
     }

@@ -17,16 +17,11 @@
 #include <stdint.h>
 #include <sys/types.h>
 
+#include "hal/p2os/p2os_engine.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* What kind of link a device is: only a real serial line has a baud rate. */
-typedef enum {
-    P2OS_LINK_SERIAL = 0, /* a serial port (or USB-serial adapter) */
-    P2OS_LINK_PTY = 1,    /* a pseudo-terminal (/dev/pts/N, /dev/ptmx): no baud rate */
-    P2OS_LINK_TCP = 2,    /* tcp:HOST:PORT */
-} p2os_link_kind;
 
 typedef struct {
     int fd;           /* -1 when closed */
@@ -39,20 +34,12 @@ typedef struct {
     uint64_t bytes_in, bytes_out;
 } p2os_io;
 
-/* The baud rates a Pioneer's serial port may run at, in the order an
- * automatic search tries them, 0-terminated: 9600, 19200, 38400, 57600,
- * 115200. */
-extern const long p2os_bauds[];
-int p2os_baud_ok(long baud);
-
 void p2os_io_init(p2os_io *io);
 /* Open the device (serial: at baud, which must be one of p2os_bauds; TCP:
  * baud ignored, connect waits up to 3 s). 0, or -1 with err (and
  * io->transient set when a TCP server reset the connection it accepted). */
 int p2os_io_open(p2os_io *io, const char *device, long baud, char *err, size_t errlen);
 int p2os_io_is_open(const p2os_io *io);
-/* "serial port", "pseudo-terminal", "TCP". */
-const char *p2os_link_name(p2os_link_kind k);
 /* Serial: change the rate (and drop what is buffered). TCP: no-op. */
 int p2os_io_set_baud(p2os_io *io, long baud, char *err, size_t errlen);
 /* Drop bytes received and not yet read. */
@@ -65,11 +52,6 @@ int p2os_io_write(p2os_io *io, const uint8_t *b, size_t n, char *err, size_t err
 ssize_t p2os_io_read(p2os_io *io, uint8_t *b, size_t n, double timeout, char *err, size_t errlen);
 /* Wait until what was written has left (serial: tcdrain), then close. */
 void p2os_io_close(p2os_io *io);
-
-/* CLOCK_MONOTONIC in seconds. */
-double p2os_clock(void);
-/* Sleep for s seconds (> 0). */
-void p2os_sleep(double s);
 
 #ifdef __cplusplus
 }

@@ -19,6 +19,7 @@
 #include "lcmtypes/fgctl_cmd_t.h"
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
+#include "host/io/hio_clock.h"
 
 #define SESSION "p2os"
 
@@ -127,7 +128,7 @@ int p2os_runlog_desc(p2os_runlog *l, const hal_robot_desc *d, double goal_x, dou
     m.mode = FGCTL_DESC_T_MODE_REALTIME;
     m.dt = 0.1;
     m.timeout = 2.0;
-    m.t = p2os_clock();
+    m.t = hio_now();
     m.robot = l->robot;
     m.goal_x = goal_x;
     m.goal_y = goal_y;
@@ -241,7 +242,7 @@ static void on_pose(const lcm_recv_buf_t *rb, const char *ch, const fgctl_frame_
     for (int i = 0; i < 9; i++) {
         p->fix.cov[i / 3][i % 3] = isfinite(m->pose_cov[i]) ? m->pose_cov[i] : 0.0;
     }
-    p->fix.t_rx = p2os_clock();
+    p->fix.t_rx = hio_now();
     p->fix.n++;
     p->have = 1;
     p->got_now++;

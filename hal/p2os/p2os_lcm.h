@@ -56,7 +56,7 @@ typedef struct p2os_posein p2os_posein;
 typedef struct {
     double x, y, theta;   /* m, m, rad: world frame */
     double cov[3][3];
-    double t_rx;          /* p2os_clock() when it arrived */
+    double t_rx;          /* hio_now() when it arrived */
     uint64_t n;           /* fixes received so far */
 } p2os_posefix;
 

@@ -22,6 +22,7 @@
 #include "hal/p2os/p2os_sip.h"
 #include "host/simulator/sim_p2os_cmdtab.h"
 #include "host/simulator/sim_p2os_motion.h"
+#include "host/io/hio_clock.h"
 
 enum { E_UNSYNC = 0, E_SYNC0 = 1, E_SYNC1 = 2, E_READY = 3, E_OPEN = 4 };
 
@@ -686,14 +687,14 @@ void sim_p2os_tick(sim_p2os *e, double now)
 void sim_p2os_serve(sim_t *sim, sim_p2os **e, int n, double dt, volatile sig_atomic_t *stop,
                     double time_limit)
 {
-    double t0 = p2os_clock();
+    double t0 = hio_now();
     double next = t0 + dt;
     struct pollfd pfd[64];
     if (n > 64) {
         n = 64;
     }
     while (!(stop && *stop)) {
-        double now = p2os_clock();
+        double now = hio_now();
         if (time_limit > 0 && now - t0 >= time_limit) {
             break;
         }
@@ -703,11 +704,11 @@ void sim_p2os_serve(sim_t *sim, sim_p2os **e, int n, double dt, volatile sig_ato
             }
             sim_step(sim, dt);
             for (int i = 0; i < n; i++) {
-                sim_p2os_tick(e[i], p2os_clock());
+                sim_p2os_tick(e[i], hio_now());
             }
             next += dt;
-            if (p2os_clock() - next > 1.0) {
-                next = p2os_clock() + dt; /* fell far behind: do not race to catch up */
+            if (hio_now() - next > 1.0) {
+                next = hio_now() + dt; /* fell far behind: do not race to catch up */
             }
             continue;
         }
@@ -727,7 +728,7 @@ void sim_p2os_serve(sim_t *sim, sim_p2os **e, int n, double dt, volatile sig_ato
         if (pr > 0) {
             for (int k = 0; k < np; k++) {
                 if (pfd[k].revents) {
-                    sim_p2os_input(e[who[k]], p2os_clock());
+                    sim_p2os_input(e[who[k]], hio_now());
                 }
             }
         }

@@ -29,6 +29,7 @@
 #include "hal/p2os/p2os_io.h"
 #include "hal/p2os/p2os_packet.h"
 #include "hal/p2os/p2os_sip.h"
+#include "host/io/hio_clock.h"
 
 typedef struct {
     int fd;
@@ -44,7 +45,7 @@ typedef struct {
 static void send_bytes(probe *p, const uint8_t *b, int n)
 {
     if (n > 0 && write(p->fd, b, (size_t)n) == n) {
-        p->last_tx = p2os_clock();
+        p->last_tx = hio_now();
     }
 }
 
@@ -58,12 +59,12 @@ static void send_cmd(probe *p, int cmd, int has, int arg)
 /* The next packet within seconds (PULSE going out every 0.5 s): 1, or 0. */
 static int next_packet(probe *p, p2os_packet *out, double seconds)
 {
-    double end = p2os_clock() + seconds;
+    double end = hio_now() + seconds;
     for (;;) {
         if (p2os_parser_next(&p->ps, out)) {
             return 1;
         }
-        double now = p2os_clock();
+        double now = hio_now();
         if (now >= end) {
             return 0;
         }
@@ -126,9 +127,9 @@ static void take_sip(probe *p, const p2os_packet *k)
  * after a moving one. */
 static void read_sips(probe *p, double seconds, int until_stopped)
 {
-    double end = p2os_clock() + seconds;
+    double end = hio_now() + seconds;
     p2os_packet k;
-    while (p2os_clock() < end && next_packet(p, &k, end - p2os_clock())) {
+    while (hio_now() < end && next_packet(p, &k, end - hio_now())) {
         take_sip(p, &k);
         if (until_stopped && p->moved && p->last.type == P2OS_PKT_SIP_STOPPED) {
             break;

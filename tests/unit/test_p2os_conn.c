@@ -33,6 +33,7 @@
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_p2os.h"
 #include "host/simulator/world.h"
+#include "host/io/hio_clock.h"
 
 #define DEG (M_PI / 180.0)
 
@@ -210,7 +211,7 @@ static void fake_serve(fake_t *f)
             if (n <= 0) {
                 /* Nobody has the pty open: a robot waits for the next. */
                 open = synced = 0;
-                p2os_sleep(0.01);
+                hio_sleep(0.01);
                 continue;
             }
             p2os_parser_feed(&ps, b, (size_t)n);
@@ -226,8 +227,8 @@ static void fake_serve(fake_t *f)
                 open = synced = 0;
             }
         }
-        if (open && p2os_clock() >= next_sip) {
-            next_sip = p2os_clock() + 0.1;
+        if (open && hio_now() >= next_sip) {
+            next_sip = hio_now() + 0.1;
             fake_sip(f, x);
             x = (uint16_t)((x + 100) & 0x7FFF);
         }
@@ -393,7 +394,7 @@ static void test_connect_and_frames(void **st)
         if (es.state == 0) {
             break;
         }
-        p2os_sleep(0.05);
+        hio_sleep(0.05);
     }
     assert_int_equal(es.state, 0);
     assert_true(es.cmds[P2OS_STOP] >= 1);
@@ -484,7 +485,7 @@ static void test_keepalive_and_watchdog(void **st)
      * robot's watchdog stops it. */
     assert_int_equal(hal_write(&h, &c), HAL_OK);
     read_for(&h, 1.0, &f);
-    p2os_sleep(3.0);
+    hio_sleep(3.0);
     sim_p2os_get_stats(r.emu, &es);
     assert_int_equal(es.watchdog, 1);
     double x_stopped = f.x;
@@ -564,7 +565,7 @@ static void test_tcp(void **st)
         }
         assert_true(f.x > 0.1);
         hal_close(&h);
-        p2os_sleep(0.3);
+        hio_sleep(0.3);
     }
     sim_p2os_stats es;
     sim_p2os_get_stats(r.emu, &es);
@@ -642,7 +643,7 @@ static void *noise_thread(void *p)
         if (write(z->fd, b, sizeof b) < 0) {
             /* the pty is full: the client is not reading; fine */
         }
-        p2os_sleep(0.01);
+        hio_sleep(0.01);
     }
     return NULL;
 }
@@ -763,7 +764,7 @@ static void raw_cmd_int(int fd, uint8_t cmd, int v)
 /* The next packet of `type` within `seconds` (1), or 0. */
 static int raw_expect(int fd, p2os_parser *ps, int type, p2os_packet *out, double seconds)
 {
-    double end = p2os_clock() + seconds;
+    double end = hio_now() + seconds;
     p2os_io io;
     p2os_io_init(&io);
     io.fd = fd;
@@ -777,7 +778,7 @@ static int raw_expect(int fd, p2os_parser *ps, int type, p2os_packet *out, doubl
                 return 1;
             }
         }
-        double left = end - p2os_clock();
+        double left = end - hio_now();
         if (left <= 0) {
             return 0;
         }
@@ -818,8 +819,8 @@ static void test_aria_like_client(void **st)
     raw_cmd_int(fd, P2OS_VEL, 250);
     int sips = 0, moving = 0;
     p2os_sip s;
-    double end = p2os_clock() + 1.5;
-    while (p2os_clock() < end && raw_expect(fd, &ps, -1, &p, 0.5)) {
+    double end = hio_now() + 1.5;
+    while (hio_now() < end && raw_expect(fd, &ps, -1, &p, 0.5)) {
         if (!p2os_is_sip(p.type)) {
             continue;
         }
@@ -838,7 +839,7 @@ static void test_aria_like_client(void **st)
     assert_true(p2os_sip_motors_on(&s));
     assert_true(p2os_sip_sonars_on(&s) != 0);
     raw_cmd_int(fd, P2OS_CLOSE, 1);
-    p2os_sleep(0.5);
+    hio_sleep(0.5);
     sim_p2os_stats es;
     sim_p2os_get_stats(r.emu, &es);
     assert_int_equal(es.state, 0);
@@ -1076,7 +1077,7 @@ static void test_unknown_subclass(void **st)
     assert_non_null(strstr(e, "p3dx-sh"));      /* what is known */
     assert_non_null(strstr(e, "--subclass NAME")); /* what to do */
     hal_close(&h);
-    p2os_sleep(0.3);
+    hio_sleep(0.3);
     assert_int_equal(fk.sips, 0); /* never opened: the robot did not move */
 
     o.subclass = "p3dx-sh";
@@ -1196,7 +1197,7 @@ static void test_ctl_interrupted(void **st)
         if (es.state == 0) {
             break;
         }
-        p2os_sleep(0.05);
+        hio_sleep(0.05);
     }
     assert_int_equal(es.state, 0);
     assert_true(es.cmds[P2OS_STOP] >= 1);

@@ -31,6 +31,7 @@
 #include "lcmtypes/fgctl_cmd_t.h"
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
+#include "host/io/hio_clock.h"
 
 #define assert_near(a, b, tol)                                                                    \
     do {                                                                                          \
@@ -325,9 +326,9 @@ static int publish_main(char **argv)
     m.pose_cov[8] = 1e-4;
     for (long k = 0; k < count; k++) {
         m.seq = k;
-        m.t = p2os_clock();
+        m.t = hio_now();
         fgctl_frame_t_publish(lcm, argv[3], &m);
-        p2os_sleep(period);
+        hio_sleep(period);
     }
     lcm_destroy(lcm);
     return 0;
