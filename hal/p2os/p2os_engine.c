@@ -11,6 +11,7 @@
 
 #include "hal/p2os/p2os_cmd.h"
 #include "hal/p2os/p2os_eng_i.h"
+#include "host/io/hio_serial.h"
 
 p2os_eng_opts p2os_eng_defaults(void)
 {
@@ -314,12 +315,8 @@ void p2os_eng_linked(p2os_engine *e, double now, int ok, p2os_link_kind kind, in
         e->stats.bytes_out = 0;
         if (e->n_order == 0) {
             /* The first link: the rates to try follow from what it is. */
-            e->order[e->n_order++] = e->o.baud;
-            for (int k = 0; p2os_bauds[k] != 0 && kind != P2OS_LINK_TCP && e->o.autobaud; k++) {
-                if (p2os_bauds[k] != e->o.baud && e->n_order < 8) {
-                    e->order[e->n_order++] = p2os_bauds[k];
-                }
-            }
+            int search = kind != P2OS_LINK_TCP && e->o.autobaud;
+            e->n_order = hio_autobaud_order(e->o.baud, search ? p2os_bauds : NULL, e->order, 8);
             next_rate(e, now);
             return;
         }
