@@ -41,7 +41,7 @@ static int flush(lmctx *c)
 {
     lm_frame f;
     while (lm_eng_pop_tx(&c->e, &f)) {
-        if (c->t->send(c->t, &f) != 0) {
+        if (c->t->send(c->t, &f, sizeof f) != 0) {
             return link_failed(c);
         }
     }
@@ -63,7 +63,7 @@ static int service(lmctx *c, double until, int want_frame, int want_ready, hal_f
         double now = op_now(c);
         lm_frame f;
         int r = 0;
-        for (int budget = 0; budget < 4096 && (r = c->t->recv(c->t, &f)) > 0; budget++) {
+        for (int budget = 0; budget < 4096 && (r = (int)c->t->recv(c->t, &f, sizeof f)) > 0; budget++) {
             lm_eng_rx(&c->e, &f, now);
         }
         if (r < 0 || c->t->tick(c->t, now) != 0) {

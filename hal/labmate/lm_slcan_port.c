@@ -236,9 +236,13 @@ static int pump(slport *p)
     return 0;
 }
 
-static int sl_send(lm_transport *t, const lm_frame *f)
+static int sl_send(lm_transport *t, const void *data, size_t n_bytes)
 {
     slport *p = (slport *)t;
+    const lm_frame *f = data;
+    if (n_bytes != sizeof *f) {
+        return 0;
+    }
     char line[LM_SL_LINE_MAX + 2];
     size_t n = lm_sl_format_frame(f, line, sizeof line);
     if (n == 0) {
@@ -256,9 +260,13 @@ static int sl_send(lm_transport *t, const lm_frame *f)
     return flush_out(p);
 }
 
-static int sl_recv(lm_transport *t, lm_frame *f)
+static long sl_recv(lm_transport *t, void *buf, size_t cap)
 {
     slport *p = (slport *)t;
+    lm_frame *f = buf;
+    if (cap < sizeof *f) {
+        return 0;
+    }
     if (p->qn == 0 && pump(p) != 0) {
         return -1;
     }
@@ -268,7 +276,16 @@ static int sl_recv(lm_transport *t, lm_frame *f)
     *f = p->q[p->qh];
     p->qh = (p->qh + 1) % RXQ;
     p->qn--;
-    return 1;
+    return (long)sizeof *f;
+}
+
+/* Frames received and not taken are dropped; the adapter's answers still
+ * pending are kept (they match commands sent). */
+static void sl_drop_input(lm_transport *t)
+{
+    slport *p = (slport *)t;
+    p->qn = 0;
+    p->qh = 0;
 }
 
 static int sl_tick(lm_transport *t, double now)
@@ -389,6 +406,8 @@ lm_transport *lm_slcan_open(const lm_link_spec *spec, char *err, size_t errlen)
         return NULL;
     }
     p->t.name = "slcan";
+    p->t.unit = sizeof(lm_frame);
+    p->t.drop_input = sl_drop_input;
     p->t.send = sl_send;
     p->t.recv = sl_recv;
     p->t.tick = sl_tick;

@@ -153,9 +153,13 @@ typedef struct {
     lm_bus_state nl_state;  /* from netlink */
 } sockcan;
 
-static int sc_send(lm_transport *t, const lm_frame *f)
+static int sc_send(lm_transport *t, const void *data, size_t n_bytes)
 {
     sockcan *s = (sockcan *)t;
+    const lm_frame *f = data;
+    if (n_bytes != sizeof *f) {
+        return 0;
+    }
     struct can_frame cf;
     if (lm_sc_to_can(f, &cf) != 0) {
         return 0;
@@ -175,9 +179,13 @@ static int sc_send(lm_transport *t, const lm_frame *f)
     return -1;
 }
 
-static int sc_recv(lm_transport *t, lm_frame *f)
+static long sc_recv(lm_transport *t, void *buf, size_t cap)
 {
     sockcan *s = (sockcan *)t;
+    lm_frame *f = buf;
+    if (cap < sizeof *f) {
+        return 0;
+    }
     for (;;) {
         struct can_frame cf;
         ssize_t n = read(t->fd, &cf, sizeof cf);
@@ -203,7 +211,7 @@ static int sc_recv(lm_transport *t, lm_frame *f)
             continue;
         }
         t->n_received++;
-        return 1;
+        return (long)sizeof *f;
     }
 }
 
@@ -234,6 +242,13 @@ static lm_bus_state sc_state(lm_transport *t)
     /* The worse of what the error frames and the driver said. */
     lm_bus_state a = s->err_state, b = s->poll_state ? s->nl_state : LM_BUS_UNKNOWN;
     return a > b ? a : b;
+}
+
+static void sc_drop_input(lm_transport *t)
+{
+    struct can_frame cf;
+    for (int i = 0; i < 4096 && read(t->fd, &cf, sizeof cf) > 0; i++) {
+    }
 }
 
 static void sc_close(lm_transport *t)
@@ -329,6 +344,8 @@ lm_transport *lm_socketcan_open(const lm_link_spec *spec, char *err, size_t errl
     }
     s->t.name = "socketcan";
     s->t.fd = fd;
+    s->t.unit = sizeof(lm_frame);
+    s->t.drop_input = sc_drop_input;
     s->t.send = sc_send;
     s->t.recv = sc_recv;
     s->t.tick = sc_tick;

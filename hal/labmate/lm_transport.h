@@ -15,8 +15,9 @@
  * are accepted); the serial speed of an SLCAN adapter is fgctl's --baud
  * (default 115200; USB CDC adapters ignore it).
  *
- * A transport is non-blocking: the caller polls fd for input and calls
- * recv until it returns 0. One thread.
+ * A transport is a hal_link (hal/hal_link.h) that moves lm_frames; it is
+ * non-blocking: the caller polls fd for input and calls recv until it
+ * returns 0. One thread.
  */
 #ifndef LM_TRANSPORT_H
 #define LM_TRANSPORT_H
@@ -24,6 +25,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "hal/hal_link.h"
 #include "hal/labmate/lm_codec.h"
 
 #ifdef __cplusplus
@@ -34,14 +36,13 @@ extern "C" {
 #define LM_DEFAULT_BAUD 115200L
 #define LM_PATH_MAX 256
 
-/* The CAN controller's error state, most severe last. */
-typedef enum {
-    LM_BUS_UNKNOWN = 0, /* the transport cannot tell (vcan, an SLCAN adapter without F) */
-    LM_BUS_ACTIVE,      /* error active: all well */
-    LM_BUS_WARNING,     /* error counters above 96: still working */
-    LM_BUS_PASSIVE,     /* error passive: counters above 127 */
-    LM_BUS_OFF,         /* bus off: the controller no longer takes part */
-} lm_bus_state;
+/* The CAN controller's error state: hal_link_state in CAN's words. */
+typedef hal_link_state lm_bus_state;
+#define LM_BUS_UNKNOWN HAL_LINK_UNKNOWN /* the transport cannot tell (vcan, an SLCAN adapter without F) */
+#define LM_BUS_ACTIVE HAL_LINK_ACTIVE   /* error active: all well */
+#define LM_BUS_WARNING HAL_LINK_WARNING /* error counters above 96: still working */
+#define LM_BUS_PASSIVE HAL_LINK_PASSIVE /* error passive: counters above 127 */
+#define LM_BUS_OFF HAL_LINK_OFF         /* bus off: the controller no longer takes part */
 
 const char *lm_bus_state_name(lm_bus_state s); /* "error active", ... */
 
@@ -58,26 +59,9 @@ typedef struct {
  * ("'x': what was wrong, expected what"). baud <= 0: the default. */
 int lm_link_parse(const char *s, long baud, lm_link_spec *out, char *err, size_t errlen);
 
-typedef struct lm_transport lm_transport;
-struct lm_transport {
-    const char *name; /* "socketcan", "slcan" */
-    int fd;           /* poll it for POLLIN */
-    /* Queue one frame for the bus: 0, or -1 when the link failed (err).
-     * A frame that cannot be queued now (the adapter is slow, the kernel's
-     * queue is full) is dropped and counted in n_dropped: 0. */
-    int (*send)(lm_transport *t, const lm_frame *f);
-    /* One received frame: 1 (*f filled), 0 when none is waiting, -1 when the
-     * link failed (err: the device went away, the interface went down). */
-    int (*recv)(lm_transport *t, lm_frame *f);
-    /* Periodic work at time now (s, any monotonic clock): status polling,
-     * pending output. 0 or -1 (link failed). */
-    int (*tick)(lm_transport *t, double now);
-    lm_bus_state (*state)(lm_transport *t);
-    void (*close)(lm_transport *t); /* frees t */
-    char err[256];
-    char state_why[128]; /* what the last state change was based on */
-    uint64_t n_sent, n_received, n_dropped, n_bad;
-};
+/* A transport is a frame link of hal_link.h: unit sizeof(lm_frame), one
+ * frame per send and recv. */
+typedef hal_link lm_transport;
 
 /* Open the transport the spec names. NULL with err on failure. */
 lm_transport *lm_transport_open(const lm_link_spec *spec, char *err, size_t errlen);

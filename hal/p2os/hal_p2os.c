@@ -1,17 +1,21 @@
 /* hal_p2os.c: the P2OS HAL backend: the protocol engine (p2os_engine.h)
- * fed from the link (p2os_io.h) on the host's clock (hal_p2os.h). */
+ * fed from a transport (hal_link.h: serial or TCP, p2os_io.h) on the
+ * host's clock (hal_p2os.h). */
 #include "hal/p2os/hal_p2os.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <errno.h>
+
 #include "hal/p2os/p2os_io.h"
 #include "host/io/hio_clock.h"
+#include "host/io/hio_fd.h"
 
 typedef struct {
     char device[256];
-    p2os_io io;
+    hal_link *t; /* NULL while closed */
     p2os_engine e;
 } ctx_t;
 
@@ -21,27 +25,43 @@ static int fail(ctx_t *c, int rc, const char *what)
     return rc;
 }
 
+static void close_link(ctx_t *c)
+{
+    if (c->t != NULL) {
+        c->t->close(c->t);
+        c->t = NULL;
+    }
+}
+
 static void link_failed(ctx_t *c, const char *why)
 {
-    p2os_io_close(&c->io);
-    p2os_eng_link_failed(&c->e, hio_now(), why);
+    char w[sizeof c->t->err];
+    snprintf(w, sizeof w, "%s", why);
+    close_link(c);
+    p2os_eng_link_failed(&c->e, hio_now(), w);
 }
 
 /* The link request of an op: open the device, or set its rate. */
 static void do_link(ctx_t *c, const p2os_op *op)
 {
-    char e[300];
     if (op->kind == P2OS_OP_OPEN) {
-        int ok = p2os_io_open(&c->io, c->device, op->baud, e, sizeof e) == 0;
-        p2os_eng_linked(&c->e, hio_now(), ok, c->io.kind, c->io.transient, ok ? "" : e);
+        char e[300];
+        p2os_link_kind kind = P2OS_LINK_SERIAL;
+        int transient = 0;
+        close_link(c);
+        c->t = p2os_link_open(c->device, op->baud, &kind, &transient, e, sizeof e);
+        p2os_eng_linked(&c->e, hio_now(), c->t != NULL, kind, transient, c->t ? "" : e);
         return;
     }
-    if (op->baud > 0 && !c->io.is_tcp && p2os_io_set_baud(&c->io, op->baud, e, sizeof e) != 0) {
-        p2os_eng_linked(&c->e, hio_now(), 0, c->io.kind, 0, e);
+    if (c->t == NULL) {
         return;
     }
-    p2os_io_flush_input(&c->io);
-    p2os_eng_linked(&c->e, hio_now(), 1, c->io.kind, 0, "");
+    if (op->baud > 0 && c->t->set_rate != NULL && c->t->set_rate(c->t, op->baud) != 0) {
+        p2os_eng_linked(&c->e, hio_now(), 0, c->e.info.link, 0, c->t->err);
+        return;
+    }
+    c->t->drop_input(c->t);
+    p2os_eng_linked(&c->e, hio_now(), 1, c->e.info.link, 0, "");
 }
 
 /* Do what the engine asks, in order. */
@@ -49,29 +69,37 @@ static void do_ops(ctx_t *c)
 {
     p2os_op op;
     while (p2os_eng_next(&c->e, &op)) {
-        char e[300];
         switch (op.kind) {
         case P2OS_OP_SEND:
-            if (p2os_io_write(&c->io, op.bytes, op.n, e, sizeof e) != 0) {
-                link_failed(c, e);
+            if (c->t != NULL && c->t->send(c->t, op.bytes, op.n) != 0) {
+                link_failed(c, c->t->err);
             }
             break;
         case P2OS_OP_OPEN:
         case P2OS_OP_RATE: do_link(c, &op); break;
-        case P2OS_OP_CLOSE: p2os_io_close(&c->io); break;
+        case P2OS_OP_CLOSE: close_link(c); break;
         }
     }
 }
 
-/* Read for up to timeout s and hand what came to the engine: 1 bytes, 0
- * none, -1 the link failed. */
+/* Wait up to timeout s for input and hand what came to the engine: 1
+ * bytes, 0 none, -1 the link failed. */
 static int take_input(ctx_t *c, double timeout)
 {
-    uint8_t buf[P2OS_PARSER_BUF];
-    char e[300];
-    ssize_t r = p2os_io_read(&c->io, buf, sizeof buf, timeout, e, sizeof e);
-    if (r < 0) {
+    int w = hio_wait_in(c->t->fd, timeout);
+    if (w < 0) {
+        char e[300];
+        snprintf(e, sizeof e, "%s: poll: %s", c->device, strerror(errno));
         link_failed(c, e);
+        return -1;
+    }
+    if (w == 0) {
+        return 0;
+    }
+    uint8_t buf[P2OS_PARSER_BUF];
+    long r = c->t->recv(c->t, buf, sizeof buf);
+    if (r < 0) {
+        link_failed(c, c->t->err);
         return -1;
     }
     if (r > 0) {
@@ -89,7 +117,7 @@ static void run(ctx_t *c, double until, done_fn done)
         do_ops(c);
         /* What has arrived first, so a late caller does not take queued
          * SIPs for a silent robot. */
-        for (int k = 0; k < 64 && p2os_io_is_open(&c->io) && take_input(c, 0.0) > 0; k++) {
+        for (int k = 0; k < 64 && c->t != NULL && take_input(c, 0.0) > 0; k++) {
             do_ops(c);
         }
         double now = hio_now();
@@ -103,7 +131,7 @@ static void run(ctx_t *c, double until, done_fn done)
         if (wake < now) {
             wake = now;
         }
-        if (!p2os_io_is_open(&c->io)) {
+        if (c->t == NULL) {
             hio_sleep(wake - now);
         } else {
             (void)take_input(c, wake - now);
@@ -182,7 +210,7 @@ static void op_close(void *p)
     }
     p2os_eng_close(&c->e, hio_now());
     do_ops(c);
-    p2os_io_close(&c->io);
+    close_link(c);
     free(c);
 }
 
@@ -278,7 +306,6 @@ int hal_p2os_init(hal_t *h, const char *device, const hal_p2os_opts *o, char *er
         return init_err(err, errlen, HAL_ERR_IO, "out of memory");
     }
     snprintf(c->device, sizeof c->device, "%s", device);
-    p2os_io_init(&c->io);
     p2os_eng_init(&c->e, &opt, forced, device);
     h->ops = &hal_p2os_ops;
     h->ctx = c;

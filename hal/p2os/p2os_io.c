@@ -258,3 +258,90 @@ void p2os_io_close(p2os_io *io)
     }
     io->fd = -1;
 }
+
+/* ---- the link as a hal_link ---- */
+
+typedef struct {
+    hal_link t; /* first: the public part */
+    p2os_io io;
+} bytelink;
+
+static int bl_send(hal_link *t, const void *data, size_t n)
+{
+    bytelink *b = (bytelink *)t;
+    if (p2os_io_write(&b->io, data, n, t->err, sizeof t->err) != 0) {
+        return -1;
+    }
+    t->n_sent += n;
+    return 0;
+}
+
+static long bl_recv(hal_link *t, void *buf, size_t cap)
+{
+    bytelink *b = (bytelink *)t;
+    ssize_t r = p2os_io_read(&b->io, buf, cap, 0.0, t->err, sizeof t->err);
+    if (r > 0) {
+        t->n_received += (uint64_t)r;
+    }
+    return (long)r;
+}
+
+static int bl_tick(hal_link *t, double now)
+{
+    (void)t;
+    (void)now;
+    return 0;
+}
+
+static hal_link_state bl_state(hal_link *t)
+{
+    (void)t;
+    return HAL_LINK_UNKNOWN;
+}
+
+static int bl_set_rate(hal_link *t, long baud)
+{
+    bytelink *b = (bytelink *)t;
+    return p2os_io_set_baud(&b->io, baud, t->err, sizeof t->err);
+}
+
+static void bl_drop_input(hal_link *t)
+{
+    p2os_io_flush_input(&((bytelink *)t)->io);
+}
+
+static void bl_close(hal_link *t)
+{
+    if (t != NULL) {
+        p2os_io_close(&((bytelink *)t)->io);
+        free(t);
+    }
+}
+
+hal_link *p2os_link_open(const char *device, long baud, p2os_link_kind *kind, int *transient,
+                         char *err, size_t errlen)
+{
+    *transient = 0;
+    bytelink *b = calloc(1, sizeof *b);
+    if (b == NULL) {
+        set_err(err, errlen, "%s: out of memory%s", device, "");
+        return NULL;
+    }
+    if (p2os_io_open(&b->io, device, baud, err, errlen) != 0) {
+        *transient = b->io.transient;
+        free(b);
+        return NULL;
+    }
+    *kind = b->io.kind;
+    b->t.name = b->io.is_tcp ? "tcp" : "serial";
+    b->t.fd = b->io.fd;
+    b->t.unit = 0;
+    b->t.send = bl_send;
+    b->t.recv = bl_recv;
+    b->t.tick = bl_tick;
+    b->t.state = bl_state;
+    b->t.set_rate = b->io.is_tcp ? NULL : bl_set_rate;
+    b->t.drop_input = bl_drop_input;
+    b->t.close = bl_close;
+    return &b->t;
+}

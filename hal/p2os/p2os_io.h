@@ -9,6 +9,10 @@
  *
  * Non-blocking file descriptors; reads wait with poll(2) up to a timeout.
  * Errors carry "DEVICE: what went wrong, what to check".
+ *
+ * p2os_link_open gives the same link as a byte link of hal/hal_link.h
+ * (serial: "serial", TCP: "tcp"), the shape the backend drives every
+ * transport through; p2os_io itself is for test clients (p2os_probe).
  */
 #ifndef P2OS_IO_H
 #define P2OS_IO_H
@@ -17,6 +21,7 @@
 #include <stdint.h>
 #include <sys/types.h>
 
+#include "hal/hal_link.h"
 #include "hal/p2os/p2os_engine.h"
 
 #ifdef __cplusplus
@@ -52,6 +57,12 @@ int p2os_io_write(p2os_io *io, const uint8_t *b, size_t n, char *err, size_t err
 ssize_t p2os_io_read(p2os_io *io, uint8_t *b, size_t n, double timeout, char *err, size_t errlen);
 /* Wait until what was written has left (serial: tcdrain), then close. */
 void p2os_io_close(p2os_io *io);
+
+/* The link on device (at baud: serial) as a hal_link. NULL with err, and
+ * *transient set when retrying may help (a TCP server reset the
+ * connection it accepted). *kind: a serial port, a pty or TCP. */
+hal_link *p2os_link_open(const char *device, long baud, p2os_link_kind *kind, int *transient,
+                         char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

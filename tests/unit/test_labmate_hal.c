@@ -399,7 +399,7 @@ static lm_bus_state answer(lm_transport *t, int master, const char *text, double
     (void)!write(master, text, strlen(text));
     usleep(20000);
     lm_frame f;
-    while (t->recv(t, &f) > 0) {
+    while (t->recv(t, &f, sizeof f) > 0) {
     }
     assert_int_equal(t->tick(t, now), 0);
     return t->state(t);
