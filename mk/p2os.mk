@@ -52,7 +52,7 @@ SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_p2os_motion.c \
 #                   against the emulator over a pty and TCP (a thread runs the
 #                   emulator in real time), failures, the control loop;
 #                   test_p2os_log: the LCM run log and the external pose.
-P2OS_EMU_SAN_OBJS := $(BUILD)/san/host/simulator/sim_p2os.o \
+P2OS_EMU_SAN_OBJS := $(BUILD)/san/host/simulator/sim_p2os.o $(BUILD)/san/host/simulator/sim_emu.o \
     $(BUILD)/san/host/simulator/sim_p2os_motion.o $(BUILD)/san/host/simulator/sim_p2os_cmdtab.o
 P2OS_TEST_NAMES := test_p2os_packet test_p2os_sip test_p2os_engine test_p2os_conn test_p2os_log
 P2OS_TEST_BINS := $(patsubst %,$(BUILD)/tests/%,$(P2OS_TEST_NAMES))

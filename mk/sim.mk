@@ -46,6 +46,8 @@ SIM_MAIN_SRCS := \
 	host/simulator/sim_cmd_run.c \
 	host/simulator/sim_cmd_serve.c \
 	host/simulator/sim_cmd_png.c
+# the robot emulators (--p2os, --labmate) and their shared pty and loop
+SIM_MAIN_SRCS += host/simulator/sim_emu.c
 SIM_MAIN_SRCS += $(SIM_P2OS_SRCS)
 SIM_MAIN_SRCS += $(LABMATE_SIM_SRCS)
 

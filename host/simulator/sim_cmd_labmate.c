@@ -4,24 +4,20 @@
  * fgctl drives it with `fgctl --hal labmate slcan:/dev/pts/N --goal X,Y`.
  */
 #include <errno.h>
-#include <fcntl.h>
 #include <inttypes.h>
 #include <math.h>
 #include <poll.h>
-#include <pty.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <termios.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "hal/labmate/lm_slcan.h"
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_cmds.h"
+#include "host/simulator/sim_emu.h"
 #include "host/simulator/sim_labmate.h"
-#include "host/io/hio_clock.h"
 
 static volatile sig_atomic_t lm_quit, lm_toggle_hb, lm_toggle_passive;
 
@@ -124,6 +120,97 @@ static int parse_num(const char *s, double lo, double hi, double *out)
     }
     *out = v;
     return 0;
+}
+
+/* The emulator in real time (sim_emu.h): the step, the pty's bytes, the
+ * faults the signals toggle. */
+typedef struct {
+    sim_t *s;
+    sim_labmate *m;
+    int master;
+    int quiet;
+    double time_limit;
+    int failed; /* io reported its error */
+} lm_run;
+
+static void toggle_faults(lm_run *r)
+{
+    if (lm_toggle_hb) {
+        lm_toggle_hb = 0;
+        unsigned f = sim_labmate_faults(r->m) ^ SIM_LM_DROP_DRIVE_HB;
+        sim_labmate_set_faults(r->m, f);
+        if (!r->quiet) {
+            log_line(NULL, sim_time(r->s), (f & SIM_LM_DROP_DRIVE_HB)
+                                               ? "fault: the drive's heartbeat is dropped"
+                                               : "fault cleared: the drive's heartbeat is back");
+        }
+    }
+    if (lm_toggle_passive) {
+        lm_toggle_passive = 0;
+        unsigned f = sim_labmate_faults(r->m) ^ SIM_LM_BUS_PASSIVE;
+        sim_labmate_set_faults(r->m, f);
+        if (!r->quiet) {
+            log_line(NULL, sim_time(r->s), (f & SIM_LM_BUS_PASSIVE)
+                                               ? "fault: the adapter is error passive"
+                                               : "fault cleared: the adapter is error active");
+        }
+    }
+}
+
+static int lm_fds(void *user, struct pollfd *pfd, int max)
+{
+    lm_run *r = user;
+    (void)max;
+    toggle_faults(r);
+    pfd[0].fd = r->master;
+    pfd[0].events = (short)(POLLIN | (sim_labmate_pending(r->m) > 0 ? POLLOUT : 0));
+    pfd[0].revents = 0;
+    return 1;
+}
+
+static int lm_io(void *user, const struct pollfd *pfd, int n, double now)
+{
+    lm_run *r = user;
+    (void)now;
+    if (n > 0 && (pfd[0].revents & POLLIN)) {
+        uint8_t buf[4096];
+        ssize_t got = read(r->master, buf, sizeof buf);
+        if (got > 0) {
+            sim_labmate_input(r->m, buf, (size_t)got);
+        } else if (got < 0 && errno != EAGAIN && errno != EINTR && errno != EIO) {
+            fprintf(stderr, "sim: labmate: read from the pty: %s\n", strerror(errno));
+            r->failed = 1;
+            return -1;
+        }
+    }
+    size_t k;
+    const uint8_t *out = sim_labmate_out_peek(r->m, &k);
+    if (k > 0) {
+        ssize_t wn = write(r->master, out, k);
+        if (wn > 0) {
+            sim_labmate_out_consume(r->m, (size_t)wn);
+        }
+    }
+    return 0;
+}
+
+static int lm_tick(void *user, double now)
+{
+    lm_run *r = user;
+    (void)now;
+    sim_labmate_step(r->m);
+    return r->time_limit > 0 && sim_time(r->s) >= r->time_limit;
+}
+
+/* Held up (SIGSTOP, an overloaded machine): no catching up. */
+static void lm_late(void *user, double by)
+{
+    lm_run *r = user;
+    if (!r->quiet) {
+        char msg[96];
+        snprintf(msg, sizeof msg, "fell behind real time by %.1f s: not catching up", by);
+        log_line(NULL, sim_time(r->s), msg);
+    }
 }
 
 int sim_cmd_labmate(int argc, char **argv)
@@ -238,34 +325,22 @@ int sim_cmd_labmate(int argc, char **argv)
     sim_labmate_set_faults(m, inject);
     sim_labmate_refuse_f(m, (unsigned)refuse_f);
 
-    int master = -1, slave = -1;
-    char pts[256];
-    struct termios raw;
-    memset(&raw, 0, sizeof raw);
-    cfmakeraw(&raw);
-    raw.c_cflag |= CLOCAL | CREAD;
-    cfsetispeed(&raw, B115200);
-    cfsetospeed(&raw, B115200);
-    if (openpty(&master, &slave, pts, &raw, NULL) != 0) {
-        fprintf(stderr, "sim: labmate: cannot open a pseudo-terminal: %s\n", strerror(errno));
+    sim_emu_pty pty;
+    if (sim_emu_pty_open(&pty, 1, err, sizeof err) != 0) {
+        fprintf(stderr, "sim: labmate: %s\n", err);
         sim_labmate_destroy(m);
         sim_destroy(s);
         world_free(&w);
         return SIM_EXIT_IO;
     }
-    /* The emulator keeps the slave open, so the master never sees a hang-up
-     * between clients. */
-    fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);
-    fcntl(master, F_SETFD, FD_CLOEXEC);
-    fcntl(slave, F_SETFD, FD_CLOEXEC);
+    const char *pts = pty.path;
     char link_tmp[4096] = "";
     if (link) {
         snprintf(link_tmp, sizeof link_tmp, "%s.tmp%ld", link, (long)getpid());
         if (symlink(pts, link_tmp) != 0 || rename(link_tmp, link) != 0) {
             fprintf(stderr, "sim: labmate: --link %s: %s\n", link, strerror(errno));
             unlink(link_tmp);
-            close(master);
-            close(slave);
+            sim_emu_pty_close(&pty);
             sim_labmate_destroy(m);
             sim_destroy(s);
             world_free(&w);
@@ -289,81 +364,22 @@ int sim_cmd_labmate(int argc, char **argv)
            wr->name, pts, (unsigned)(lm_sl_bitrate(6) / 1000), w.name, wr->goal_x, wr->goal_y);
     fflush(stdout);
 
-    const double step = sim_labmate_default_def().step;
-    double base = hio_now();
-    uint64_t k = 0;
+    lm_run r = {s, m, pty.master, quiet, time_limit, 0};
+    sim_emu_loop loop = {
+        .step = sim_labmate_default_def().step,
+        .behind = 0.5,
+        .stop = &lm_quit,
+        .fds = lm_fds,
+        .io = lm_io,
+        .tick = lm_tick,
+        .late = lm_late,
+    };
     int rc = SIM_EXIT_OK;
-    uint8_t buf[4096];
-    while (!lm_quit) {
-        if (lm_toggle_hb) {
-            lm_toggle_hb = 0;
-            unsigned f = sim_labmate_faults(m) ^ SIM_LM_DROP_DRIVE_HB;
-            sim_labmate_set_faults(m, f);
-            if (!quiet) {
-                log_line(NULL, sim_time(s), (f & SIM_LM_DROP_DRIVE_HB)
-                                                ? "fault: the drive's heartbeat is dropped"
-                                                : "fault cleared: the drive's heartbeat is back");
-            }
-        }
-        if (lm_toggle_passive) {
-            lm_toggle_passive = 0;
-            unsigned f = sim_labmate_faults(m) ^ SIM_LM_BUS_PASSIVE;
-            sim_labmate_set_faults(m, f);
-            if (!quiet) {
-                log_line(NULL, sim_time(s), (f & SIM_LM_BUS_PASSIVE)
-                                                ? "fault: the adapter is error passive"
-                                                : "fault cleared: the adapter is error active");
-            }
-        }
-        double now = hio_now();
-        double due = base + (double)(k + 1) * step;
-        if (now >= due) {
-            if (now - due > 0.5) {
-                /* Held up (SIGSTOP, an overloaded machine): no catching up. */
-                if (!quiet) {
-                    char msg[96];
-                    snprintf(msg, sizeof msg, "fell behind real time by %.1f s: not catching up",
-                             now - due);
-                    log_line(NULL, sim_time(s), msg);
-                }
-                base = now - (double)k * step;
-            }
-            sim_labmate_step(m);
-            k++;
-            if (time_limit > 0 && sim_time(s) >= time_limit) {
-                break;
-            }
-        }
-        struct pollfd pfd = {master, POLLIN, 0};
-        if (sim_labmate_pending(m) > 0) {
-            pfd.events |= POLLOUT;
-        }
-        double wait = base + (double)(k + 1) * step - hio_now();
-        int ms = wait > 0 ? (int)(wait * 1000.0) : 0;
-        int pr = poll(&pfd, 1, ms);
-        if (pr < 0 && errno != EINTR) {
+    if (sim_emu_run(&loop, &r) != 0) {
+        if (!r.failed) {
             fprintf(stderr, "sim: labmate: poll: %s\n", strerror(errno));
-            rc = SIM_EXIT_IO;
-            break;
         }
-        if (pr > 0 && (pfd.revents & POLLIN)) {
-            ssize_t n = read(master, buf, sizeof buf);
-            if (n > 0) {
-                sim_labmate_input(m, buf, (size_t)n);
-            } else if (n < 0 && errno != EAGAIN && errno != EINTR && errno != EIO) {
-                fprintf(stderr, "sim: labmate: read from the pty: %s\n", strerror(errno));
-                rc = SIM_EXIT_IO;
-                break;
-            }
-        }
-        size_t n;
-        const uint8_t *out = sim_labmate_out_peek(m, &n);
-        if (n > 0) {
-            ssize_t wn = write(master, out, n);
-            if (wn > 0) {
-                sim_labmate_out_consume(m, (size_t)wn);
-            }
-        }
+        rc = SIM_EXIT_IO;
     }
 
     sim_pose p = sim_truth_pose(s, ri);
@@ -384,8 +400,7 @@ int sim_cmd_labmate(int argc, char **argv)
     if (link) {
         unlink(link);
     }
-    close(master);
-    close(slave);
+    sim_emu_pty_close(&pty);
     sim_labmate_destroy(m);
     sim_destroy(s);
     world_free(&w);

@@ -1,6 +1,5 @@
 /* sim_p2os.c: the robot's side of P2OS for a simulated Pioneer over a
  * pseudo-terminal or TCP (sim_p2os.h). */
-#define _XOPEN_SOURCE 700 /* posix_openpt, grantpt, unlockpt, ptsname */
 #include "host/simulator/sim_p2os.h"
 
 #include <errno.h>
@@ -13,7 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
-#include <termios.h>
 #include <unistd.h>
 
 #include "hal/p2os/p2os_cmd.h"
@@ -22,6 +20,7 @@
 #include "hal/p2os/p2os_sip.h"
 #include "host/simulator/sim_p2os_cmdtab.h"
 #include "host/simulator/sim_p2os_motion.h"
+#include "host/simulator/sim_emu.h"
 #include "host/io/hio_clock.h"
 
 enum { E_UNSYNC = 0, E_SYNC0 = 1, E_SYNC1 = 2, E_READY = 3, E_OPEN = 4 };
@@ -81,33 +80,15 @@ static void set_err(char *err, size_t len, const char *fmt, const char *a, const
 
 static int open_pty(sim_p2os *e, char *err, size_t errlen)
 {
-    int m = posix_openpt(O_RDWR | O_NOCTTY);
-    if (m < 0 || grantpt(m) != 0 || unlockpt(m) != 0) {
-        set_err(err, errlen, "p2os: cannot create a pseudo-terminal: %s%s", strerror(errno), "");
-        if (m >= 0) {
-            close(m);
-        }
+    sim_emu_pty pty;
+    char why[300];
+    if (sim_emu_pty_open(&pty, 0, why, sizeof why) != 0) {
+        set_err(err, errlen, "p2os: %s%s", why, "");
         return -1;
     }
-    const char *pts = ptsname(m);
-    if (pts == NULL) {
-        set_err(err, errlen, "p2os: no name for the pseudo-terminal: %s%s", strerror(errno), "");
-        close(m);
-        return -1;
-    }
-    /* Raw on the robot's line: on Linux the master's termios calls act on
-     * the slave side the client opens. */
-    struct termios t;
-    if (tcgetattr(m, &t) == 0) {
-        cfmakeraw(&t);
-        (void)tcsetattr(m, TCSANOW, &t);
-    }
-    int fl = fcntl(m, F_GETFL);
-    (void)fcntl(m, F_SETFL, fl | O_NONBLOCK);
-    (void)fcntl(m, F_SETFD, FD_CLOEXEC);
-    e->fd = m;
+    e->fd = pty.master;
     e->is_tcp = 0;
-    snprintf(e->where, sizeof e->where, "%s", pts);
+    snprintf(e->where, sizeof e->where, "%.150s", pty.path);
     return 0;
 }
 
@@ -684,53 +665,68 @@ void sim_p2os_tick(sim_p2os *e, double now)
     }
 }
 
+/* sim_p2os_serve's loop (sim_emu.h): every emulator of one sim. */
+typedef struct {
+    sim_t *sim;
+    sim_p2os **e;
+    int n;
+    double dt;
+    int who[SIM_EMU_MAX_FDS]; /* the emulator of each polled fd */
+} serve_t;
+
+static int serve_fds(void *user, struct pollfd *pfd, int max)
+{
+    serve_t *s = user;
+    int np = 0;
+    for (int i = 0; i < s->n && np < max; i++) {
+        int fd = sim_p2os_fd(s->e[i]);
+        if (fd >= 0) {
+            pfd[np].fd = fd;
+            pfd[np].events = POLLIN;
+            pfd[np].revents = 0;
+            s->who[np++] = i;
+        }
+    }
+    return np;
+}
+
+static int serve_io(void *user, const struct pollfd *pfd, int n, double now)
+{
+    serve_t *s = user;
+    for (int k = 0; k < n; k++) {
+        if (pfd[k].revents) {
+            sim_p2os_input(s->e[s->who[k]], now);
+        }
+    }
+    return 0;
+}
+
+static int serve_tick(void *user, double now)
+{
+    serve_t *s = user;
+    for (int i = 0; i < s->n; i++) {
+        sim_p2os_input(s->e[i], now);
+    }
+    sim_step(s->sim, s->dt);
+    for (int i = 0; i < s->n; i++) {
+        sim_p2os_tick(s->e[i], hio_now());
+    }
+    return 0;
+}
+
 void sim_p2os_serve(sim_t *sim, sim_p2os **e, int n, double dt, volatile sig_atomic_t *stop,
                     double time_limit)
 {
-    double t0 = hio_now();
-    double next = t0 + dt;
-    struct pollfd pfd[64];
-    if (n > 64) {
-        n = 64;
-    }
-    while (!(stop && *stop)) {
-        double now = hio_now();
-        if (time_limit > 0 && now - t0 >= time_limit) {
-            break;
-        }
-        if (now >= next) {
-            for (int i = 0; i < n; i++) {
-                sim_p2os_input(e[i], now);
-            }
-            sim_step(sim, dt);
-            for (int i = 0; i < n; i++) {
-                sim_p2os_tick(e[i], hio_now());
-            }
-            next += dt;
-            if (hio_now() - next > 1.0) {
-                next = hio_now() + dt; /* fell far behind: do not race to catch up */
-            }
-            continue;
-        }
-        int np = 0;
-        int who[64];
-        for (int i = 0; i < n; i++) {
-            int fd = sim_p2os_fd(e[i]);
-            if (fd >= 0) {
-                pfd[np].fd = fd;
-                pfd[np].events = POLLIN;
-                pfd[np].revents = 0;
-                who[np++] = i;
-            }
-        }
-        int ms = (int)((next - now) * 1000.0) + 1;
-        int pr = poll(pfd, (nfds_t)np, ms);
-        if (pr > 0) {
-            for (int k = 0; k < np; k++) {
-                if (pfd[k].revents) {
-                    sim_p2os_input(e[who[k]], hio_now());
-                }
-            }
-        }
-    }
+    serve_t s = {sim, e, n < SIM_EMU_MAX_FDS ? n : SIM_EMU_MAX_FDS, dt, {0}};
+    sim_emu_loop l = {
+        .step = dt,
+        .behind = 1.0,
+        .time_limit = time_limit,
+        .stop = stop,
+        .fds = serve_fds,
+        .io = serve_io,
+        .tick = serve_tick,
+        .late = NULL,
+    };
+    (void)sim_emu_run(&l, &s);
 }

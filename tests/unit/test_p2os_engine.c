@@ -443,6 +443,9 @@ static void test_subclass(void **st)
     connect(&r);
     assert_true(r.e.info.known_subclass);
     assert_ptr_equal(r.e.pr, p2os_params_for("p3dx-sh"));
+    hal_frame f;
+    assert_int_equal(p2os_eng_take_frame(&r.e, &f), 1);
+    assert_true(fabs(f.range[3] - 3.731) < 0.001); /* MobileSim's factor: 1 mm per unit */
 }
 
 /* A server that resets what it accepted: the link is opened again after
