@@ -89,12 +89,14 @@ FUZZERS += $(BUILD)/fuzz/fuzz_slcan
 # FGCTL= point them elsewhere): the command lines, a drive to the goal over
 # SLCAN on a pty, and the faults.
 TESTS += tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh \
-         tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh
+         tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh tests/e2e/labmate_svc.sh
+# --log and --pose-lcm on the Labmate (the log reader and localiser: test_svc)
+tests/e2e/labmate_svc.sh: $(BUILD)/tests/test_svc
 
 .PHONY: labmate-test
 labmate-test: $(LABMATE_UNIT_BINS) $(BUILD)/tests/test_labmate_groups $(BUILD)/tests/test_labmate_emu \
-              $(BUILD)/tests/test_labmate_hal sim fgctl
+              $(BUILD)/tests/test_labmate_hal $(BUILD)/tests/test_svc sim fgctl
 	@tools/run-tests $(LABMATE_UNIT_BINS) $(BUILD)/tests/test_labmate_groups \
 	    $(BUILD)/tests/test_labmate_emu $(BUILD)/tests/test_labmate_hal \
 	    tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh \
-	    tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh
+	    tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh tests/e2e/labmate_svc.sh

@@ -3,8 +3,10 @@
 # docs/protocol-lcm.md.
 #
 #   build/gen/lcmtypes/fgctl_<name>_t.{c,h}  lcm-gen -c of lcm/<name>_t.lcm
-#   build/{host,san}/liblcmtypes.a         the generated C types
+#   build/{host,san}/liblcmtypes.a         the generated C types, their safe decoders
+#                                          (fgctl_wire.c) and conversions (fgctl_msg.c)
 #   build/{host,san}/libhalsim.a           hal/sim/hal_sim.c: the client backend
+#   build/{host,san}/libhalsvc.a           hal/svc: --log and --pose-lcm for every backend
 #   build/{host,san}/libsimserve.a         host/simulator/sim_serve.c: the server
 #   ./sim serve                            host/simulator/sim_cmd_serve.c, linked by
 #                                          mk/sim.mk with $(SIM_SERVE_LIBS) $(SIM_SERVE_LDLIBS)
@@ -32,18 +34,21 @@ $(LCM_HOST_OBJS) $(LCM_SAN_OBJS): CFLAGS_COMMON += -Wno-unused-parameter
 $(LCM_HOST_OBJS) $(LCM_SAN_OBJS): | $(LCM_GEN_H)
 
 # With them, lcm/fgctl_wire.c: every receiver decodes through it (the
-# generated decoder trusts the bytes).
+# generated decoder trusts the bytes); and lcm/fgctl_msg.c, the one place
+# HAL structures become messages and back (the client, the server, the run
+# log and the external pose; it needs libhal after it).
 LCMTYPES_HOST_LIB := $(BUILD)/host/liblcmtypes.a
 LCMTYPES_SAN_LIB := $(BUILD)/san/liblcmtypes.a
-$(LCMTYPES_HOST_LIB): $(LCM_HOST_OBJS) $(BUILD)/host/lcm/fgctl_wire.o
+$(LCMTYPES_HOST_LIB): $(LCM_HOST_OBJS) $(BUILD)/host/lcm/fgctl_wire.o $(BUILD)/host/lcm/fgctl_msg.o
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-$(LCMTYPES_SAN_LIB): $(LCM_SAN_OBJS) $(BUILD)/san/lcm/fgctl_wire.o
+$(LCMTYPES_SAN_LIB): $(LCM_SAN_OBJS) $(BUILD)/san/lcm/fgctl_wire.o $(BUILD)/san/lcm/fgctl_msg.o
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
 # Sources that include the generated headers.
 LCM_USERS := hal/sim/hal_sim.c host/simulator/sim_serve.c host/simulator/sim_serve_msg.c lcm/fgctl_wire.c \
+             lcm/fgctl_msg.c \
              $(wildcard tests/unit/test_lcm_*.c)
 $(patsubst %.c,$(BUILD)/host/%.o,$(LCM_USERS)) $(patsubst %.c,$(BUILD)/san/%.o,$(LCM_USERS)): | $(LCM_GEN_H)
 
@@ -53,6 +58,22 @@ $(HALSIM_HOST_LIB): $(BUILD)/host/hal/sim/hal_sim.o
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 $(HALSIM_SAN_LIB): $(BUILD)/san/hal/sim/hal_sim.o
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+
+# hal/svc: the run log and the external pose every backend has (fgctl --log,
+# --pose-lcm), as a backend wrapping another (svc_hal.h).
+HALSVC_SRCS := hal/svc/svc_log.c hal/svc/svc_pose.c hal/svc/svc_hal.c
+HALSVC_HOST_LIB := $(BUILD)/host/libhalsvc.a
+HALSVC_SAN_LIB := $(BUILD)/san/libhalsvc.a
+$(patsubst %.c,$(BUILD)/host/%.o,$(HALSVC_SRCS)) $(patsubst %.c,$(BUILD)/san/%.o,$(HALSVC_SRCS)): \
+    CFLAGS_COMMON += -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+$(patsubst %.c,$(BUILD)/host/%.o,$(HALSVC_SRCS) tests/unit/test_svc.c) \
+$(patsubst %.c,$(BUILD)/san/%.o,$(HALSVC_SRCS) tests/unit/test_svc.c): | $(LCM_GEN_H)
+$(HALSVC_HOST_LIB): $(patsubst %.c,$(BUILD)/host/%.o,$(HALSVC_SRCS))
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+$(HALSVC_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(HALSVC_SRCS))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
@@ -66,13 +87,13 @@ $(SIMSERVE_SAN_LIB): $(BUILD)/san/host/simulator/sim_serve.o $(BUILD)/san/host/s
 	rm -f $@ && ar rcs $@ $^
 
 # For ./sim (mk/sim.mk puts these before libsim.a and libhal.a).
-SIM_SERVE_LIBS := $(SIMSERVE_HOST_LIB) $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
+SIM_SERVE_LIBS := $(SIMSERVE_HOST_LIB) $(LCMTYPES_HOST_LIB)
 SIM_SERVE_LDLIBS := $(LCM_LDLIBS)
 
-# fgctl --hal sim.
-FGCTL_EXTRA_LIBS += $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
+# fgctl: the services around every backend, and --hal sim.
+FGCTL_EXTRA_LIBS += $(HALSVC_HOST_LIB) $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
 FGCTL_EXTRA_LDLIBS += $(LCM_LDLIBS)
-$(BUILD)/bin/fgctl: $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
+$(BUILD)/bin/fgctl: $(HALSVC_HOST_LIB) $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
 
 # ---- tests (cmocka, sanitizers) ----
 # The libraries of the server and the client, then sim.mk's, the control
@@ -87,17 +108,27 @@ $(LCM_TEST_BINS): $(BUILD)/san/tests/unit/%: $(BUILD)/san/tests/unit/%.o $(LCM_T
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(SIM_LDLIBS) $(LCM_LDLIBS)
 TESTS += $(LCM_TEST_BINS)
 
+# test_svc: the run log and the pose input (memq); with arguments the log
+# reader and the localiser of the e2e scripts (p2os_drive.sh,
+# labmate_drive.sh, sim_lcm_svc.sh).
+$(BUILD)/tests/test_svc: $(BUILD)/san/tests/unit/test_svc.o $(HALSVC_SAN_LIB) $(LCMTYPES_SAN_LIB) \
+    $(BUILD)/san/libhal.a $(FW_SAN_LIB) $(AW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) -o $@ $^ -lcmocka $(LCM_LDLIBS) -lm
+TESTS += $(BUILD)/tests/test_svc
+
 # A robot client for the end-to-end tests and the benchmark: it answers
 # frames with a fixed command as fast as they come, or stops answering.
 LCM_CLIENT := $(BUILD)/host/tests/lcm_client
 $(LCM_CLIENT): $(BUILD)/host/tests/unit/test_lcm_client.o $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB) \
-               $(BUILD)/host/libhal.a $(FW_HOST_LIB)
+               $(BUILD)/host/libhal.a $(FW_HOST_LIB) $(AW_HOST_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LDLIBS) -lm
 
 # End to end, inside a private network namespace (unshare -n) over udpm.
-LCM_E2E := tests/e2e/sim_lcm_cli.sh tests/e2e/sim_lcm_open.sh tests/e2e/sim_lcm_crossing.sh
-$(LCM_E2E): $(LCM_CLIENT)
+LCM_E2E := tests/e2e/sim_lcm_cli.sh tests/e2e/sim_lcm_open.sh tests/e2e/sim_lcm_crossing.sh \
+           tests/e2e/sim_lcm_svc.sh
+$(LCM_E2E): $(LCM_CLIENT) $(BUILD)/tests/test_svc
 TESTS += $(LCM_E2E)
 
 # ---- benchmark: frames/s over memq (in-process) and udpm (a namespace) ----

@@ -1,8 +1,8 @@
 # mk/p2os.mk: the Pioneer P2OS backend (hal/p2os, docs/p2os.md), its
 # emulator in ./sim (--p2os), the tests and the packet-parser fuzzer.
 #
-#   build/{host,san}/libp2os.a     hal/p2os: packets, commands, SIPs, serial/TCP
-#                                  link, the hal_ops backend, the LCM run log
+#   build/{host,san}/libp2os.a     hal/p2os: packets, commands, SIPs, the protocol
+#                                  engine, serial/TCP links, the hal_ops backend
 #   fgctl --hal p2os DEVICE        app/fgctl/fgctl_hal_p2os.c (FGCTL_SRCS picks it
 #                                  up; the libraries below are added here)
 #   ./sim --world W --p2os ROBOT   host/simulator/sim_p2os.c, sim_cmd_p2os.c:
@@ -12,18 +12,13 @@
 
 P2OS_CORE_SRCS := hal/p2os/p2os_packet.c hal/p2os/p2os_cmd.c hal/p2os/p2os_sip.c hal/p2os/p2os_io.c \
                   hal/p2os/p2os_engine.c hal/p2os/p2os_eng_run.c
-P2OS_SRCS := $(P2OS_CORE_SRCS) hal/p2os/hal_p2os.c hal/p2os/p2os_lcm.c
+P2OS_SRCS := $(P2OS_CORE_SRCS) hal/p2os/hal_p2os.c
 P2OS_HOST_LIB := $(BUILD)/host/libp2os.a
 P2OS_SAN_LIB := $(BUILD)/san/libp2os.a
 P2OS_WARN := -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 
 $(patsubst %.c,$(BUILD)/host/%.o,$(P2OS_SRCS)) $(patsubst %.c,$(BUILD)/san/%.o,$(P2OS_SRCS)): \
     CFLAGS_COMMON += $(P2OS_WARN)
-
-# Sources that include the generated LCM headers.
-P2OS_LCM_USERS := hal/p2os/p2os_lcm.c lcm/fgctl_wire.c app/fgctl/fgctl_hal_p2os.c tests/unit/test_p2os_log.c
-$(patsubst %.c,$(BUILD)/host/%.o,$(P2OS_LCM_USERS)) $(patsubst %.c,$(BUILD)/san/%.o,$(P2OS_LCM_USERS)): \
-    | $(LCM_GEN_H)
 
 $(P2OS_HOST_LIB): $(patsubst %.c,$(BUILD)/host/%.o,$(P2OS_SRCS))
 	@mkdir -p $(@D)
@@ -32,11 +27,9 @@ $(P2OS_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(P2OS_SRCS))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
-# fgctl --hal p2os: libp2os needs the LCM client's message conversions and
-# the generated types after it.
-FGCTL_EXTRA_LIBS += $(P2OS_HOST_LIB) $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
-FGCTL_EXTRA_LDLIBS += $(LCM_LDLIBS)
-$(BUILD)/bin/fgctl: $(P2OS_HOST_LIB) $(HALSIM_HOST_LIB) $(LCMTYPES_HOST_LIB)
+# fgctl --hal p2os (--log and --pose-lcm are every backend's: mk/lcm.mk).
+FGCTL_EXTRA_LIBS += $(P2OS_HOST_LIB)
+$(BUILD)/bin/fgctl: $(P2OS_HOST_LIB)
 
 # ./sim --p2os: the emulator and the packet code it shares with the backend,
 # compiled into the sim binary.
@@ -51,10 +44,9 @@ SIM_P2OS_SRCS := host/simulator/sim_p2os.c host/simulator/sim_p2os_motion.c \
 #                   link and robot; test_p2os_conn: the backend
 #                   against the emulator over a pty and TCP (a thread runs the
 #                   emulator in real time), failures, the control loop;
-#                   test_p2os_log: the LCM run log and the external pose.
 P2OS_EMU_SAN_OBJS := $(BUILD)/san/host/simulator/sim_p2os.o $(BUILD)/san/host/simulator/sim_emu.o \
     $(BUILD)/san/host/simulator/sim_p2os_motion.o $(BUILD)/san/host/simulator/sim_p2os_cmdtab.o
-P2OS_TEST_NAMES := test_p2os_packet test_p2os_sip test_p2os_engine test_p2os_conn test_p2os_log
+P2OS_TEST_NAMES := test_p2os_packet test_p2os_sip test_p2os_engine test_p2os_conn
 P2OS_TEST_BINS := $(patsubst %,$(BUILD)/tests/%,$(P2OS_TEST_NAMES))
 # test_p2os_conn opens TCP ports: it runs in a network namespace of its own.
 P2OS_TESTS := $(filter-out $(BUILD)/tests/test_p2os_conn,$(P2OS_TEST_BINS)) tests/e2e/p2os_conn.sh
@@ -70,12 +62,6 @@ $(BUILD)/tests/test_p2os_conn: $(BUILD)/san/tests/unit/test_p2os_conn.o $(P2OS_E
     $(BUILD)/san/libhal.a $(BUILD)/san/librules.a $(FW_SAN_LIB) $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka -lbox2d -lpthread -lm
-
-$(BUILD)/tests/test_p2os_log: $(BUILD)/san/tests/unit/test_p2os_log.o $(P2OS_SAN_LIB) \
-    $(BUILD)/san/libhalsim.a $(BUILD)/san/liblcmtypes.a $(BUILD)/san/libhal.a $(FW_SAN_LIB) \
-    $(AW_SAN_LIB)
-	@mkdir -p $(@D)
-	$(CC) $(SAN) -o $@ $^ -lcmocka $(LCM_LDLIBS) -lm
 
 # test_p2os_motion: the emulator's motion controller on the simulation's
 #                   clock (MOVE, HEAD, limits, motors off), the command
@@ -107,7 +93,7 @@ $(P2OS_PROBE): $(BUILD)/san/tests/e2e/p2os_probe.o $(P2OS_SAN_LIB) $(BUILD)/san/
 	$(CC) $(SAN) -o $@ $^ -lm
 P2OS_E2E := tests/e2e/p2os_drive.sh tests/e2e/p2os_fail.sh tests/e2e/p2os_cli.sh \
             tests/e2e/p2os_aria.sh tests/e2e/p2os_models.sh
-$(P2OS_E2E): $(BUILD)/tests/test_p2os_log $(P2OS_PROBE)
+$(P2OS_E2E): $(BUILD)/tests/test_svc $(P2OS_PROBE)
 TESTS += $(P2OS_E2E)
 
 .PHONY: p2os-test

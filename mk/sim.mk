@@ -109,10 +109,11 @@ FUZZERS += $(BUILD)/fuzz/fuzz_world
 
 # ---- the LCM messages each side decodes: libFuzzer targets (make fuzz) ----
 # The generated types and lcm/fgctl_wire.c, the server's checks
-# (sim_serve_msg.c) or the client's conversions (hal/sim/hal_sim.c), and
+# (sim_serve_msg.c) or the client (hal/sim/hal_sim.c), the conversions
+# (lcm/fgctl_msg.c), and
 # the world parser's objects above for the run's world. -llcm only for the
 # generated publish and subscribe functions the targets never call.
-LCM_FUZZ_COMMON := $(LCM_GEN_C) lcm/fgctl_wire.c
+LCM_FUZZ_COMMON := $(LCM_GEN_C) lcm/fgctl_wire.c lcm/fgctl_msg.c
 LCM_FUZZ_WORLD_OBJS := $(filter-out %/fuzz_world.o,$(SIM_FUZZ_OBJS))
 LCM_FUZZ_SERVER_OBJS := $(patsubst %.c,$(BUILD)/fuzz/lcm/%.o,$(LCM_FUZZ_COMMON) \
                         host/simulator/sim_serve_msg.c tests/fuzz/fuzz_lcm_server.c)

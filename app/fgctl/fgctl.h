@@ -36,13 +36,12 @@ typedef struct {
     int no_guard;           /* --guard off: the paper's controller */
     int no_leave;           /* --leave off: the paper's selector */
     int quiet;              /* --quiet */
-    int *output_failed;     /* a backend sets *output_failed = 1 when an output
-                               file (--log) could not be written at the close */
 } fgctl_args_t;
 
 /* A backend of `fgctl --hal`: make *h from the arguments (not yet open):
- * 0, FGCTL_EXIT_IO when an output file (--log) cannot be created, another
- * non-zero value for a bad argument. goal_from_robot, when not NULL, gives
+ * 0, or non-zero for a bad argument. --log and --pose-lcm are not the
+ * backend's: fgctl_drive.c wraps every backend in them (hal/svc/svc_hal.h).
+ * goal_from_robot, when not NULL, gives
  * a goal the robot's side knows (the simulator's world file) for runs
  * without --goal. */
 typedef struct {
@@ -50,6 +49,9 @@ typedef struct {
     const char *usage; /* one line for --help */
     int (*create)(const fgctl_args_t *a, hal_t *h, char *err, size_t errlen);
     int (*goal_from_robot)(hal_t *h, double *gx, double *gy);
+    /* Called once open succeeded, with the backend itself (not the
+     * services around it): what answered (NULL: nothing to say). */
+    void (*opened)(hal_t *h, const fgctl_args_t *a);
 } fgctl_backend_t;
 
 int fgctl_infer(int argc, char **argv);

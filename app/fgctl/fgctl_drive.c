@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "app/fgctl/fgctl.h"
+#include "hal/svc/svc_hal.h"
 #include "host/control/ctl.h"
 
 static volatile sig_atomic_t fgctl_stop_requested;
@@ -237,8 +238,22 @@ int fgctl_drive(int argc, char **argv)
 
     hal_t hal = {NULL, NULL};
     int output_failed = 0;
-    a.output_failed = &output_failed;
     int crc = be->create(&a, &hal, err, sizeof err);
+    hal_t backend = hal; /* the backend itself, for be->opened */
+    if (crc == 0) {
+        svc_opts so = svc_default_opts();
+        so.session = be->name;
+        so.log_path = a.log_path;
+        so.pose_lcm = a.pose_lcm;
+        so.lcm_url = a.lcm_url;
+        so.have_goal = a.have_goal;
+        so.goal_x = a.goal_x;
+        so.goal_y = a.goal_y;
+        so.quiet = a.quiet;
+        so.output_failed = &output_failed;
+        int src = svc_wrap(&hal, &so, err, sizeof err);
+        crc = src == SVC_ERR_OUTPUT ? FGCTL_EXIT_IO : src;
+    }
     if (crc != 0) {
         fprintf(stderr, "fgctl: --hal %s: %s\n", a.hal, err);
         free(file);
@@ -261,6 +276,9 @@ int fgctl_drive(int argc, char **argv)
          * input, not a failed link: retrying will not help. */
         return orc == HAL_ERR_UNSUPPORTED ? FGCTL_EXIT_INPUT : FGCTL_EXIT_LINK;
     }
+    if (be->opened != NULL) {
+        be->opened(&backend, &a);
+    }
     hal_robot_desc robot;
     nav_def_t def;
     if (hal_describe(&hal, &robot) != HAL_OK) {
@@ -271,10 +289,11 @@ int fgctl_drive(int argc, char **argv)
         rc = FGCTL_EXIT_INPUT;
     } else if (!a.have_goal &&
                (be->goal_from_robot == NULL ||
-                be->goal_from_robot(&hal, &a.goal_x, &a.goal_y) != 0)) {
+                be->goal_from_robot(&backend, &a.goal_x, &a.goal_y) != 0)) {
         fprintf(stderr, "fgctl: no goal: give --goal X,Y\n");
         rc = FGCTL_EXIT_USAGE;
     } else {
+        (void)svc_set_goal(&hal, a.goal_x, a.goal_y); /* a goal the robot gave */
         def.selector = (nav_selector_t)a.selector;
         def.guard.enabled = a.no_guard ? 0 : 1;
         def.leave_step_m = a.no_leave ? 0 : def.leave_step_m;

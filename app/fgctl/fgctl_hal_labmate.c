@@ -22,4 +22,5 @@ const fgctl_backend_t fgctl_backend_labmate = {
     "                     115200; goals are relative to the pose at start: odometry)",
     labmate_create,
     NULL,
+    NULL,
 };

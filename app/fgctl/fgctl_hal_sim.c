@@ -16,6 +16,7 @@
 
 #include "app/fgctl/fgctl.h"
 #include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 
 static int sim_create(const fgctl_args_t *a, hal_t *h, char *err, size_t errlen)
 {
@@ -26,13 +27,11 @@ static int sim_create(const fgctl_args_t *a, hal_t *h, char *err, size_t errlen)
                               "server's world");
         return -1;
     }
-    if (a->baud != 0 || a->pose_lcm != NULL || a->log_path != NULL || a->subclass != NULL) {
-        snprintf(err, errlen, "%s is not for the simulator (record a run with lcm-logger, "
-                 "docs/protocol-lcm.md)",
-                 a->baud ? "--baud" : a->pose_lcm ? "--pose-lcm" : a->log_path ? "--log" : "--subclass");
+    if (a->baud != 0 || a->subclass != NULL) {
+        snprintf(err, errlen, "%s is not for the simulator", a->baud ? "--baud" : "--subclass");
         return -1;
     }
-    if (a->device != NULL && !hal_simlcm_session_ok(a->device)) {
+    if (a->device != NULL && !fgctl_msg_session_ok(a->device)) {
         snprintf(err, errlen, "session '%s': expected 1..63 characters of [A-Za-z0-9_.-]",
                  a->device);
         return -1;

@@ -1,5 +1,6 @@
 /* hal_sim.c: the LCM robot client (hal_sim.h, docs/protocol-lcm.md). */
 #include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 
 #include <errno.h>
 #include <lcm/lcm.h>
@@ -86,224 +87,13 @@ static int set_err(ctx_t *c, int rc, const char *fmt, ...)
     return rc;
 }
 
-/* ---- helpers shared with the server ---- */
-
-void hal_simlcm_channel(char *buf, size_t len, const char *kind, const char *robot)
-{
-    snprintf(buf, len, "FGCTL_%s_%s", kind, robot);
-}
-
-int hal_simlcm_session_ok(const char *s)
-{
-    if (s == NULL) {
-        return 0;
-    }
-    size_t n = strlen(s);
-    if (n < 1 || n >= SESSION_MAX) {
-        return 0;
-    }
-    for (size_t i = 0; i < n; i++) {
-        char ch = s[i];
-        if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-              ch == '_' || ch == '.' || ch == '-')) {
-            return 0;
-        }
-    }
-    return 1;
-}
+/* ---- the client ---- */
 
 static int name_ok(const char *s)
 {
     /* world.h's robot names: [A-Za-z0-9_.-], 1..31 characters */
-    return s != NULL && strlen(s) < HAL_NAME_MAX && hal_simlcm_session_ok(s);
+    return s != NULL && strlen(s) < HAL_NAME_MAX && fgctl_msg_session_ok(s);
 }
-
-int hal_simlcm_desc_to_msg(const hal_robot_desc *d, fgctl_desc_t *m)
-{
-    m->robot = (char *)d->name;
-    m->model = (char *)d->model;
-    m->wheel_base = d->wheel_base;
-    m->wheel_radius = d->wheel_radius;
-    m->v_max = d->v_max;
-    m->w_max = d->w_max;
-    m->wheel_max = d->wheel_max;
-    m->accel_max = d->accel_max;
-    m->v_safe = d->v_safe;
-    m->w_safe = d->w_safe;
-    m->radius = d->radius;
-    m->n_footprint = (int8_t)d->n_footprint;
-    m->footprint_x = malloc(sizeof(double) * (size_t)(d->n_footprint + 1));
-    m->footprint_y = malloc(sizeof(double) * (size_t)(d->n_footprint + 1));
-    m->n_sensors = (int16_t)d->n_sensors;
-    m->sensor = malloc(sizeof(fgctl_sensor_t) * (size_t)(d->n_sensors + 1));
-    if (!m->footprint_x || !m->footprint_y || !m->sensor) {
-        hal_simlcm_desc_msg_free(m);
-        return HAL_ERR_IO;
-    }
-    for (int i = 0; i < d->n_footprint; i++) {
-        m->footprint_x[i] = d->footprint[i][0];
-        m->footprint_y[i] = d->footprint[i][1];
-    }
-    for (int i = 0; i < d->n_sensors; i++) {
-        const hal_sensor_desc *s = &d->sensor[i];
-        fgctl_sensor_t *o = &m->sensor[i];
-        o->kind = (int8_t)s->kind;
-        o->x = s->x;
-        o->y = s->y;
-        o->heading = s->heading;
-        o->range_min = s->range_min;
-        o->range_max = s->range_max;
-        o->beam = s->beam;
-        o->n_beams = (int16_t)s->n_beams;
-    }
-    return HAL_OK;
-}
-
-void hal_simlcm_desc_msg_free(fgctl_desc_t *m)
-{
-    free(m->footprint_x);
-    free(m->footprint_y);
-    free(m->sensor);
-    m->footprint_x = m->footprint_y = NULL;
-    m->sensor = NULL;
-    m->n_footprint = 0;
-    m->n_sensors = 0;
-}
-
-int hal_simlcm_desc_from_msg(const fgctl_desc_t *m, hal_robot_desc *d, char *why, size_t why_len)
-{
-    memset(d, 0, sizeof *d);
-    if (!m->robot || !m->model || strlen(m->robot) >= HAL_NAME_MAX ||
-        strlen(m->model) >= HAL_NAME_MAX) {
-        snprintf(why, why_len, "robot or model name missing or over %d characters",
-                 HAL_NAME_MAX - 1);
-        return HAL_ERR_ARG;
-    }
-    if (m->n_sensors < 0 || m->n_sensors > HAL_MAX_SENSORS) {
-        snprintf(why, why_len, "%d sensors, expected 0..%d", m->n_sensors, HAL_MAX_SENSORS);
-        return HAL_ERR_ARG;
-    }
-    if (m->n_footprint < 0 || m->n_footprint > HAL_MAX_FOOTPRINT) {
-        snprintf(why, why_len, "%d footprint vertices, expected 0..%d", m->n_footprint,
-                 HAL_MAX_FOOTPRINT);
-        return HAL_ERR_ARG;
-    }
-    strcpy(d->name, m->robot);
-    strcpy(d->model, m->model);
-    d->wheel_base = m->wheel_base;
-    d->wheel_radius = m->wheel_radius;
-    d->v_max = m->v_max;
-    d->w_max = m->w_max;
-    d->wheel_max = m->wheel_max;
-    d->accel_max = m->accel_max;
-    d->v_safe = m->v_safe;
-    d->w_safe = m->w_safe;
-    d->radius = m->radius;
-    d->n_footprint = (uint8_t)m->n_footprint;
-    for (int i = 0; i < m->n_footprint; i++) {
-        d->footprint[i][0] = m->footprint_x[i];
-        d->footprint[i][1] = m->footprint_y[i];
-    }
-    d->n_sensors = (uint8_t)m->n_sensors;
-    for (int i = 0; i < m->n_sensors; i++) {
-        const fgctl_sensor_t *s = &m->sensor[i];
-        if (s->kind < 0 || s->kind >= HAL_N_KINDS) {
-            snprintf(why, why_len, "sensor %d: kind %d, expected 0..%d", i, s->kind,
-                     HAL_N_KINDS - 1);
-            return HAL_ERR_ARG;
-        }
-        if (s->n_beams < 1 || s->n_beams > HAL_MAX_SCAN) {
-            snprintf(why, why_len, "sensor %d: %d beams, expected 1..%d", i, s->n_beams,
-                     HAL_MAX_SCAN);
-            return HAL_ERR_ARG;
-        }
-        hal_sensor_desc *o = &d->sensor[i];
-        o->kind = (hal_sensor_kind)s->kind;
-        o->x = s->x;
-        o->y = s->y;
-        o->heading = s->heading;
-        o->range_min = s->range_min;
-        o->range_max = s->range_max;
-        o->beam = s->beam;
-        o->n_beams = (uint16_t)s->n_beams;
-    }
-    return hal_robot_check(d, why, why_len);
-}
-
-void hal_simlcm_frame_to_msg(const hal_frame *f, fgctl_frame_t *m)
-{
-    m->t = f->t;
-    m->n_ranges = (int16_t)f->n_ranges;
-    m->range = (double *)f->range;
-    m->n_scan = (int16_t)f->n_scan;
-    m->scan = (double *)f->scan;
-    m->bumpers = (int32_t)f->bumpers;
-    m->pose_source = (int8_t)f->pose_source;
-    m->x = f->x;
-    m->y = f->y;
-    m->theta = f->theta;
-    for (int i = 0; i < 9; i++) {
-        m->pose_cov[i] = f->pose_cov[i / 3][i % 3];
-    }
-}
-
-static int laser_beams(const hal_robot_desc *d)
-{
-    int n = 0;
-    for (int i = 0; i < d->n_sensors; i++) {
-        if (d->sensor[i].kind == HAL_LASER) {
-            n += d->sensor[i].n_beams;
-        }
-    }
-    return n;
-}
-
-int hal_simlcm_frame_from_msg(const fgctl_frame_t *m, const hal_robot_desc *d, hal_frame *f)
-{
-    if (m->n_ranges != d->n_sensors || m->n_scan != laser_beams(d) || m->n_scan > HAL_MAX_SCAN ||
-        m->pose_source < HAL_POSE_NONE || m->pose_source > HAL_POSE_ODOMETRY) {
-        return HAL_ERR_ARG;
-    }
-    memset(f, 0, sizeof *f);
-    f->t = m->t;
-    f->seq = (uint32_t)m->seq;
-    f->n_ranges = (uint8_t)m->n_ranges;
-    for (int i = 0; i < m->n_ranges; i++) {
-        f->range[i] = isnan(m->range[i]) ? HAL_NO_ECHO : m->range[i];
-    }
-    f->n_scan = (uint16_t)m->n_scan;
-    for (int i = 0; i < m->n_scan; i++) {
-        f->scan[i] = isnan(m->scan[i]) ? HAL_NO_ECHO : m->scan[i];
-    }
-    f->bumpers = (uint32_t)m->bumpers;
-    f->pose_source = (hal_pose_source)m->pose_source;
-    f->x = m->x;
-    f->y = m->y;
-    f->theta = m->theta;
-    for (int i = 0; i < 9; i++) {
-        f->pose_cov[i / 3][i % 3] = m->pose_cov[i];
-    }
-    return HAL_OK;
-}
-
-int hal_simlcm_world_robots(const fgctl_world_t *m, const char *robot, char *list, size_t len)
-{
-    int found = 0;
-    size_t used = 0;
-    list[0] = '\0';
-    for (int i = 0; i < m->n_robots; i++) {
-        if (strcmp(m->robots[i], robot) == 0) {
-            found = 1;
-        }
-        int k = snprintf(list + used, len - used, "%s%s", i ? ", " : "", m->robots[i]);
-        if (k > 0 && used + (size_t)k < len) {
-            used += (size_t)k;
-        }
-    }
-    return found;
-}
-
-/* ---- the client ---- */
 
 /* A message of session s is ours: the session in use, or (before we have
  * one) the one asked for, or any when none was asked for. */
@@ -335,7 +125,7 @@ static void on_desc(const lcm_recv_buf_t *rb, const char *ch, const fgctl_desc_t
     }
     hal_robot_desc d;
     char why[256];
-    if (hal_simlcm_desc_from_msg(m, &d, why, sizeof why) != HAL_OK) {
+    if (fgctl_msg_desc_from(m, &d, why, sizeof why) != HAL_OK) {
         set_err(c, HAL_ERR_IO, "the simulator's description of %s is unusable: %s", c->robot, why);
         return;
     }
@@ -366,7 +156,7 @@ static void on_world(const lcm_recv_buf_t *rb, const char *ch, const fgctl_world
     if (c->have_session) {
         c->last_heard = hio_now();
     }
-    int found = hal_simlcm_world_robots(m, c->robot, c->world_robots, sizeof c->world_robots);
+    int found = fgctl_msg_world_robots(m, c->robot, c->world_robots, sizeof c->world_robots);
     snprintf(c->world_name, sizeof c->world_name, "%.63s", m->world);
     if (!found && !c->have_desc) {
         c->world_missing = 1;
@@ -391,7 +181,7 @@ static int publish_cmd(ctx_t *c, double v, double w, int8_t flags)
     m.goal_x = c->ogx;
     m.goal_y = c->ogy;
     char ch[64];
-    hal_simlcm_channel(ch, sizeof ch, "CMD", c->robot);
+    fgctl_msg_channel(ch, sizeof ch, "CMD", c->robot);
     if (fgctl_cmd_t_publish(c->lcm, ch, &m) != 0) {
         return set_err(c, HAL_ERR_IO, "cannot publish on %s (LCM %s)", ch, c->url);
     }
@@ -422,7 +212,7 @@ static void on_frame(const lcm_recv_buf_t *rb, const char *ch, const fgctl_frame
         return;
     }
     hal_frame f;
-    if (hal_simlcm_frame_from_msg(m, &c->desc, &f) != HAL_OK) {
+    if (fgctl_msg_frame_from(m, &c->desc, &f) != HAL_OK) {
         set_err(c, HAL_ERR_IO, "frame %lld for %s does not match its description (%d ranges, %d "
                 "beams)", (long long)m->seq, c->robot, m->n_ranges, m->n_scan);
         return;
@@ -483,15 +273,15 @@ static int op_open(void *p)
     }
     char ch[64];
     if (c->sub_desc == NULL) { /* (a second open after a failed one keeps them) */
-        hal_simlcm_channel(ch, sizeof ch, "DESC", c->robot);
+        fgctl_msg_channel(ch, sizeof ch, "DESC", c->robot);
         c->sub_desc = lcm_subscribe(c->lcm, ch, on_desc_bytes, c);
     }
     if (c->sub_frame == NULL) {
-        hal_simlcm_channel(ch, sizeof ch, "FRAME", c->robot);
+        fgctl_msg_channel(ch, sizeof ch, "FRAME", c->robot);
         c->sub_frame = lcm_subscribe(c->lcm, ch, on_frame_bytes, c);
     }
     if (c->sub_world == NULL) {
-        c->sub_world = lcm_subscribe(c->lcm, HAL_SIMLCM_WORLD, on_world_bytes, c);
+        c->sub_world = lcm_subscribe(c->lcm, FGCTL_MSG_WORLD, on_world_bytes, c);
     }
     if (!c->sub_desc || !c->sub_frame || !c->sub_world) {
         return set_err(c, HAL_ERR_IO, "cannot subscribe on LCM %s", url_text(c));
@@ -535,7 +325,7 @@ static int op_open(void *p)
             h.seq = ++c->seq;
             h.client_id = c->client_id;
             h.robot = c->robot;
-            if (fgctl_hello_t_publish(c->lcm, HAL_SIMLCM_HELLO, &h) != 0) {
+            if (fgctl_hello_t_publish(c->lcm, FGCTL_MSG_HELLO, &h) != 0) {
                 return set_err(c, HAL_ERR_IO, "cannot publish on LCM %s", url_text(c));
             }
             next_hello = t + HELLO_EVERY;
@@ -736,7 +526,7 @@ static int init_common(hal_t *h, lcm_t *lcm, const char *url, const char *robot,
     if (!name_ok(robot)) {
         return HAL_ERR_ARG;
     }
-    if (session != NULL && session[0] != '\0' && !hal_simlcm_session_ok(session)) {
+    if (session != NULL && session[0] != '\0' && !fgctl_msg_session_ok(session)) {
         return HAL_ERR_ARG;
     }
     ctx_t *c = calloc(1, sizeof *c);

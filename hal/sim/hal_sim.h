@@ -81,45 +81,6 @@ int hal_simlcm_lockstep(hal_t *h);
 
 extern const hal_ops hal_simlcm_ops;
 
-/* ---- message conversions, shared with the server (host/simulator/sim_serve.c) ----
- * The lcm-gen types are only declared here, so this header needs no
- * generated file; the callers include "lcmtypes/fgctl_*.h". */
-struct _fgctl_desc_t;
-struct _fgctl_frame_t;
-struct _fgctl_world_t;
-
-/* hal_robot_desc -> the robot part of desc_t (robot, model, limits,
- * footprint, sensors); m's arrays are malloc'd: free them with
- * hal_simlcm_desc_msg_free (not the lcm-gen destroy, m is the caller's).
- * HAL_OK, or HAL_ERR_IO when out of memory. */
-int hal_simlcm_desc_to_msg(const hal_robot_desc *d, struct _fgctl_desc_t *m);
-void hal_simlcm_desc_msg_free(struct _fgctl_desc_t *m);
-/* desc_t -> hal_robot_desc, checked (hal_robot_check and the counts).
- * HAL_OK, or HAL_ERR_ARG with a reason in why. */
-int hal_simlcm_desc_from_msg(const struct _fgctl_desc_t *m, hal_robot_desc *d, char *why,
-                             size_t why_len);
-/* hal_frame -> frame_t (m's arrays point into f: f must outlive m). */
-void hal_simlcm_frame_to_msg(const hal_frame *f, struct _fgctl_frame_t *m);
-/* frame_t -> hal_frame, checked against the description (n_ranges ==
- * n_sensors, n_scan == the lasers' beams). HAL_OK or HAL_ERR_ARG. */
-int hal_simlcm_frame_from_msg(const struct _fgctl_frame_t *m, const hal_robot_desc *d,
-                              hal_frame *f);
-
-/* world_t's robot names joined with ", " into list[len] (cut short, at a
- * name, when it is full); 1 if robot is one of them. */
-int hal_simlcm_world_robots(const struct _fgctl_world_t *m, const char *robot, char *list,
-                            size_t len);
-
-/* Channel names: "FGCTL_<kind>_<robot>" into buf (kind "FRAME", "CMD",
- * "DESC"); the fixed ones below. */
-void hal_simlcm_channel(char *buf, size_t len, const char *kind, const char *robot);
-#define HAL_SIMLCM_HELLO "FGCTL_HELLO"
-#define HAL_SIMLCM_WORLD "FGCTL_WORLD"
-#define HAL_SIMLCM_STATUS "FGCTL_STATUS"
-
-/* A session id is 1..63 characters of [A-Za-z0-9_.-]. 1 if s is one. */
-int hal_simlcm_session_ok(const char *s);
-
 #ifdef __cplusplus
 }
 #endif

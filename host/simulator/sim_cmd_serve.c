@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/simulator/sim_cmds.h"
 #include "host/simulator/sim_serve.h"
 
@@ -119,7 +119,7 @@ int sim_cmd_serve(int argc, char **argv)
         } else if (strcmp(a, "--lcm") == 0) {
             url = v;
         } else if (strcmp(a, "--session") == 0) {
-            if (!hal_simlcm_session_ok(v)) {
+            if (!fgctl_msg_session_ok(v)) {
                 fprintf(stderr, "sim: serve: --session '%s': expected 1..63 characters of "
                                 "[A-Za-z0-9_.-]\n", v);
                 return SIM_EXIT_USAGE;

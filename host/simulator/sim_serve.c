@@ -14,7 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/simulator/sim_serve_msg.h"
 #include "lcm/fgctl_wire.h"
 #include "lcmtypes/fgctl_cmd_t.h"
@@ -131,7 +131,7 @@ static void publish_frame(sim_serve_t *s, robot_t *r)
     }
     fgctl_frame_t m;
     memset(&m, 0, sizeof m);
-    hal_simlcm_frame_to_msg(&f, &m);
+    fgctl_msg_frame_to(&f, &m);
     m.session = s->session;
     m.seq = (int64_t)sim_steps(s->sim);
     m.robot = r->desc.robot;
@@ -187,7 +187,7 @@ static void publish_world(sim_serve_t *s)
     m.n_robots = (int16_t)s->n;
     m.robots = names;
     m.text = s->world_text ? s->world_text : "";
-    if (fgctl_world_t_publish(s->lcm, HAL_SIMLCM_WORLD, &m) != 0) {
+    if (fgctl_world_t_publish(s->lcm, FGCTL_MSG_WORLD, &m) != 0) {
         s->lcm_failed = 1;
     }
     free(names);
@@ -237,7 +237,7 @@ static void publish_status(sim_serve_t *s)
     m.all_reached = (int8_t)sim_serve_all_reached(s);
     m.n_robots = (int16_t)s->n;
     m.robots = rs;
-    if (fgctl_status_t_publish(s->lcm, HAL_SIMLCM_STATUS, &m) != 0) {
+    if (fgctl_status_t_publish(s->lcm, FGCTL_MSG_STATUS, &m) != 0) {
         s->lcm_failed = 1;
     }
     free(rs);
@@ -563,7 +563,7 @@ static int opts_ok(const sim_serve_opts *o, char *err, size_t err_len)
                  ">= 0");
         return 0;
     }
-    if (o->session && !hal_simlcm_session_ok(o->session)) {
+    if (o->session && !fgctl_msg_session_ok(o->session)) {
         snprintf(err, err_len, "session '%s', expected 1..63 characters of [A-Za-z0-9_.-]",
                  o->session);
         return 0;
@@ -653,10 +653,10 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
         r->goal_x = wr->goal_x;
         r->goal_y = wr->goal_y;
         r->t_reached = -1.0;
-        hal_simlcm_channel(r->ch_frame, sizeof r->ch_frame, "FRAME", wr->name);
-        hal_simlcm_channel(r->ch_desc, sizeof r->ch_desc, "DESC", wr->name);
-        hal_simlcm_channel(r->ch_cmd, sizeof r->ch_cmd, "CMD", wr->name);
-        if (hal_simlcm_desc_to_msg(sim_robot_desc(s->sim, i), &r->desc) != HAL_OK) {
+        fgctl_msg_channel(r->ch_frame, sizeof r->ch_frame, "FRAME", wr->name);
+        fgctl_msg_channel(r->ch_desc, sizeof r->ch_desc, "DESC", wr->name);
+        fgctl_msg_channel(r->ch_cmd, sizeof r->ch_cmd, "CMD", wr->name);
+        if (fgctl_msg_desc_to(sim_robot_desc(s->sim, i), &r->desc) != HAL_OK) {
             snprintf(err, err_len, "out of memory");
             sim_serve_destroy(s);
             return NULL;
@@ -669,9 +669,9 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
             return NULL;
         }
     }
-    s->sub_hello = lcm_subscribe(s->lcm, HAL_SIMLCM_HELLO, on_hello_bytes, s);
+    s->sub_hello = lcm_subscribe(s->lcm, FGCTL_MSG_HELLO, on_hello_bytes, s);
     if (s->sub_hello == NULL) {
-        snprintf(err, err_len, "cannot subscribe to %s", HAL_SIMLCM_HELLO);
+        snprintf(err, err_len, "cannot subscribe to %s", FGCTL_MSG_HELLO);
         sim_serve_destroy(s);
         return NULL;
     }
@@ -735,7 +735,7 @@ void sim_serve_destroy(sim_serve_t *s)
         }
     }
     for (int i = 0; s->r && i < s->n; i++) {
-        hal_simlcm_desc_msg_free(&s->r[i].desc);
+        fgctl_msg_desc_free(&s->r[i].desc);
     }
     free(s->r);
     free(s->world_text);

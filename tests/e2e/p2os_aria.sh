@@ -46,7 +46,8 @@ timeout 80 "$PROBE" "$dev" VEL=300 wait=0.5 ENABLE=1 wait=1 \
   HEAD=90 stopped=6 wait=0.3 HEAD=0 stopped=6 \
   c18=1 c224=0 \
   VEL=300 wait=20 wait=1 >"$tmp/probe.out" 2>"$tmp/probe.err"
-check "the client runs (exit $?: $(cat "$tmp/probe.err"))" $?
+rc=$? # before the message: its $(...) sets $?
+check "the client runs (exit $rc: $(cat "$tmp/probe.err"))" $rc
 line() { sed -n "${1}p" "$tmp/probe.out"; }
 field() { echo "$1" | awk -v k="$2" '{ for (i = 1; i < NF; i++) if ($i == k) { print $(i + 1); exit } }'; }
 near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; exit !(d <= t && d >= -t) }'; }
@@ -88,7 +89,8 @@ check "the world's rear ring gives 16 sonars" $?
 
 # 6. Commands P2OS lacks here are ignored, and say so.
 grep -q 'CONFIG 1: ignored' "$tmp/sim.err" && grep -q '(command 224): unknown, ignored\|? 0: unknown, ignored' "$tmp/sim.err"
-check "CONFIG and MobileSim's SIM_SET_POSE are ignored ($(grep -c ignored "$tmp/sim.err") lines)" $?
+rc=$? # before the message: its $(...) sets $?
+check "CONFIG and MobileSim's SIM_SET_POSE are ignored ($(grep -c ignored "$tmp/sim.err") lines)" $rc
 
 kill -TERM "$simpid"; wait "$simpid"; rc=$?; simpid=""
 check "the emulator exits 0 on SIGTERM (got $rc)" $rc

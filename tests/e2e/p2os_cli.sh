@@ -48,7 +48,7 @@ check "a run to --time-limit: the pty, the goal, the summary" $?
 ./fgctl --hal p2os --help >"$tmp/f"; rc=$?
 [ "$rc" = 0 ] && grep -q 'p2os DEVICE' "$tmp/f" && grep -q 'tcp:HOST:PORT' "$tmp/f"
 check "fgctl --hal p2os --help: exit 0, the backend listed" $?
-build/tests/test_p2os_log --help >/dev/null; rc=$?
+build/tests/test_svc --help >/dev/null; rc=$?
 [ "$rc" = 0 ]; check "the log reader's --help" $?
 
 echo "$pass passed, $fail failed"

@@ -23,7 +23,7 @@ tmp=$(mktemp -d)
 simpid=""
 cleanup() { [ -n "$simpid" ] && kill "$simpid" 2>/dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
-LOGREAD=build/tests/test_p2os_log
+LOGREAD=build/tests/test_svc
 
 # Start the emulator with the given arguments; wait for its "on DEVICE" line.
 start_sim() {
@@ -63,7 +63,8 @@ check "fgctl reports the goal reached" $?
 stop_sim
 check "the emulator exits 0 on SIGTERM" $?
 grep -q '^p2os: r1 collisions 0 at goal yes' "$tmp/sim.out"
-check "no collision, at the goal (emulator: $(grep collisions "$tmp/sim.out"))" $?
+rc=$? # before the message: its $(...) sets $?
+check "no collision, at the goal (emulator: $(grep collisions "$tmp/sim.out"))" $rc
 [ -f "$tmp/run.lcmlog" ] && ! ls "$tmp"/.run.lcmlog.tmp.* >/dev/null 2>&1
 check "the log is in place, no temporary left" $?
 
@@ -140,14 +141,15 @@ if unshare -n true 2>/dev/null; then
       grep -q "robot r1 (Pioneer" "$t/fgctl3.err" 2>/dev/null && break; sleep 0.05
     done
     sleep 0.3
-    build/tests/test_p2os_log --publish-pose "$url" CAMERA_POSE "$x0" "$y0" "$deg" 1 0.1
+    build/tests/test_svc --publish-pose "$url" CAMERA_POSE "$x0" "$y0" "$deg" 1 0.1
     wait $fp; rc=$?
     kill -TERM $sp; wait $sp
     exit $rc' _ "$tmp" "$x0" "$y0" "$deg" "$gx" "$gy"
   rc=$?
   check "--pose-lcm: fgctl reaches the world goal $gx,$gy (exit 0, got $rc)" $rc
   grep -q '^p2os: r1 collisions 0 at goal yes' "$tmp/sim3.out"
-  check "--pose-lcm: no collision, at the goal (emulator: $(grep collisions "$tmp/sim3.out"))" $?
+  rc=$? # (before the message's $(grep): it would set $?)
+  check "--pose-lcm: no collision, at the goal (emulator: $(grep collisions "$tmp/sim3.out"))" $rc
 else
   echo "note: unshare -n unavailable: --pose-lcm not checked"
 fi

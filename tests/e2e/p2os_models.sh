@@ -59,7 +59,8 @@ check "p3dx-sh: no baud rate on a pty, no warning" $?
 kill -TERM "$sim"; wait "$sim"
 check "the emulator exits 0" $?
 grep -q '^p2os: r1 collisions 0 ' "$tmp/sim.out"
-check "p3dx-sh: no collision ($(grep collisions "$tmp/sim.out"))" $?
+rc=$? # before the message: its $(...) sets $?
+check "p3dx-sh: no collision ($(grep collisions "$tmp/sim.out"))" $rc
 
 # 2. A subclass fgctl does not know.
 python3 "$FAKE" robot p9zz >"$tmp/fake.out" 2>"$tmp/fake.err" &
@@ -79,7 +80,8 @@ grep -q "robot r1 (Pioneer p9zz) on $dev, a pseudo-terminal, the factors of p3dx
 check "--subclass: the banner says whose factors are used" $?
 kill -TERM "$fk"; wait "$fk"
 grep -q '^fake: opens 1 sips [1-9]' "$tmp/fake.out"
-check "the refused run never opened the robot; the --subclass run did ($(tail -n 1 "$tmp/fake.out"))" $?
+rc=$? # before the message: its $(...) sets $?
+check "the refused run never opened the robot; the --subclass run did ($(tail -n 1 "$tmp/fake.out"))" $rc
 timeout 20 ./fgctl --hal p2os /dev/ttyS0 --goal 3,0 --subclass p9zz 2>"$tmp/f4"
 rc=$?
 [ "$rc" = 2 ] && grep -q -- '--subclass p9zz: not a model fgctl knows; expected one of p2dx' "$tmp/f4"

@@ -3,10 +3,10 @@
  * message's bytes, decoded as desc_t, frame_t and world_t through
  * lcm/fgctl_wire.h as the client's handlers decode them (at most one
  * succeeds: the type hash comes first), then converted by the client's own
- * functions: a description by hal_simlcm_desc_from_msg (its counts and
- * hal_robot_check), a frame by hal_simlcm_frame_from_msg against each
+ * functions: a description by fgctl_msg_desc_from (its counts and
+ * hal_robot_check), a frame by fgctl_msg_frame_from against each
  * robot of the run's world (built once), a world's robot list by
- * hal_simlcm_world_robots. What converts must convert back and again to
+ * fgctl_msg_world_robots. What converts must convert back and again to
  * the same thing; a decoded message must encode back to bytes the walker
  * takes. Never a socket: bytes only.
  * Seeds: tests/fuzz/corpus/fuzz_lcm_client (lcm_seeds.c records them). */
@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/simulator/world.h"
 #include "lcm/fgctl_wire.h"
 #include "tests/fuzz/fuzz_lcm_world.h"
@@ -29,17 +29,17 @@ static void desc(const fgctl_desc_t *m)
     static hal_robot_desc d, e;
     char why[256];
     why[0] = '\0';
-    if (hal_simlcm_desc_from_msg(m, &d, why, sizeof why) != HAL_OK) {
+    if (fgctl_msg_desc_from(m, &d, why, sizeof why) != HAL_OK) {
         CHECK(why[0] != '\0' && memchr(why, '\0', sizeof why) != NULL);
         return;
     }
     CHECK(d.n_sensors <= HAL_MAX_SENSORS && d.n_footprint <= HAL_MAX_FOOTPRINT);
     fgctl_desc_t back;
     memset(&back, 0, sizeof back);
-    CHECK(hal_simlcm_desc_to_msg(&d, &back) == HAL_OK);
-    CHECK(hal_simlcm_desc_from_msg(&back, &e, why, sizeof why) == HAL_OK);
+    CHECK(fgctl_msg_desc_to(&d, &back) == HAL_OK);
+    CHECK(fgctl_msg_desc_from(&back, &e, why, sizeof why) == HAL_OK);
     CHECK(memcmp(&d, &e, sizeof d) == 0);
-    hal_simlcm_desc_msg_free(&back);
+    fgctl_msg_desc_free(&back);
 }
 
 static void frame(const fgctl_frame_t *m, const world_t *w)
@@ -48,7 +48,7 @@ static void frame(const fgctl_frame_t *m, const world_t *w)
     static hal_frame f, g;
     for (int i = 0; i < w->n_robots; i++) {
         const hal_robot_desc *d = &w->robot[i].desc;
-        if (hal_simlcm_frame_from_msg(m, d, &f) != HAL_OK) {
+        if (fgctl_msg_frame_from(m, d, &f) != HAL_OK) {
             continue;
         }
         CHECK(f.n_ranges == d->n_sensors && f.n_scan <= HAL_MAX_SCAN);
@@ -57,9 +57,9 @@ static void frame(const fgctl_frame_t *m, const world_t *w)
         }
         fgctl_frame_t back;
         memset(&back, 0, sizeof back);
-        hal_simlcm_frame_to_msg(&f, &back);
+        fgctl_msg_frame_to(&f, &back);
         back.seq = m->seq;
-        CHECK(hal_simlcm_frame_from_msg(&back, d, &g) == HAL_OK);
+        CHECK(fgctl_msg_frame_from(&back, d, &g) == HAL_OK);
         CHECK(memcmp(&f, &g, sizeof f) == 0);
     }
 }
@@ -68,7 +68,7 @@ static void world(const fgctl_world_t *m)
 {
     CHECK_REENCODE(fgctl_world_t, m, fgctl_wire_world_len);
     char list[256];
-    int found = hal_simlcm_world_robots(m, "r1", list, sizeof list);
+    int found = fgctl_msg_world_robots(m, "r1", list, sizeof list);
     CHECK(found == 0 || found == 1);
     CHECK(strlen(list) < sizeof list);
 }

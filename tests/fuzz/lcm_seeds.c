@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/simulator/sim_demo.h"
 #include "host/simulator/sim_serve.h"
 #include "tests/fuzz/fuzz_lcm_world.h"
@@ -45,9 +46,9 @@ static int slot(rec_t *r, const char *ch)
 static void on_any(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
     rec_t *r = user;
-    int server = strncmp(ch, "FGCTL_CMD_", 10) == 0 || strcmp(ch, HAL_SIMLCM_HELLO) == 0;
+    int server = strncmp(ch, "FGCTL_CMD_", 10) == 0 || strcmp(ch, FGCTL_MSG_HELLO) == 0;
     int client = strncmp(ch, "FGCTL_DESC_", 11) == 0 || strncmp(ch, "FGCTL_FRAME_", 12) == 0 ||
-                 strcmp(ch, HAL_SIMLCM_WORLD) == 0;
+                 strcmp(ch, FGCTL_MSG_WORLD) == 0;
     int i = slot(r, ch);
     if ((!server && !client) || i < 0) {
         return;

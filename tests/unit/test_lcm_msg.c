@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/simulator/sim_serve.h"
 #include "lcm/fgctl_wire.h"
 #include "lcmtypes/fgctl_cmd_t.h"
@@ -103,7 +104,7 @@ static void test_desc_round_trip(void **state)
     for (int k = 0; k < 3; k++) {
         fgctl_desc_t m;
         memset(&m, 0, sizeof m);
-        assert_int_equal(hal_simlcm_desc_to_msg(&in[k], &m), HAL_OK);
+        assert_int_equal(fgctl_msg_desc_to(&in[k], &m), HAL_OK);
         m.session = "sess-1";
         m.seq = 42;
         m.world = "w";
@@ -121,10 +122,10 @@ static void test_desc_round_trip(void **state)
         assert_int_equal(out[0].client_id, 77);
         hal_robot_desc back;
         char why[256] = "";
-        assert_int_equal(hal_simlcm_desc_from_msg(&out[0], &back, why, sizeof why), HAL_OK);
+        assert_int_equal(fgctl_msg_desc_from(&out[0], &back, why, sizeof why), HAL_OK);
         assert_desc_equal(&in[k], &back);
         fgctl_desc_t_decode_cleanup(&out[0]);
-        hal_simlcm_desc_msg_free(&m);
+        fgctl_msg_desc_free(&m);
     }
 }
 
@@ -134,25 +135,25 @@ static void test_desc_checks(void **state)
     hal_robot_desc d = every_kind(), back;
     fgctl_desc_t m;
     memset(&m, 0, sizeof m);
-    assert_int_equal(hal_simlcm_desc_to_msg(&d, &m), HAL_OK);
+    assert_int_equal(fgctl_msg_desc_to(&d, &m), HAL_OK);
     char why[256];
     m.sensor[2].kind = 9;
-    assert_int_equal(hal_simlcm_desc_from_msg(&m, &back, why, sizeof why), HAL_ERR_ARG);
+    assert_int_equal(fgctl_msg_desc_from(&m, &back, why, sizeof why), HAL_ERR_ARG);
     assert_non_null(strstr(why, "kind 9"));
     m.sensor[2].kind = FGCTL_SENSOR_T_SONAR;
     m.sensor[1].n_beams = 0;
-    assert_int_equal(hal_simlcm_desc_from_msg(&m, &back, why, sizeof why), HAL_ERR_ARG);
+    assert_int_equal(fgctl_msg_desc_from(&m, &back, why, sizeof why), HAL_ERR_ARG);
     m.sensor[1].n_beams = 1;
     int16_t n = m.n_sensors;
     m.n_sensors = HAL_MAX_SENSORS + 1;
-    assert_int_equal(hal_simlcm_desc_from_msg(&m, &back, why, sizeof why), HAL_ERR_ARG);
+    assert_int_equal(fgctl_msg_desc_from(&m, &back, why, sizeof why), HAL_ERR_ARG);
     m.n_sensors = n;
     double vmax = m.v_max;
     m.v_max = -1.0; /* hal_robot_check refuses it */
-    assert_int_equal(hal_simlcm_desc_from_msg(&m, &back, why, sizeof why), HAL_ERR_ARG);
+    assert_int_equal(fgctl_msg_desc_from(&m, &back, why, sizeof why), HAL_ERR_ARG);
     m.v_max = vmax;
-    assert_int_equal(hal_simlcm_desc_from_msg(&m, &back, why, sizeof why), HAL_OK);
-    hal_simlcm_desc_msg_free(&m);
+    assert_int_equal(fgctl_msg_desc_from(&m, &back, why, sizeof why), HAL_OK);
+    fgctl_msg_desc_free(&m);
 }
 
 static void test_frame_round_trip(void **state)
@@ -180,7 +181,7 @@ static void test_frame_round_trip(void **state)
     }
     fgctl_frame_t m;
     memset(&m, 0, sizeof m);
-    hal_simlcm_frame_to_msg(&f, &m);
+    fgctl_msg_frame_to(&f, &m);
     m.session = "s";
     m.seq = 125;
     m.robot = "r1";
@@ -189,17 +190,17 @@ static void test_frame_round_trip(void **state)
     ROUND_TRIP(fgctl_frame_t, &m, out);
     assert_true(isinf(out[0].range[0]) && out[0].range[0] > 0);
     hal_frame back;
-    assert_int_equal(hal_simlcm_frame_from_msg(&out[0], &d, &back), HAL_OK);
+    assert_int_equal(fgctl_msg_frame_from(&out[0], &d, &back), HAL_OK);
     assert_frame_equal(&f, &back);
     /* counts that do not match the description are refused */
     out[0].n_scan = 10;
-    assert_int_equal(hal_simlcm_frame_from_msg(&out[0], &d, &back), HAL_ERR_ARG);
+    assert_int_equal(fgctl_msg_frame_from(&out[0], &d, &back), HAL_ERR_ARG);
     out[0].n_scan = (int16_t)f.n_scan;
     out[0].n_ranges = 3;
-    assert_int_equal(hal_simlcm_frame_from_msg(&out[0], &d, &back), HAL_ERR_ARG);
+    assert_int_equal(fgctl_msg_frame_from(&out[0], &d, &back), HAL_ERR_ARG);
     out[0].n_ranges = (int16_t)f.n_ranges;
     out[0].pose_source = 7;
-    assert_int_equal(hal_simlcm_frame_from_msg(&out[0], &d, &back), HAL_ERR_ARG);
+    assert_int_equal(fgctl_msg_frame_from(&out[0], &d, &back), HAL_ERR_ARG);
     out[0].pose_source = FGCTL_FRAME_T_POSE_GLOBAL;
     fgctl_frame_t_decode_cleanup(&out[0]);
 }

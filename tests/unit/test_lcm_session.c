@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/simulator/sim_serve.h"
 #include "lcmtypes/fgctl_cmd_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
@@ -121,7 +122,7 @@ static void send_frame(fx_t *f, const char *session, int64_t seq)
     fr.t = (double)seq * 0.1;
     fgctl_frame_t m;
     memset(&m, 0, sizeof m);
-    hal_simlcm_frame_to_msg(&fr, &m);
+    fgctl_msg_frame_to(&fr, &m);
     m.session = (char *)session;
     m.seq = seq;
     m.robot = "r1";

@@ -1,13 +1,13 @@
-/* test_p2os_log.c: the LCM run log and the external pose of fgctl --hal
- * p2os (hal/p2os/p2os_lcm.h): events written and read back with
+/* test_svc.c: the LCM run log and the external pose every fgctl backend
+ * has (hal/svc/svc_log.h, svc_pose.h): events written and read back with
  * lcm_eventlog_read_next_event, the file appearing only when finished, the
  * pose from memq://, the pose carried by the odometry.
  *
  * With arguments it is a log reader for the end-to-end tests:
- *   test_p2os_log --count FILE   prints "desc D frames F cmds C stops S
+ *   test_svc --count FILE   prints "desc D frames F cmds C stops S
  *                                 other O seq-gaps G robot R" and exits 0
  *                                 when every event decodes (1 otherwise);
- *   test_p2os_log --publish-pose URL CHANNEL X Y DEG COUNT PERIOD
+ *   test_svc --publish-pose URL CHANNEL X Y DEG COUNT PERIOD
  *                                 an external localiser: COUNT fixes of
  *                                 (X, Y, DEG degrees) as fgctl.frame_t,
  *                                 PERIOD seconds apart. */
@@ -26,8 +26,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "hal/p2os/p2os_io.h"
-#include "hal/p2os/p2os_lcm.h"
+#include "hal/svc/svc_log.h"
+#include "hal/svc/svc_pose.h"
 #include "lcmtypes/fgctl_cmd_t.h"
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
@@ -46,7 +46,7 @@ static char dir[256];
 static int setup(void **st)
 {
     (void)st;
-    snprintf(dir, sizeof dir, "/tmp/test_p2os_log.XXXXXX");
+    snprintf(dir, sizeof dir, "/tmp/test_svc.XXXXXX");
     return mkdtemp(dir) ? 0 : -1;
 }
 
@@ -122,13 +122,13 @@ static void test_log_roundtrip(void **st)
     snprintf(path, sizeof path, "%s/run.lcmlog", dir);
     snprintf(tmp, sizeof tmp, "ls %s/.run.lcmlog.tmp.* >/dev/null 2>&1", dir);
     char err[512];
-    p2os_runlog *l = p2os_runlog_open(path, err, sizeof err);
+    svc_log *l = svc_log_open(path, "p2os", err, sizeof err);
     assert_non_null(l);
     assert_int_equal(system(tmp), 0); /* written aside (host/io/aw.h)... */
     assert_int_not_equal(access(path, F_OK), 0);
     hal_robot_desc d = hal_robot_pioneer2dx();
     snprintf(d.name, sizeof d.name, "r7");
-    assert_int_equal(p2os_runlog_desc(l, &d, 3.0, -1.0), 0);
+    assert_int_equal(svc_log_desc(l, &d, 3.0, -1.0), 0);
     for (uint32_t k = 1; k <= 20; k++) {
         hal_frame f;
         hal_frame_clear(&f, &d);
@@ -137,14 +137,14 @@ static void test_log_roundtrip(void **st)
         f.x = k * 0.01;
         f.range[2] = 1.25;
         f.pose_source = HAL_POSE_ODOMETRY;
-        assert_int_equal(p2os_runlog_frame(l, &f), 0);
+        assert_int_equal(svc_log_frame(l, &f), 0);
         hal_cmd c = {0.3, -0.1};
-        assert_int_equal(p2os_runlog_cmd(l, &c, k, 0), 0);
+        assert_int_equal(svc_log_cmd(l, &c, k, 0), 0);
     }
     hal_cmd z = {0, 0};
-    assert_int_equal(p2os_runlog_cmd(l, &z, 20, 1), 0);
-    assert_int_equal(p2os_runlog_events(l), 1 + 20 + 21);
-    assert_int_equal(p2os_runlog_close(l, err, sizeof err), 0);
+    assert_int_equal(svc_log_cmd(l, &z, 20, 1), 0);
+    assert_int_equal(svc_log_events(l), 1 + 20 + 21);
+    assert_int_equal(svc_log_close(l, err, sizeof err), 0);
     assert_int_equal(access(path, F_OK), 0); /* ...and renamed into place */
     assert_int_not_equal(system(tmp), 0);
 
@@ -198,24 +198,24 @@ static void test_log_empty_and_bad(void **st)
     char path[400];
     snprintf(path, sizeof path, "%s/empty.lcmlog", dir);
     char err[512];
-    p2os_runlog *l = p2os_runlog_open(path, err, sizeof err);
+    svc_log *l = svc_log_open(path, "p2os", err, sizeof err);
     assert_non_null(l);
-    assert_int_equal(p2os_runlog_close(l, err, sizeof err), 0);
+    assert_int_equal(svc_log_close(l, err, sizeof err), 0);
     assert_int_not_equal(access(path, F_OK), 0); /* nothing recorded, nothing left */
     snprintf(path, sizeof path, "%s/no/such/dir/run.lcmlog", dir);
-    assert_null(p2os_runlog_open(path, err, sizeof err));
+    assert_null(svc_log_open(path, "p2os", err, sizeof err));
     assert_non_null(strstr(err, "cannot create the log"));
-    assert_null(p2os_runlog_open("", err, sizeof err));
+    assert_null(svc_log_open("", "p2os", err, sizeof err));
     /* A device is written in place: ENOSPC from a full one (a node of our
      * own like /dev/full, when we may make one) is reported, the node left
      * as it is. */
     snprintf(path, sizeof path, "%s/full", dir);
     if (mknod(path, S_IFCHR | 0666, makedev(1, 7)) == 0) {
-        l = p2os_runlog_open(path, err, sizeof err);
+        l = svc_log_open(path, "p2os", err, sizeof err);
         assert_non_null(l);
         hal_robot_desc d = hal_robot_pioneer2dx();
-        assert_int_equal(p2os_runlog_desc(l, &d, 1.0, 0.0), -1);
-        assert_int_equal(p2os_runlog_close(l, err, sizeof err), -1);
+        assert_int_equal(svc_log_desc(l, &d, 1.0, 0.0), -1);
+        assert_int_equal(svc_log_close(l, err, sizeof err), -1);
         assert_non_null(
             strstr(err, "full: write failed: No space left on device (no log written)"));
         struct stat sb;
@@ -235,16 +235,16 @@ static void test_pose_carry(void **st)
     double o0[3] = {10.0, 0.0, 0.0};
     double o1[3] = {11.0, 0.0, M_PI / 6};
     double out[3];
-    p2os_pose_carry(fix, o0, o1, out);
+    svc_pose_carry(fix, o0, o1, out);
     assert_near(out[0], 2.0, 1e-12);
     assert_near(out[1], 4.0, 1e-12);
     assert_near(out[2], M_PI / 2 + M_PI / 6, 1e-12);
     /* No motion: the fix itself; an odometry frame turned by -90 degrees. */
-    p2os_pose_carry(fix, o0, o0, out);
+    svc_pose_carry(fix, o0, o0, out);
     assert_near(out[0], 2.0, 1e-12);
     assert_near(out[1], 3.0, 1e-12);
     double o2[3] = {0.0, 0.0, -M_PI / 2}, o3[3] = {0.0, -1.0, -M_PI / 2};
-    p2os_pose_carry(fix, o2, o3, out);
+    svc_pose_carry(fix, o2, o3, out);
     assert_near(out[0], 2.0, 1e-12);
     assert_near(out[1], 4.0, 1e-12);
     assert_near(out[2], M_PI / 2, 1e-12);
@@ -256,11 +256,11 @@ static void test_pose_over_memq(void **st)
     lcm_t *lcm = lcm_create("memq://");
     assert_non_null(lcm);
     char err[256];
-    p2os_posein *p = p2os_posein_open_shared(lcm, "CAMERA_POSE", err, sizeof err);
+    svc_pose_in *p = svc_pose_open_shared(lcm, "CAMERA_POSE", err, sizeof err);
     assert_non_null(p);
-    p2os_posefix fx;
-    assert_int_equal(p2os_posein_latest(p, &fx), 0);
-    assert_int_equal(p2os_posein_poll(p), 0);
+    svc_pose_fix fx;
+    assert_int_equal(svc_pose_latest(p, &fx), 0);
+    assert_int_equal(svc_pose_poll(p), 0);
     fgctl_frame_t m;
     memset(&m, 0, sizeof m);
     double cov[9] = {0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001};
@@ -279,16 +279,16 @@ static void test_pose_over_memq(void **st)
     assert_int_equal(fgctl_frame_t_publish(lcm, "CAMERA_POSE", &m), 0);
     m.pose_source = FGCTL_FRAME_T_POSE_GLOBAL; /* another channel: ignored */
     assert_int_equal(fgctl_frame_t_publish(lcm, "OTHER", &m), 0);
-    assert_int_equal(p2os_posein_poll(p), 1);
-    assert_int_equal(p2os_posein_latest(p, &fx), 1);
+    assert_int_equal(svc_pose_poll(p), 1);
+    assert_int_equal(svc_pose_latest(p, &fx), 1);
     assert_near(fx.x, 4.5, 0);
     assert_near(fx.y, -1.25, 0);
     assert_near(fx.theta, M_PI, 1e-12);
     assert_near(fx.cov[2][2], 0.001, 0);
     assert_int_equal(fx.n, 1);
-    p2os_posein_close(p);
+    svc_pose_close(p);
     lcm_destroy(lcm);
-    assert_null(p2os_posein_open_shared(NULL, "X", err, sizeof err));
+    assert_null(svc_pose_open_shared(NULL, "X", err, sizeof err));
 }
 
 static int count_main(const char *path)
@@ -343,8 +343,8 @@ int main(int argc, char **argv)
         return publish_main(argv);
     }
     if (argc > 1) {
-        fprintf(strcmp(argv[1], "--help") == 0 ? stdout : stderr, "usage: test_p2os_log [--count FILE]\n"
-                        "       test_p2os_log --publish-pose URL CHANNEL X Y DEG COUNT PERIOD\n"
+        fprintf(strcmp(argv[1], "--help") == 0 ? stdout : stderr, "usage: test_svc [--count FILE]\n"
+                        "       test_svc --publish-pose URL CHANNEL X Y DEG COUNT PERIOD\n"
                         "  without arguments: the unit tests; --count: read an LCM log and print\n"
                         "  its events by kind; --publish-pose: COUNT pose fixes as fgctl.frame_t.\n"
                         "  Exit codes: 0 ok, 1 a test failed, an event did not decode or LCM did\n"
