@@ -18,9 +18,10 @@
  * rotation (the middle of the drive axle). The world frame: x east, y
  * north; a pose's theta is the heading of the robot's x axis.
  *
- * The firmware controller (firmware/nav/nav.h) works in Q15.16 fixed point
- * with degrees; hal_frame_to_nav and hal_groups_by_sector (hal/hal_nav.c)
- * are the only bridge. hal may include nav.h; firmware never includes hal.
+ * Beside it: hal/hal_robot.h, the robots' descriptions (the Pioneer 2DX,
+ * the Labmate); hal/hal_nav.h, the bridge to the firmware controller
+ * (firmware/nav/nav.h: Q15.16 fixed point with degrees), the only place
+ * the two meet. This header includes neither; firmware never includes hal.
  */
 #ifndef HAL_H
 #define HAL_H
@@ -28,8 +29,6 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
-
-#include "firmware/nav/nav.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -231,24 +230,7 @@ static inline const char *hal_error(hal_t *h)
     return (h && h->ops) ? h->ops->error(h->ctx) : "no backend";
 }
 
-/* ---- robot descriptions (hal/hal_robot.c) ---- */
-
-/* ActivMedia Pioneer 2DX: 8 front sonars (the P2 ring's front half),
- * front and rear bumpers, a 0.44 x 0.38 m body. */
-hal_robot_desc hal_robot_pioneer2dx(void);
-/* The Pioneer's rear sonar ring (ARIA's sonars 8-15: the P2DE/P3DX and a
- * 2DX with the rear array), appended to d's sensors in that order; the
- * index of the first, or -1 when there is no room (d unchanged). */
-int hal_robot_add_pioneer_rear_sonars(hal_robot_desc *d);
-#define HAL_PIONEER_REAR_SONARS 8
-/* TRC Labmate: 24 sonars every 15 degrees, 12 IR proximity sensors every
- * 30 degrees, a 0.76 x 0.76 m body with chamfered corners. */
-hal_robot_desc hal_robot_labmate(void);
-/* The description of a model by name ("pioneer2dx", "labmate");
- * HAL_OK, or HAL_ERR_ARG for an unknown name (out untouched). */
-int hal_robot_by_model(const char *model, hal_robot_desc *out);
-/* The model names hal_robot_by_model knows, NULL-terminated. */
-extern const char *const hal_robot_models[];
+/* ---- descriptions and frames (hal/hal_robot.c) ---- */
 
 const char *hal_sensor_kind_name(hal_sensor_kind k); /* "sonar", "ir", ... */
 /* How many of the description's sensors are of kind k. */
@@ -260,47 +242,6 @@ int hal_robot_check(const hal_robot_desc *d, char *why, size_t why_len);
 /* Set every reading of f to "nothing": ranges and scan HAL_NO_ECHO, no
  * bumpers, no pose; n_ranges and n_scan from the description. */
 void hal_frame_clear(hal_frame *f, const hal_robot_desc *d);
-
-/* ---- the bridge to the firmware controller (hal/hal_nav.c) ---- */
-
-/* A sector of directions on the robot, degrees, lo <= hi, each in
- * [-180, 180] (a sector across the back is two sectors, or lo > hi which
- * wraps through 180: {150, -150} is the 60-degree rear sector). */
-typedef struct {
-    double lo_deg, hi_deg;
-} hal_sector;
-
-/* The controller's default groups, in nav input order (inputs 1..3). */
-enum { HAL_GROUP_LEFT = 0, HAL_GROUP_FRONT = 1, HAL_GROUP_RIGHT = 2, HAL_N_DEFAULT_GROUPS = 3 };
-/* left 30..120, front -30..30, right -120..-30 (index HAL_GROUP_*). */
-extern const hal_sector hal_default_sectors[HAL_N_DEFAULT_GROUPS];
-
-/*
- * Build the controller's sensor groups: group g holds the sonars and IR
- * sensors whose heading lies in sectors[g] (closed interval). With
- * exclusive != 0, a sensor in several sectors joins only the one whose
- * centre is nearest its heading (ties: the first), so the default sectors
- * put the Pioneer's +-30 degree sonars in front. Sonar i is bit i of
- * sonar_mask (i counts sonars only, in description order), IR j bit j of
- * ir_mask, exactly as hal_frame_to_nav numbers them.
- * Returns the number of sensors placed, or -1 when n_sectors is 0 or above
- * NAV_MAX_GROUPS, or the robot has more sonars/IR than the masks hold.
- */
-int hal_groups_by_sector(const hal_robot_desc *d, const hal_sector *sectors, int n_sectors,
-                         int exclusive, nav_groups_t *out);
-
-/*
- * A frame in the controller's units: ranges in metres (Q15.16), HAL_NO_ECHO
- * (and anything beyond Q15.16) -> NAV_NO_ECHO; sonars first, then IR, each
- * in description order; bumpers as they are; pose x, y in metres and theta
- * in degrees in (-180, 180]; t_ms = t in milliseconds modulo 2^32.
- * HAL_OK, or HAL_ERR_ARG when the robot has more than NAV_MAX_SONARS sonars
- * or NAV_MAX_IR IR sensors, or the frame does not match the description.
- */
-int hal_frame_to_nav(const hal_frame *f, const hal_robot_desc *d, nav_sensors_t *out);
-
-/* double -> Q15.16, rounded to nearest, saturated; NaN -> 0. */
-fx_q16_t hal_to_q16(double v);
 
 #ifdef __cplusplus
 }

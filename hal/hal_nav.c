@@ -5,7 +5,7 @@
  */
 #include <string.h>
 
-#include "hal/hal.h"
+#include "hal/hal_nav.h"
 
 const hal_sector hal_default_sectors[HAL_N_DEFAULT_GROUPS] = {
     [HAL_GROUP_LEFT] = {30.0, 120.0},

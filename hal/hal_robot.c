@@ -17,7 +17,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "hal/hal.h"
+#include "hal/hal_robot.h"
 
 #define DEG (M_PI / 180.0)
 

@@ -1,5 +1,5 @@
 /* hal_labmate.c: hal_ops over the Labmate's CAN bus (hal_labmate.h). */
-#include "hal/labmate/hal_labmate.h"
+#include "hal/labmate/hal_labmate_i.h"
 
 #include <errno.h>
 #include <poll.h>
@@ -10,6 +10,7 @@
 
 #include "hal/labmate/lm_transport.h"
 #include "host/io/hio_clock.h"
+#include "hal/hal_robot.h"
 
 typedef struct {
     lm_link_spec spec;

@@ -43,7 +43,6 @@
 #define HAL_LABMATE_H
 
 #include "hal/hal.h"
-#include "hal/labmate/lm_engine.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -56,8 +55,6 @@ extern "C" {
 int hal_labmate_init(hal_t *h, const char *device, long baud, char *err, size_t errlen);
 /* Seconds open waits for the robot (> 0; default 3). */
 int hal_labmate_set_open_timeout(hal_t *h, double seconds);
-/* The protocol state, for diagnostics and tests (NULL when h is not a Labmate). */
-const lm_engine *hal_labmate_engine(hal_t *h);
 
 extern const hal_ops hal_labmate_ops;
 

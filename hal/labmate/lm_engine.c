@@ -1,5 +1,6 @@
 /* lm_engine.c: the robot PC's side of the Labmate bus (lm_engine.h). */
 #include "hal/labmate/lm_engine.h"
+#include "hal/hal_robot.h"
 
 #include <math.h>
 #include <stdio.h>

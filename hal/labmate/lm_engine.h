@@ -47,6 +47,7 @@
 #include "hal/hal.h"
 #include "hal/labmate/lm_codec.h"
 #include "hal/labmate/lm_transport.h"
+#include "hal/hal_robot.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -64,6 +64,7 @@
 
 #include "hal/hal.h"
 #include "hal/p2os/p2os_engine.h"
+#include "hal/hal_robot.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -84,13 +85,9 @@ int hal_p2os_init(hal_t *h, const char *device, const hal_p2os_opts *o, char *er
 typedef p2os_eng_info hal_p2os_info;
 typedef p2os_eng_stats hal_p2os_stats;
 
-/* HAL_OK, or HAL_ERR_ARG when h is not a p2os backend (HAL_ERR_STATE
- * before open for the info). */
+/* What the robot said about itself: HAL_OK, HAL_ERR_ARG when h is not a
+ * p2os backend, HAL_ERR_STATE before open. */
 int hal_p2os_get_info(hal_t *h, hal_p2os_info *out);
-int hal_p2os_get_stats(hal_t *h, hal_p2os_stats *out);
-/* Sonar i's last reading (m, HAL_NO_ECHO) and when it came (hal_now clock,
- * -1 when none has). HAL_OK or HAL_ERR_ARG. */
-int hal_p2os_sonar(hal_t *h, int i, double *range, double *t);
 
 extern const hal_ops hal_p2os_ops;
 

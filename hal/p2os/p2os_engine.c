@@ -12,6 +12,7 @@
 #include "hal/p2os/p2os_cmd.h"
 #include "hal/p2os/p2os_eng_i.h"
 #include "host/io/hio_serial.h"
+#include "hal/hal_robot.h"
 
 p2os_eng_opts p2os_eng_defaults(void)
 {

@@ -14,6 +14,7 @@
 #include "firmware/nav/nav.h"
 #include "hal/hal.h"
 #include "host/rules/rb.h"
+#include "hal/hal_nav.h"
 
 /* The controller's rule bases: engines either from a rule file (with
  * their names, so they can be checked) or the compiled-in defaults. */

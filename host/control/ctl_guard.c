@@ -5,6 +5,7 @@
 #include <stdlib.h>
 
 #include "host/control/ctl.h"
+#include "hal/hal_nav.h"
 
 /* A sensor the guard may watch: a sonar or IR beam whose axis lies within
  * 90 degrees of ahead (then the edges of its arc bound the arc's nearest x

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "host/control/ctl.h"
+#include "hal/hal_nav.h"
 
 ctl_opts_t ctl_default_opts(void)
 {

@@ -6,6 +6,7 @@
 
 #include "firmware/nav/nav_rules.h"
 #include "host/control/ctl.h"
+#include "hal/hal_nav.h"
 
 static const char *const ctl_base_names[NAV_N_BASES] = {"BG", "BL", "BR"};
 

@@ -1,5 +1,6 @@
 /* world.c: world_t's memory, building worlds in code, outlines. */
 #include "host/simulator/world.h"
+#include "hal/hal_robot.h"
 
 #include <math.h>
 #include <stdlib.h>

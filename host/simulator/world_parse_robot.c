@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "host/simulator/world_parse_i.h"
+#include "hal/hal_robot.h"
 
 int wp_robot(wp_ctx *c, char **tok, int n)
 {

@@ -11,6 +11,7 @@
 
 #include "host/io/aw.h"
 #include "host/simulator/world.h"
+#include "hal/hal_robot.h"
 
 static const char *num(char *buf, double v)
 {

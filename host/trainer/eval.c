@@ -10,6 +10,7 @@
 #include "host/simulator/render.h"
 #include "host/simulator/sim.h"
 #include "host/trainer/eval.h"
+#include "hal/hal_nav.h"
 
 eval_opts_t eval_default_opts(void)
 {

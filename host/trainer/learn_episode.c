@@ -11,6 +11,7 @@
 #include "host/simulator/world_gen.h"
 #include "host/trainer/learn.h"
 #include "host/trainer/learn_suite.h"
+#include "hal/hal_nav.h"
 
 uint64_t learn_mix64(uint64_t *x)
 {

@@ -8,6 +8,8 @@
 
 #include "hal/hal.h"
 #include "host/control/ctl.h"
+#include "hal/hal_robot.h"
+#include "hal/hal_nav.h"
 
 /* A Pioneer 2DX: the six front sonars nearest ahead first, then the two
  * side sonars at +-90 degrees (beside the body: only for turning); its

@@ -10,6 +10,7 @@
 
 #include "hal/hal.h"
 #include "host/control/ctl.h"
+#include "hal/hal_robot.h"
 
 #define MAX_FRAMES 1000
 

@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "hal/labmate/lm_engine.h"
+#include "hal/hal_robot.h"
 
 enum { DROP_DRIVE_HB = 1, DROP_SONAR = 2, DROP_IR = 4, DROP_ODOM = 8, DROP_ALL_HB = 16 };
 

@@ -18,6 +18,8 @@
 
 #include "hal/hal.h"
 #include "host/control/ctl.h"
+#include "hal/hal_robot.h"
+#include "hal/hal_nav.h"
 
 static void test_labmate_groups(void **state)
 {

@@ -24,6 +24,7 @@
 #include "lcmtypes/fgctl_hello_t.h"
 #include "lcmtypes/fgctl_status_t.h"
 #include "lcmtypes/fgctl_world_t.h"
+#include "hal/hal_robot.h"
 
 /* Encode then decode through the generated functions. (A truncated buffer
  * is refused too, but lcm-gen's decoder leaks what it had allocated.) */

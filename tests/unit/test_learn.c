@@ -16,6 +16,8 @@
 #include "host/trainer/eval.h"
 #include "host/trainer/eval_suite.h"
 #include "host/trainer/learn_suite.h"
+#include "hal/hal_robot.h"
+#include "hal/hal_nav.h"
 
 #define Q(x) ((fx_q16_t)lround((x) * 65536.0))
 

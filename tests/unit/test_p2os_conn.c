@@ -28,7 +28,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "hal/p2os/hal_p2os.h"
+#include "hal/p2os/hal_p2os_i.h"
 #include "hal/p2os/p2os_cmd.h"
 #include "hal/p2os/p2os_io.h"
 #include "hal/p2os/p2os_packet.h"
@@ -38,6 +38,7 @@
 #include "host/simulator/sim_p2os.h"
 #include "host/simulator/world.h"
 #include "host/io/hio_clock.h"
+#include "hal/hal_robot.h"
 
 #define DEG (M_PI / 180.0)
 

@@ -19,6 +19,7 @@
 #include "host/simulator/cone_geom.h"
 #include "host/simulator/sensors.h"
 #include "host/simulator/sim.h"
+#include "hal/hal_robot.h"
 
 #define DEG (M_PI / 180.0)
 #define TOL 2e-4 /* Box2D computes in float */

@@ -16,6 +16,8 @@
 #include "hal/hal.h"
 #include "host/simulator/sim_demo.h"
 #include "host/simulator/sim_hal.h"
+#include "hal/hal_robot.h"
+#include "hal/hal_nav.h"
 
 #define DEG (M_PI / 180.0)
 

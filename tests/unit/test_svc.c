@@ -32,6 +32,7 @@
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
 #include "host/io/hio_clock.h"
+#include "hal/hal_robot.h"
 
 #define assert_near(a, b, tol)                                                                    \
     do {                                                                                          \
