@@ -239,6 +239,8 @@ int hal_count_kind(const hal_robot_desc *d, hal_sensor_kind k);
  * positive, footprint convex and counter-clockwise. HAL_OK or HAL_ERR_ARG
  * with a reason in why (may be NULL). */
 int hal_robot_check(const hal_robot_desc *d, char *why, size_t why_len);
+/* An angle in (-pi, pi] (0 for one that is not finite). */
+double hal_norm_angle(double a);
 /* Set every reading of f to "nothing": ranges and scan HAL_NO_ECHO, no
  * bumpers, no pose; n_ranges and n_scan from the description. */
 void hal_frame_clear(hal_frame *f, const hal_robot_desc *d);

@@ -273,3 +273,17 @@ void hal_frame_clear(hal_frame *f, const hal_robot_desc *d)
     }
     f->pose_source = HAL_POSE_NONE;
 }
+
+double hal_norm_angle(double a)
+{
+    if (!isfinite(a)) {
+        return 0.0;
+    }
+    a = fmod(a, 2.0 * M_PI);
+    if (a <= -M_PI) {
+        a += 2.0 * M_PI;
+    } else if (a > M_PI) {
+        a -= 2.0 * M_PI;
+    }
+    return a;
+}

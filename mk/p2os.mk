@@ -104,7 +104,8 @@ p2os-test: $(P2OS_TESTS) sim fgctl
 P2OS_FUZZ_CC ?= clang
 P2OS_FUZZ_FLAGS := -std=c11 -g -O1 $(WARN) -I. -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
                    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-P2OS_FUZZ_SRCS := hal/p2os/p2os_packet.c hal/p2os/p2os_cmd.c hal/p2os/p2os_sip.c tests/fuzz/fuzz_p2os.c
+P2OS_FUZZ_SRCS := hal/p2os/p2os_packet.c hal/p2os/p2os_cmd.c hal/p2os/p2os_sip.c hal/hal_robot.c \
+                  tests/fuzz/fuzz_p2os.c
 P2OS_FUZZ_OBJS := $(patsubst %.c,$(BUILD)/fuzz/p2os/%.o,$(P2OS_FUZZ_SRCS))
 $(BUILD)/fuzz/p2os/%.o: %.c
 	@mkdir -p $(@D)

@@ -205,6 +205,25 @@ static int exit_code(ctl_result_t r)
     return FGCTL_EXIT_LINK;
 }
 
+/* --log and --pose-lcm around whatever backend --hal made (hal/svc):
+ * 0, FGCTL_EXIT_IO when the log cannot be created, else non-zero. */
+static int wrap_services(hal_t *hal, const fgctl_backend_t *be, const fgctl_args_t *a,
+                         int *output_failed, char *err, size_t errlen)
+{
+    svc_opts so = svc_default_opts();
+    so.session = be->name;
+    so.log_path = a->log_path;
+    so.pose_lcm = a->pose_lcm;
+    so.lcm_url = a->lcm_url;
+    so.have_goal = a->have_goal;
+    so.goal_x = a->goal_x;
+    so.goal_y = a->goal_y;
+    so.quiet = a->quiet;
+    so.output_failed = output_failed;
+    int rc = svc_wrap(hal, &so, err, errlen);
+    return rc == SVC_ERR_OUTPUT ? FGCTL_EXIT_IO : rc;
+}
+
 int fgctl_drive(int argc, char **argv)
 {
     fgctl_args_t a;
@@ -241,18 +260,7 @@ int fgctl_drive(int argc, char **argv)
     int crc = be->create(&a, &hal, err, sizeof err);
     hal_t backend = hal; /* the backend itself, for be->opened */
     if (crc == 0) {
-        svc_opts so = svc_default_opts();
-        so.session = be->name;
-        so.log_path = a.log_path;
-        so.pose_lcm = a.pose_lcm;
-        so.lcm_url = a.lcm_url;
-        so.have_goal = a.have_goal;
-        so.goal_x = a.goal_x;
-        so.goal_y = a.goal_y;
-        so.quiet = a.quiet;
-        so.output_failed = &output_failed;
-        int src = svc_wrap(&hal, &so, err, sizeof err);
-        crc = src == SVC_ERR_OUTPUT ? FGCTL_EXIT_IO : src;
+        crc = wrap_services(&hal, be, &a, &output_failed, err, sizeof err);
     }
     if (crc != 0) {
         fprintf(stderr, "fgctl: --hal %s: %s\n", a.hal, err);

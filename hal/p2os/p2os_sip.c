@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "hal/hal.h"
 #include "hal/p2os/p2os_cmd.h"
 
 /* The front sonar rings of ARIA's params files: the 2DX-sized bodies, and
@@ -172,20 +173,6 @@ int32_t p2os_wrap15_delta(uint16_t from, uint16_t to)
     return d >= 0x4000 ? d - 0x8000 : d;
 }
 
-double p2os_norm_angle(double a)
-{
-    if (!isfinite(a)) {
-        return 0.0;
-    }
-    a = fmod(a, 2.0 * M_PI);
-    if (a <= -M_PI) {
-        a += 2.0 * M_PI;
-    } else if (a > M_PI) {
-        a -= 2.0 * M_PI;
-    }
-    return a;
-}
-
 void p2os_odom_reset(p2os_odom *o)
 {
     memset(o, 0, sizeof *o);
@@ -228,5 +215,5 @@ void p2os_odom_update(p2os_odom *o, const p2os_params *pr, const p2os_sip *s)
     o->dist += hypot(nx - o->x, ny - o->y);
     o->x = nx;
     o->y = ny;
-    o->theta = p2os_norm_angle(o->ath + (double)((int32_t)s->th - (int32_t)o->th_anchor) * pr->angle_conv);
+    o->theta = hal_norm_angle(o->ath + (double)((int32_t)s->th - (int32_t)o->th_anchor) * pr->angle_conv);
 }

@@ -131,9 +131,6 @@ void p2os_odom_reset(p2os_odom *o);
 void p2os_odom_reanchor(p2os_odom *o);
 void p2os_odom_update(p2os_odom *o, const p2os_params *pr, const p2os_sip *s);
 
-/* An angle in (-pi, pi]. */
-double p2os_norm_angle(double a);
-
 #ifdef __cplusplus
 }
 #endif

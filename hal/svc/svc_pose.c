@@ -8,23 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hal/hal.h"
 #include "host/io/hio_clock.h"
 #include "lcm/fgctl_wire.h"
-
-/* (-pi, pi], as the backends' odometry has it (p2os_norm_angle). */
-static double wrap_pi(double a)
-{
-    if (!isfinite(a)) {
-        return 0.0;
-    }
-    a = fmod(a, 2.0 * M_PI);
-    if (a <= -M_PI) {
-        a += 2.0 * M_PI;
-    } else if (a > M_PI) {
-        a -= 2.0 * M_PI;
-    }
-    return a;
-}
 
 static void put_err(char *err, size_t len, const char *fmt, const char *a, const char *b)
 {
@@ -53,7 +39,7 @@ static void on_pose(const lcm_recv_buf_t *rb, const char *ch, const fgctl_frame_
     }
     p->fix.x = m->x;
     p->fix.y = m->y;
-    p->fix.theta = wrap_pi(m->theta);
+    p->fix.theta = hal_norm_angle(m->theta);
     for (int i = 0; i < 9; i++) {
         p->fix.cov[i / 3][i % 3] = isfinite(m->pose_cov[i]) ? m->pose_cov[i] : 0.0;
     }
@@ -167,5 +153,5 @@ void svc_pose_carry(const double fix[3], const double odo_fix[3], const double o
     double c1 = cos(fix[2]), s1 = sin(fix[2]);
     out[0] = fix[0] + c1 * lx - s1 * ly;
     out[1] = fix[1] + s1 * lx + c1 * ly;
-    out[2] = wrap_pi(fix[2] + (odo_now[2] - odo_fix[2]));
+    out[2] = hal_norm_angle(fix[2] + (odo_now[2] - odo_fix[2]));
 }

@@ -235,7 +235,7 @@ static void pose_rel(sim_p2os *e, double *fx, double *fy, double *fth)
     double c = cos(e->oth), s = sin(e->oth);
     *fx = c * (x - e->ox) + s * (y - e->oy);
     *fy = -s * (x - e->ox) + c * (y - e->oy);
-    *fth = p2os_norm_angle(th - e->oth);
+    *fth = hal_norm_angle(th - e->oth);
 }
 
 static void set_origin(sim_p2os *e, uint16_t rx0, uint16_t ry0, int16_t rth0)
@@ -254,7 +254,7 @@ static sim_pose pose_ctr(sim_p2os *e)
     pose_rel(e, &fx, &fy, &fth);
     double a0 = e->rth0 * e->pr->angle_conv;
     sim_pose p = {fx * cos(a0) - fy * sin(a0), fx * sin(a0) + fy * cos(a0),
-                  p2os_norm_angle(a0 + fth)};
+                  hal_norm_angle(a0 + fth)};
     return p;
 }
 

@@ -120,14 +120,14 @@ static void take_motion(sim_p2os_motion *m, uint8_t cmd, int32_t arg, sim_pose n
         break;
     case P2OS_HEAD:
         m->rot = P2M_POS;
-        m->head = p2os_norm_angle(arg * DEG);
+        m->head = hal_norm_angle(arg * DEG);
         break;
     case P2OS_DHEAD:
         m->rot = P2M_POS;
-        m->head = p2os_norm_angle(now.theta + arg * DEG);
+        m->head = hal_norm_angle(now.theta + arg * DEG);
         break;
     case P2OS_DCHEAD: /* from the heading setpoint, or the heading when there is none */
-        m->head = p2os_norm_angle((m->rot == P2M_POS ? m->head : now.theta) + arg * DEG);
+        m->head = hal_norm_angle((m->rot == P2M_POS ? m->head : now.theta) + arg * DEG);
         m->rot = P2M_POS;
         break;
     default:
@@ -168,7 +168,7 @@ int sim_p2os_motion_command(sim_p2os_motion *m, uint8_t cmd, int has, int32_t ar
 void sim_p2os_motion_observe(sim_p2os_motion *m, sim_pose now)
 {
     /* Along the heading half-way: exact for an arc. */
-    double th = m->last.theta + 0.5 * p2os_norm_angle(now.theta - m->last.theta);
+    double th = m->last.theta + 0.5 * hal_norm_angle(now.theta - m->last.theta);
     double along = (now.x - m->last.x) * cos(th) + (now.y - m->last.y) * sin(th);
     if (m->trans == P2M_POS) {
         m->gone += along;
@@ -237,7 +237,7 @@ void sim_p2os_motion_output(sim_p2os_motion *m, sim_pose now, double dt, hal_cmd
                                            m->lim_acc, m->v_wheels, per, MOVE_DONE_M)
                                 : clampd(m->v, m->vmax);
         w = m->rot == P2M_POS
-                ? approach(p2os_norm_angle(m->head - now.theta), m->wmax,
+                ? approach(hal_norm_angle(m->head - now.theta), m->wmax,
                            fmin(m->rdec, m->lim_racc), m->lim_racc, m->w_wheels, per, HEAD_DONE_RAD)
                 : clampd(m->w, m->wmax);
     }
@@ -254,6 +254,6 @@ void sim_p2os_motion_output(sim_p2os_motion *m, sim_pose now, double dt, hal_cmd
 int sim_p2os_motion_busy(const sim_p2os_motion *m, sim_pose now)
 {
     int t = m->trans == P2M_POS && fabs(m->dist - m->gone) >= MOVE_DONE_M;
-    int r = m->rot == P2M_POS && fabs(p2os_norm_angle(m->head - now.theta)) >= HEAD_DONE_RAD;
+    int r = m->rot == P2M_POS && fabs(hal_norm_angle(m->head - now.theta)) >= HEAD_DONE_RAD;
     return m->enabled && (t || r);
 }

@@ -10,12 +10,10 @@
 # nothing leaves the machine). No check is on a duration.
 set -u
 cd "$(dirname "$0")/../.."
-if [ -z "${FGCTL_IN_NETNS:-}" ]; then
-  exec unshare -n env FGCTL_IN_NETNS=1 bash "$0" "$@"
-fi
-ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up lo"; exit 1; }
+[ -n "${FGCTL_IN_NETNS:-}" ] || FGCTL_IN_NETNS=1 exec tools/in-netns bash "$0" "$@"
 URL="udpm://239.255.76.67:7667?ttl=0"
 source tests/e2e/labmate_lib.sh
+source tests/e2e/svc_lib.sh
 LOGREAD=build/tests/test_svc
 
 # 1. --log
@@ -24,16 +22,7 @@ start_fgctl log --log "$tmp/run.lcmlog"
 wait_exit "$FG" 1500
 check "--log: fgctl exits 0 (at the goal)" "$([ "$rc" -eq 0 ]; echo $?)"
 stop_sim
-check "--log: the log is in place, no temporary left" \
-  "$([ -f "$tmp/run.lcmlog" ] && ! ls "$tmp"/.run.lcmlog.tmp.* >/dev/null 2>&1; echo $?)"
-counts=$("$LOGREAD" --count "$tmp/run.lcmlog")
-check "--log: the log decodes ($counts)" $?
-desc=$(echo "$counts" | awk '{print $2}')
-frames=$(echo "$counts" | awk '{print $4}')
-cmds=$(echo "$counts" | awk '{print $6}')
-check "--log: one description, a frame per step, a command per frame" \
-  "$([ "$desc" = 1 ] && [ "${frames:-0}" -gt 50 ] && [ "${cmds:-0}" -ge "${frames:-0}" ]; echo $?)"
-check "--log: the log names the robot (the Labmate's description)" "$(echo "$counts" | grep -q 'robot labmate$'; echo $?)"
+log_check "--log" "$tmp/run.lcmlog" labmate # the Labmate's description names no instance
 
 # 2. --pose-lcm: the fix once the nodes are up (fgctl waits for it).
 start_sim pose

@@ -24,6 +24,7 @@ simpid=""
 cleanup() { [ -n "$simpid" ] && kill "$simpid" 2>/dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
 LOGREAD=build/tests/test_svc
+source tests/e2e/svc_lib.sh
 
 # Start the emulator with the given arguments; wait for its "on DEVICE" line.
 start_sim() {
@@ -65,19 +66,9 @@ check "the emulator exits 0 on SIGTERM" $?
 grep -q '^p2os: r1 collisions 0 at goal yes' "$tmp/sim.out"
 rc=$? # before the message: its $(...) sets $?
 check "no collision, at the goal (emulator: $(grep collisions "$tmp/sim.out"))" $rc
-[ -f "$tmp/run.lcmlog" ] && ! ls "$tmp"/.run.lcmlog.tmp.* >/dev/null 2>&1
-check "the log is in place, no temporary left" $?
-
 # The log read back: every event decodes.
-counts=$("$LOGREAD" --count "$tmp/run.lcmlog")
-check "the log decodes ($counts)" $?
-frames=$(echo "$counts" | awk '{print $4}')
-cmds=$(echo "$counts" | awk '{print $6}')
-desc=$(echo "$counts" | awk '{print $2}')
-[ "$desc" = 1 ] && [ "${frames:-0}" -gt 50 ] && [ "${cmds:-0}" -ge "${frames:-0}" ]
-check "one description, a frame per step, a command per frame (+ stops)" $?
-echo "$counts" | grep -q 'robot r1$'
-check "the log names the robot" $?
+log_check "--log" "$tmp/run.lcmlog" r1
+frames=$log_frames cmds=$log_cmds desc=$log_desc
 
 # Replay it with lcm-logplayer onto udpm in a private network namespace;
 # lcm-logger records what goes by.

@@ -148,7 +148,7 @@ static void report(const probe *p)
     const p2os_sip *s = &p->last;
     double dx = wrap15(s->x - p->first.x) * p->pr->dist_conv;
     double dy = wrap15(s->y - p->first.y) * p->pr->dist_conv;
-    double th = p2os_norm_angle((s->th - p->first.th) * p->pr->angle_conv) * 180.0 / M_PI;
+    double th = hal_norm_angle((s->th - p->first.th) * p->pr->angle_conv) * 180.0 / M_PI;
     printf("sip x %.0f y %.0f th %.1f lvel %.0f rvel %.0f stall %d moving %d motors %d sonars %d\n",
            dx, dy, th, s->lvel * p->pr->vel_conv, s->rvel * p->pr->vel_conv,
            (p2os_sip_left_stall(s) ? 1 : 0) | (p2os_sip_right_stall(s) ? 2 : 0),

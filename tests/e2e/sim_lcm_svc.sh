@@ -9,12 +9,10 @@
 #     world's goal only if its pose came from the fix.
 set -u
 cd "$(dirname "$0")/../.."
-if [ -z "${FGCTL_IN_NETNS:-}" ]; then
-  exec unshare -n env FGCTL_IN_NETNS=1 bash "$0" "$@"
-fi
-ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up lo"; exit 1; }
+[ -n "${FGCTL_IN_NETNS:-}" ] || FGCTL_IN_NETNS=1 exec tools/in-netns bash "$0" "$@"
 URL="udpm://239.255.76.67:7667?ttl=0"
 LOGREAD=build/tests/test_svc
+source tests/e2e/svc_lib.sh
 pass=0; fail=0
 check() { # name, condition result
   if [ "$2" = 0 ]; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL: $1"; fi
@@ -29,18 +27,7 @@ timeout 120 ./fgctl --hal sim --robot r1 --lcm "$URL" --quiet --log "$tmp/run.lc
 check "--log: the client reaches the goal (exit 0)" $?
 wait $srv
 check "--log: the server exits 0" $?
-# (--quiet: no "events logged" line; the file says it.)
-[ -s "$tmp/run.lcmlog" ] && ! ls "$tmp"/.run.lcmlog.tmp.* >/dev/null 2>&1
-check "--log: the log is in place, no temporary left" $?
-counts=$("$LOGREAD" --count "$tmp/run.lcmlog")
-check "--log: the log decodes ($counts)" $?
-desc=$(echo "$counts" | awk '{print $2}')
-frames=$(echo "$counts" | awk '{print $4}')
-cmds=$(echo "$counts" | awk '{print $6}')
-[ "$desc" = 1 ] && [ "${frames:-0}" -gt 50 ] && [ "${cmds:-0}" -ge "${frames:-0}" ]
-check "--log: one description, a frame per step, a command per frame" $?
-echo "$counts" | grep -q 'robot r1$'
-check "--log: the log names the robot" $?
+log_check "--log" "$tmp/run.lcmlog" r1
 
 # 2. --pose-lcm: a localiser whose frame is the world's shifted 5 m west
 # (one fix of the start pose in it, published once the client waits for

@@ -39,16 +39,9 @@
 #include "host/simulator/world.h"
 #include "host/io/hio_clock.h"
 #include "hal/hal_robot.h"
+#include "tests/unit/test_util.h" /* assert_near */
 
 #define DEG (M_PI / 180.0)
-
-#define assert_near(a, b, tol)                                                                    \
-    do {                                                                                          \
-        double a_ = (a), b_ = (b), t_ = (tol);                                                    \
-        if (!(fabs(a_ - b_) <= t_)) {                                                             \
-            fail_msg("%s = %.9g, expected %s = %.9g within %.3g", #a, a_, #b, b_, t_);            \
-        }                                                                                         \
-    } while (0)
 
 /* ---- an emulated robot in a thread ---- */
 
@@ -131,7 +124,6 @@ static int read_for(hal_t *h, double seconds, hal_frame *f)
     }
     return n;
 }
-
 
 /* ---- the tests ---- */
 
@@ -253,7 +245,7 @@ static void test_pty_end_to_end(void **st)
     double tx = cos(th0) * dx + sin(th0) * dy, ty = -sin(th0) * dx + cos(th0) * dy;
     assert_near(f.x, tx, 0.01);
     assert_near(f.y, ty, 0.01);
-    assert_near(f.theta, p2os_norm_angle(p.theta - th0), 0.5 * DEG);
+    assert_near(f.theta, hal_norm_angle(p.theta - th0), 0.5 * DEG);
     assert_true(f.pose_cov[0][0] > 0 && f.pose_cov[2][2] > 0);
     rig_free(&r);
 }
@@ -306,7 +298,6 @@ static void test_bad_devices(void **st)
     hal_t other = {NULL, NULL};
     assert_int_equal(hal_p2os_get_info(&other, &info), HAL_ERR_ARG);
 }
-
 
 int main(void)
 {

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "hal/hal.h"
 #include "hal/p2os/p2os_cmd.h"
 #include "hal/p2os/p2os_sip.h"
 
@@ -456,11 +457,11 @@ static void test_motion_args(void **st)
 static void test_norm_angle(void **st)
 {
     (void)st;
-    assert_near(p2os_norm_angle(M_PI), M_PI, 1e-12);
-    assert_near(p2os_norm_angle(-M_PI), M_PI, 1e-12);
-    assert_near(p2os_norm_angle(3 * M_PI / 2), -M_PI / 2, 1e-12);
-    assert_near(p2os_norm_angle(-7 * M_PI), M_PI, 1e-9);
-    assert_near(p2os_norm_angle(INFINITY), 0.0, 0);
+    assert_near(hal_norm_angle(M_PI), M_PI, 1e-12);
+    assert_near(hal_norm_angle(-M_PI), M_PI, 1e-12);
+    assert_near(hal_norm_angle(3 * M_PI / 2), -M_PI / 2, 1e-12);
+    assert_near(hal_norm_angle(-7 * M_PI), M_PI, 1e-9);
+    assert_near(hal_norm_angle(INFINITY), 0.0, 0);
 }
 
 int main(void)

@@ -33,14 +33,7 @@
 #include "lcmtypes/fgctl_frame_t.h"
 #include "host/io/hio_clock.h"
 #include "hal/hal_robot.h"
-
-#define assert_near(a, b, tol)                                                                    \
-    do {                                                                                          \
-        double a_ = (a), b_ = (b), t_ = (tol);                                                    \
-        if (!(fabs(a_ - b_) <= t_)) {                                                             \
-            fail_msg("%s = %.9g, expected %s = %.9g within %.3g", #a, a_, #b, b_, t_);            \
-        }                                                                                         \
-    } while (0)
+#include "tests/unit/test_util.h" /* assert_near */
 
 static char dir[256];
 
