@@ -77,13 +77,14 @@ $(FW_SAN_LIB): $(patsubst %.c,$(BUILD)/san/%.o,$(FW_SRCS) $(FW_SAN_HANDLER))
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
-# The host's I/O (host/io): the atomic writer (aw_), through which every
-# file a host program writes goes, and the clock, serial lines, TCP and
-# pseudo-terminals (hio_) that the robot backends, their emulators, the
-# tests and the benchmarks share. Here, not in a fragment, because
-# programs of every fragment link it, after their own libraries (it needs
-# only libc). AW_*_LIB is its name on every link line.
-AW_SRCS := $(wildcard host/io/aw*.c host/io/hio_*.c)
+# host/io, linked by programs of every fragment, after their own libraries
+# (it needs only libc): the atomic writer (aw_ prefix), through which every
+# file a host program writes goes, the number parser (num_ prefix) of
+# command lines and text files, and the clock, serial lines and waits
+# (hio_ prefix) that the robot backends, their emulators, the tests and
+# the benchmarks share. Here, not in a fragment, for that reason.
+# AW_*_LIB is its name on every link line.
+AW_SRCS := host/io/aw.c host/io/aw_path.c host/io/num.c $(wildcard host/io/hio_*.c)
 AW_HOST_LIB := $(BUILD)/host/libaw.a
 AW_SAN_LIB := $(BUILD)/san/libaw.a
 $(patsubst %.c,$(BUILD)/host/%.o,$(AW_SRCS)) $(patsubst %.c,$(BUILD)/san/%.o,$(AW_SRCS)): \

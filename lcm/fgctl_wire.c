@@ -194,6 +194,52 @@ long fgctl_wire_status_len(const void *buf, size_t len)
     for (int64_t i = 0; i < nr && w.ok; i++) {
         robot_status(&w);
     }
+    I8(&w); /* paused */
+    return end(&w);
+}
+
+long fgctl_wire_state_len(const void *buf, size_t len)
+{
+    wire_t w = start(buf, len, __fgctl_state_t_get_hash());
+    str(&w);    /* session */
+    I64(&w);    /* seq */
+    str(&w);    /* robot */
+    F64(&w, 1); /* t */
+    I8(&w);     /* base */
+    str(&w);    /* base_name */
+    I8(&w);     /* selector */
+    I8(&w);     /* status */
+    I8(&w);     /* primed */
+    F64(&w, 3); /* mem_dist, goal_dist, goal_bearing */
+    I32(&w);    /* wall_steps */
+    I8(&w);     /* escaping */
+    I8(&w);     /* searching */
+    I8(&w);     /* range_halved */
+    F64(&w, 4); /* v_asked, w_asked, v, w */
+    I8(&w);     /* guard */
+    F64(&w, 1); /* v_limit */
+    I8(&w);     /* turn_held */
+    int64_t ni = count(&w, 1);
+    F64(&w, ni); /* inputs */
+    for (int64_t i = 0; i < ni && w.ok; i++) {
+        str(&w); /* input_names[i] */
+    }
+    int64_t nf = count(&w, 1);
+    skip(&w, 2 * (size_t)nf); /* fired_rule */
+    F64(&w, nf);              /* fired_degree */
+    for (int64_t i = 0; i < nf && w.ok; i++) {
+        str(&w); /* fired_text[i] */
+    }
+    return end(&w);
+}
+
+long fgctl_wire_control_len(const void *buf, size_t len)
+{
+    wire_t w = start(buf, len, __fgctl_control_t_get_hash());
+    str(&w); /* session */
+    I64(&w); /* seq */
+    I64(&w); /* sender_id */
+    I8(&w);  /* op */
     return end(&w);
 }
 
@@ -226,3 +272,5 @@ WIRE_DECODE(desc, fgctl_desc_t)
 WIRE_DECODE(frame, fgctl_frame_t)
 WIRE_DECODE(world, fgctl_world_t)
 WIRE_DECODE(status, fgctl_status_t)
+WIRE_DECODE(state, fgctl_state_t)
+WIRE_DECODE(control, fgctl_control_t)

@@ -27,6 +27,7 @@ SIM_LIB_SRCS := \
 	host/simulator/worlds_builtin.c \
 	host/simulator/gen_util.c \
 	host/simulator/world_gen.c \
+	host/simulator/world_gen_spec.c \
 	host/simulator/clearance.c \
 	host/simulator/cone_geom.c \
 	host/simulator/suite.c \
@@ -42,6 +43,7 @@ SIM_LIB_SRCS := \
 	host/simulator/sim_demo.c
 SIM_MAIN_SRCS := \
 	host/simulator/sim_main.c \
+	host/simulator/sim_opt.c \
 	host/simulator/sim_cmd_world.c \
 	host/simulator/sim_cmd_run.c \
 	host/simulator/sim_cmd_serve.c \
@@ -71,10 +73,13 @@ $(SIM_SAN_LIB): $(call sim_objs,$(BUILD)/san,$(SIM_LIB_SRCS))
 	rm -f $@ && ar rcs $@ $^
 
 SIM_BIN := $(BUILD)/host/host/simulator/sim
-$(SIM_BIN): $(call sim_objs,$(BUILD)/host,$(SIM_MAIN_SRCS)) $(SIM_SERVE_LIBS) $(RENDER_HOST_LIB) $(SIM_HOST_LIB) $(HAL_HOST_LIB) \
-            $(AW_HOST_LIB)
+# The viewer's library (mk/view.mk, read after this file: its path spelled out)
+# comes first: it uses the server's, the client's and the simulator's.
+SIM_VIEW_LIB := $(BUILD)/host/libview.a
+$(SIM_BIN): $(call sim_objs,$(BUILD)/host,$(SIM_MAIN_SRCS)) $(SIM_VIEW_LIB) $(SIM_SERVE_LIBS) $(RENDER_HOST_LIB) \
+            $(SIM_HOST_LIB) $(HAL_HOST_LIB) $(AW_HOST_LIB)
 	@mkdir -p $(@D)
-	$(CXX) -o $@ $^ $(SIM_LDLIBS) $(SIM_SERVE_LDLIBS) $(RENDER_LDLIBS)
+	$(CXX) -o $@ $^ $(SIM_LDLIBS) $(SIM_SERVE_LDLIBS) $(RENDER_LDLIBS) $(VIEW_LDLIBS)
 sim: $(SIM_BIN)
 	cp $< $@.tmp && mv -f $@.tmp $@   # atomic: works while an old ./sim runs
 BINS += sim

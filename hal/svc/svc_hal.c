@@ -287,3 +287,16 @@ int svc_set_goal(hal_t *h, double goal_x, double goal_y)
     g->goal_y = goal_y;
     return HAL_OK;
 }
+
+int svc_record(hal_t *h, const char *kind, const void *buf, int len)
+{
+    if (h == NULL || h->ops != &glue_ops) {
+        return 0;
+    }
+    glue_t *g = h->ctx;
+    if (g->log == NULL) {
+        return 0;
+    }
+    log_desc(g); /* the description first, as a reader expects */
+    return svc_log_event(g->log, kind, buf, len) == 0;
+}

@@ -49,6 +49,11 @@ int svc_wrap(hal_t *h, const svc_opts *o, char *err, size_t errlen);
  * commands carry it. HAL_OK, or HAL_ERR_ARG when h is not svc_wrap's. */
 int svc_set_goal(hal_t *h, double goal_x, double goal_y);
 
+/* Put an encoded message of the run (the controller's state, kind
+ * "STATE") into the --log: 1 when there is one and it was written, 0
+ * otherwise. */
+int svc_record(hal_t *h, const char *kind, const void *buf, int len);
+
 #ifdef __cplusplus
 }
 #endif

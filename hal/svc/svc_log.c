@@ -190,6 +190,14 @@ int svc_log_cmd(svc_log *l, const hal_cmd *c, uint32_t frame_seq, int is_stop)
     return write_event(l, "CMD", buf, size);
 }
 
+int svc_log_event(svc_log *l, const char *kind, const void *buf, int len)
+{
+    if (l == NULL || kind == NULL || buf == NULL || len <= 0) {
+        return -1;
+    }
+    return write_event(l, kind, (void *)buf, len);
+}
+
 uint64_t svc_log_events(const svc_log *l)
 {
     return l ? l->events : 0;

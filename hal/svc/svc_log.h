@@ -37,6 +37,9 @@ svc_log *svc_log_open(const char *path, const char *session, char *err, size_t e
 int svc_log_desc(svc_log *l, const hal_robot_desc *d, double goal_x, double goal_y);
 int svc_log_frame(svc_log *l, const hal_frame *f);
 int svc_log_cmd(svc_log *l, const hal_cmd *c, uint32_t frame_seq, int is_stop);
+/* An encoded message of another kind, on FGCTL_<kind>_<robot> (the
+ * controller's state, "STATE": docs/viewer.md). 0 or -1. */
+int svc_log_event(svc_log *l, const char *kind, const void *buf, int len);
 /* Events written so far. */
 uint64_t svc_log_events(const svc_log *l);
 /* Flush, fsync, rename into place, free. 0, or -1 with err (any earlier

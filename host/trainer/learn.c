@@ -1,5 +1,6 @@
 /* learn.c: a learning run: episodes in the simulator with the classifier
  * system in the control loop (learn.h, docs/trainer.md). */
+#include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,127 +40,12 @@ struct learn_run {
     learn_stats_t st;
     learn_progress_t prog;
     FILE *log;          /* the learning log (learn_set_log), or NULL */
+    FILE *check_log;    /* the check log (learn_set_check_log), or NULL */
+    double (*now)(void);/* its clock, and the time its seconds count from */
+    double check_t0;
     uint64_t ep_steps0; /* st.steps as the current episode began */
     char err[512];
 };
-
-uint64_t learn_hash(const void *data, size_t n)
-{
-    const unsigned char *p = data;
-    uint64_t h = 0xcbf29ce484222325ull;
-    for (size_t i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
-
-/* The base's unit reward: what one step that does the base's job earns. */
-static fx_q16_t unit_reward(const learn_def_t *d)
-{
-    return d->base == NAV_BG ? d->reward.goal_reward : d->reward.wall_reward;
-}
-
-fx_q16_t learn_td_strength(const learn_def_t *d)
-{
-    fx_q16_t unit = unit_reward(d);
-    double f = (double)d->lcs.f_bid / LCS_RATE_ONE;
-    double keep = 1.0 - (double)d->lcs.discount / 65536.0;
-    keep = keep > 0.01 ? keep : 0.01;
-    double s0 = (double)unit / 65536.0 / ((f > 1e-6 ? f : 1e-6) * keep);
-    double max = (double)LCS_STRENGTH_MAX / 65536.0;
-    s0 = ceil(s0 * 16.0 * (1.0 - 1e-6)) / 16.0; /* up to a sixteenth (f_bid and the discount are rounded) */
-    s0 = s0 > max ? max : s0 < 1.0 / 16 ? 1.0 / 16 : s0;
-    return (fx_q16_t)(s0 * 65536.0 + 0.5);
-}
-
-void learn_def_td(learn_def_t *d)
-{
-    d->lcs.payment = LCS_PAY_BUCKET;
-    d->lcs.f_bid = (lcs_rate_t)(LEARN_TD_F_BID * LCS_RATE_ONE + 0.5);
-    d->lcs.life_tax = 0;
-    d->lcs.per_antecedent = LEARN_K_MESSAGES;
-    d->lcs.initial_strength = learn_td_strength(d);
-    d->lcs.n_gen = 0;
-    d->lcs.no_progress_steps = 0;
-    d->lcs.ga_after_collision = 1;
-    d->episodes = d->base == NAV_BG ? 4000u : 5000u;
-}
-
-uint32_t learn_shape_messages(const fz_engine_t *e)
-{
-    uint32_t n = 1;
-    for (uint8_t o = 0; o < e->n_outputs; o++) {
-        n *= e->outputs[o].n_terms;
-    }
-    return n;
-}
-
-/* How far a reading is from the band [near, far]; -1 for no echo. */
-static int64_t band_error(fx_q16_t r, const lcs_reward_def_t *d)
-{
-    if (r == NAV_NO_ECHO) {
-        return -1;
-    }
-    if (r < d->wall_near_m) {
-        return (int64_t)d->wall_near_m - r;
-    }
-    if (r > d->wall_far_m) {
-        return (int64_t)r - d->wall_far_m;
-    }
-    return 0;
-}
-
-fx_q16_t learn_reward(const learn_def_t *def, const learn_outcome_t *x)
-{
-    if (x->o.collision != 0u) {
-        return 0;
-    }
-    lcs_reward_def_t plain = def->reward;
-    plain.speed_weight = 0;
-    lcs_reward_def_t speed = def->reward;
-    speed.goal_reward = 0;
-    speed.wall_reward = 0;
-    fx_q16_t unit = unit_reward(def);
-    fx_q16_t r = lcs_reward(&plain, def->base, &x->o);
-    if (def->shaping != 0) {
-        if (x->near_after_m != NAV_NO_ECHO && x->near_after_m < def->danger_m) {
-            /* Too close to something: only getting away from it earns. */
-            int64_t grew = x->near_before_m == NAV_NO_ECHO
-                               ? INT64_MIN / 2
-                               : (int64_t)x->near_after_m - x->near_before_m;
-            r = grew >= def->reward.min_progress_m ? unit
-                : grew <= -(int64_t)def->reward.min_progress_m ? -unit : 0;
-        } else if (def->base == NAV_BG) {
-            if (r > 0 && x->travel_m > 0) {
-                int64_t gain = (int64_t)x->o.goal_dist_before_m - x->o.goal_dist_after_m;
-                gain = gain > x->travel_m ? x->travel_m : gain;
-                r = (fx_q16_t)((int64_t)r * gain / x->travel_m);
-            }
-            int64_t b0 = x->bearing_before_deg < 0 ? -(int64_t)x->bearing_before_deg
-                                                   : x->bearing_before_deg;
-            int64_t b1 = x->bearing_after_deg < 0 ? -(int64_t)x->bearing_after_deg
-                                                  : x->bearing_after_deg;
-            if (b1 <= b0 - (int64_t)(LEARN_TURN_PROGRESS_DEG * 65536.0) && r < unit) {
-                r = unit;
-            }
-        } else if (def->base != NAV_BG && x->front_m < def->reward.wall_near_m) {
-            r = 0; /* heading into something: no wall following */
-        } else if (def->base != NAV_BG && r == 0 && x->o.v >= def->reward.forward_min) {
-            /* Out of the band: getting back towards it earns. */
-            fx_q16_t wall = def->base == NAV_BL ? x->o.left_m : x->o.right_m;
-            int64_t e1 = band_error(wall, &def->reward);
-            int64_t e0 = band_error(x->wall_before_m, &def->reward);
-            if (e1 > 0 && e0 > 0 && e1 <= e0 - def->reward.min_progress_m) {
-                r = unit;
-            }
-        }
-        if (def->shaping >= 2 && !(x->near_after_m != NAV_NO_ECHO && x->near_after_m < def->danger_m)) {
-            r = (fx_q16_t)(2 * (int64_t)r - unit); /* centred: a step that misses costs */
-        }
-    }
-    return fx_q16_add(r, lcs_reward(&speed, def->base, &x->o));
-}
 
 /* ---- the run ------------------------------------------------------------ */
 
@@ -330,16 +216,25 @@ uint32_t learn_check_runs(const learn_def_t *def)
     return def->check_episodes * (def->check == LEARN_CHECK_TRAIN ? 1u : n);
 }
 
-/* A check's reward for the whole controller's figures res. */
-static int64_t check_reward(const eval_result_t *res)
+/* One check's figures: what chooses the rules kept, and the check log's row. */
+typedef struct {
+    uint32_t runs, successes, collisions;
+    int64_t reward;
+} check_fig_t;
+
+/* Add the whole controller's figures res to a check's, with its reward. */
+static void check_add(check_fig_t *fig, const eval_result_t *res)
 {
-    return -((int64_t)res->collisions * LEARN_VAL_COLLISION +
-             llround(res->time_s * res->successes * 1000.0));
+    fig->runs += (uint32_t)res->runs;
+    fig->successes += (uint32_t)res->successes;
+    fig->collisions += (uint32_t)res->collisions;
+    fig->reward -= (int64_t)res->collisions * LEARN_VAL_COLLISION +
+                   llround(res->time_s * res->successes * 1000.0);
 }
 
 /* The suite check (LEARN_CHECK_SUITE): cr on validation worlds
  * LEARN_EVAL_WORLDS + 1 .. + check_episodes of the base's families. */
-static int suite_check(learn_run_t *r, const ctl_rules_t *cr, uint32_t *succ, int64_t *reward)
+static int suite_check(learn_run_t *r, const ctl_rules_t *cr, check_fig_t *fig)
 {
     suite_def nav;
     eval_suite_opts_t so;
@@ -357,8 +252,9 @@ static int suite_check(learn_run_t *r, const ctl_rules_t *cr, uint32_t *succ, in
         return -1;
     }
     int rc = eval_suite(&so, &o, cr, res, r->err, sizeof r->err);
-    *succ = rc == 0 ? (uint32_t)res->overall.successes : 0u;
-    *reward = rc == 0 ? check_reward(&res->overall) : 0;
+    if (rc == 0) {
+        check_add(fig, &res->overall);
+    }
     free(res);
     return rc == 0 ? 0 : -1;
 }
@@ -369,7 +265,7 @@ static int suite_check(learn_run_t *r, const ctl_rules_t *cr, uint32_t *succ, in
  * world, or the suite check (suite_check). Successes count; the reward that breaks ties is minus the runs with a
  * collision, then minus the total time to the goal (ms), so that of rules
  * that succeed as often the safer, then the faster, are kept. */
-static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
+static int val_check(learn_run_t *r, check_fig_t *fig)
 {
     ctl_rules_t cr;
     if (ctl_rules_from_file(r->env->rules, r->env->rules_spec, &cr, r->err, sizeof r->err) != 0) {
@@ -377,13 +273,11 @@ static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
     }
     cr.base[r->def.base] = &r->check.engine;
     if (r->def.check == LEARN_CHECK_SUITE) {
-        return suite_check(r, &cr, succ, reward);
+        return suite_check(r, &cr, fig);
     }
     eval_opts_t o = eval_default_opts();
     o.seeds = (int)r->def.check_episodes;
     o.control_dt = r->def.control_dt;
-    *succ = 0;
-    *reward = 0;
     for (int i = 0; world_builtin_val_names[i] != NULL; i++) {
         world_t w;
         world_init(&w);
@@ -396,8 +290,7 @@ static int val_check(learn_run_t *r, uint32_t *succ, int64_t *reward)
         if (rc != 0) {
             return -1;
         }
-        *succ += (uint32_t)res.successes;
-        *reward += check_reward(&res);
+        check_add(fig, &res);
     }
     return 0;
 }
@@ -414,15 +307,22 @@ int learn_check_beats(const learn_def_t *def, uint32_t succ, int64_t reward,
     return reward > best->reward || (reward == best->reward && succ > best->successes);
 }
 
-/* Keep the rules just checked when they beat the best so far. */
-static void keep_if_better(learn_run_t *r, uint32_t succ, int64_t reward)
+/* Keep the rules just checked when they beat the best so far; the check
+ * log's row. */
+static void keep_if_better(learn_run_t *r, const check_fig_t *fig)
 {
-    if (learn_check_beats(&r->def, succ, reward, &r->best)) {
+    int kept = learn_check_beats(&r->def, fig->successes, fig->reward, &r->best);
+    if (kept) {
         r->best.have = 1;
         r->best.episode = r->st.episode;
-        r->best.successes = succ;
-        r->best.reward = reward;
+        r->best.successes = fig->successes;
+        r->best.reward = fig->reward;
         memcpy(r->best.rule_out, r->check_out, (size_t)r->lcs.n_ante * r->lcs.out.n_fields);
+    }
+    if (r->check_log != NULL) {
+        fprintf(r->check_log, "%u\t%llu\t%.3f\t%u\t%u\t%u\t%d\n", (unsigned)r->st.episode,
+                (unsigned long long)r->st.steps, r->now() - r->check_t0, (unsigned)fig->runs,
+                (unsigned)fig->successes, (unsigned)fig->collisions, kept);
     }
 }
 
@@ -436,20 +336,17 @@ static int run_check(learn_run_t *r)
         snprintf(r->err, sizeof r->err, "the classifier system: %s", lcs_status_str(ls));
         return -1;
     }
+    check_fig_t fig = {0};
     if (r->def.check != LEARN_CHECK_TRAIN) {
-        uint32_t succ = 0;
-        int64_t reward = 0;
-        if (val_check(r, &succ, &reward) != 0) {
+        if (val_check(r, &fig) != 0) {
             return -1;
         }
-        keep_if_better(r, succ, reward);
+        keep_if_better(r, &fig);
         return 0;
     }
     nav_def_t nd = r->nav;
     nd.base[r->def.base] = &r->check.engine;
     learn_episode_t e = {.env = r->env, .def = &r->def, .nav = &nd, .scratch = &r->scratch};
-    uint32_t succ = 0;
-    int64_t reward = 0;
     for (uint32_t j = 0; j < r->def.check_episodes; j++) {
         uint32_t index = LEARN_CHECK_INDEX + j;
         learn_episode_result_t res;
@@ -457,10 +354,12 @@ static int run_check(learn_run_t *r)
                               r->err, sizeof r->err) != 0) {
             return -1;
         }
-        succ += res.success ? 1u : 0u;
-        reward += res.reward;
+        fig.runs++;
+        fig.successes += res.success ? 1u : 0u;
+        fig.collisions += res.collision ? 1u : 0u;
+        fig.reward += res.reward;
     }
-    keep_if_better(r, succ, reward);
+    keep_if_better(r, &fig);
     return 0;
 }
 
@@ -476,6 +375,14 @@ static void episode_begin_snapshot(learn_run_t *r)
 void learn_set_log(learn_run_t *r, FILE *f)
 {
     r->log = f;
+}
+
+void learn_set_check_log(learn_run_t *r, FILE *f, double (*now)(void), double t0)
+{
+    assert(f == NULL || now != NULL);
+    r->check_log = f;
+    r->now = now;
+    r->check_t0 = t0;
 }
 
 /* The learning episode ended: the figures, and the check when it is due. */

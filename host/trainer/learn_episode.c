@@ -1,5 +1,5 @@
-/* learn_episode.c: one episode of one base in the training world (learn.h,
- * "one episode"): the start pose, the controller, the step's outcome for
+/* learn_episode.c: one episode of one base in the training world
+ * (learn_episode.h): the start pose, the controller, the step's outcome for
  * learn_reward, and a whole episode with fixed rules. Used by the
  * classifier learner (learn.c: its episodes and checks) and by
  * `./trainer pitt` (pitt.c). */
@@ -9,7 +9,7 @@
 
 #include "host/simulator/sim.h"
 #include "host/simulator/world_gen.h"
-#include "host/trainer/learn.h"
+#include "host/trainer/learn_episode.h"
 #include "host/trainer/learn_suite.h"
 #include "hal/hal_nav.h"
 

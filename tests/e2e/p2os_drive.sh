@@ -69,6 +69,10 @@ check "no collision, at the goal (emulator: $(grep collisions "$tmp/sim.out"))" 
 # The log read back: every event decodes.
 log_check "--log" "$tmp/run.lcmlog" r1
 frames=$log_frames cmds=$log_cmds desc=$log_desc
+counts=$("$LOGREAD" --count "$tmp/run.lcmlog")
+states=$(echo "$counts" | awk '{print $10}')
+[ "${states:-0}" -ge $(( ${frames:-0} - 1 )) ] && [ "${states:-0}" -le "${frames:-0}" ]
+check "the controller's state of every step is in the log too ($states for $frames frames; docs/viewer.md)" $?
 
 # Replay it with lcm-logplayer onto udpm in a private network namespace;
 # lcm-logger records what goes by.

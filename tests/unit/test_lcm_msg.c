@@ -249,7 +249,7 @@ static void test_small_messages(void **state)
     rs[1].robot = "b";
     rs[1].collisions = 3;
     rs[1].client = FGCTL_ROBOT_STATUS_T_CLIENT_SILENT;
-    fgctl_status_t st = {"s", 25, 2.5, 0, 0, 2, rs};
+    fgctl_status_t st = {"s", 25, 2.5, 0, 0, 2, rs, 0};
     fgctl_status_t so[2];
     memset(so, 0, sizeof so);
     ROUND_TRIP(fgctl_status_t, &st, so);
@@ -301,6 +301,10 @@ static void test_wire_walks_every_type(void **state)
     ENCODE(fgctl_hello_t, &h, buf, n);
     check_walk(buf, n, fgctl_wire_hello_len);
     free(buf);
+    fgctl_control_t ctl = {"s", 3, 42, FGCTL_CONTROL_T_OP_STEP};
+    ENCODE(fgctl_control_t, &ctl, buf, n);
+    check_walk(buf, n, fgctl_wire_control_len);
+    free(buf);
     char *names[2] = {"a", "bb"};
     fgctl_world_t w = {"s", 3, "head-on", 12, 1.6, 1, 0.1, 2.5, 25, 2, names, "world head-on\n"};
     ENCODE(fgctl_world_t, &w, buf, n);
@@ -310,7 +314,7 @@ static void test_wire_walks_every_type(void **state)
     memset(rs, 0, sizeof rs);
     rs[0].robot = "a";
     rs[1].robot = "bb";
-    fgctl_status_t st = {"s", 25, 2.5, 0, 0, 2, rs};
+    fgctl_status_t st = {"s", 25, 2.5, 0, 0, 2, rs, 0};
     ENCODE(fgctl_status_t, &st, buf, n);
     check_walk(buf, n, fgctl_wire_status_len);
     free(buf);
@@ -345,6 +349,41 @@ static void test_wire_walks_every_type(void **state)
     d.sensor = sen;
     ENCODE(fgctl_desc_t, &d, buf, n);
     check_walk(buf, n, fgctl_wire_desc_len);
+    free(buf);
+    double in[4] = {12.5, 3, 0.4, INFINITY}, deg[2] = {0.75, 0.25};
+    char *in_names[4] = {"Heading", "Left", "Front", "Right"};
+    int16_t rule[2] = {3, 17};
+    char *text[2] = {"Heading is Ahead -> LinVel is Fast", "Front is Near -> LinVel is Stop"};
+    fgctl_state_t ss;
+    memset(&ss, 0, sizeof ss);
+    ss.session = "s";
+    ss.robot = "r1";
+    ss.base = 1;
+    ss.base_name = "BL";
+    ss.v_limit = INFINITY;
+    ss.n_inputs = 4;
+    ss.inputs = in;
+    ss.input_names = in_names;
+    ss.n_fired = 2;
+    ss.fired_rule = rule;
+    ss.fired_degree = deg;
+    ss.fired_text = text;
+    ENCODE(fgctl_state_t, &ss, buf, n);
+    check_walk(buf, n, fgctl_wire_state_len);
+    fgctl_state_t back;
+    assert_int_equal(fgctl_wire_decode_state(buf, (size_t)n, &back), 0);
+    assert_string_equal(back.base_name, "BL");
+    assert_int_equal(back.n_fired, 2);
+    assert_int_equal(back.fired_rule[1], 17);
+    assert_string_equal(back.fired_text[1], text[1]);
+    assert_string_equal(back.input_names[3], "Right");
+    assert_true(isinf(back.v_limit) && isinf(back.inputs[3]));
+    fgctl_state_t_decode_cleanup(&back);
+    /* a negative count of fired rules */
+    int at_n_fired = n - (int)(2 * 2 + 2 * 8 + 4 + strlen(text[0]) + 1 + 4 + strlen(text[1]) + 1) - 1;
+    assert_int_equal(buf[at_n_fired], 2);
+    buf[at_n_fired] = 0xFF;
+    assert_int_equal(fgctl_wire_state_len(buf, (size_t)n), -1);
     free(buf);
 }
 
