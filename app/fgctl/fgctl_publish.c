@@ -14,6 +14,7 @@
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
 #include "lcmtypes/fgctl_state_t.h"
+#include "host/io/hio_clock.h"
 
 #define PUB_TEXT_MAX 256
 
@@ -31,13 +32,6 @@ struct fgctl_pub {
     void (*sink)(void *user, const char *kind, const void *buf, int len);
     void *sink_user;
 };
-
-static double wall_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 const char *fgctl_pub_url(const char *url, char *buf, size_t len)
 {
@@ -204,7 +198,7 @@ void fgctl_pub_step(void *pub, const hal_frame *f, const nav_ctrl_t *c, const na
         return;
     }
     if (p->with_frames) {
-        double now = wall_s();
+        double now = hio_now();
         if (now - p->last_desc >= 1.0) {
             p->last_desc = now;
             pub_desc(p, f->t);

@@ -17,6 +17,7 @@
 #include "host/view/vw_model.h"
 #include "host/view/vw_path.h"
 #include "lcmtypes/fgctl_control_t.h"
+#include "host/io/hio_clock.h"
 
 enum { VW_EXIT_OK = 0, VW_EXIT_INPUT = 1, VW_EXIT_USAGE = 2, VW_EXIT_IO = 3 };
 #define VW_MAX_CHANNELS VW_MAX_ONLY
@@ -167,13 +168,6 @@ static int parse_args(int argc, char **argv, vw_opts *o)
         return -1;
     }
     return 0;
-}
-
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 static void on_lcm(const lcm_recv_buf_t *rb, const char *ch, void *user)
@@ -330,7 +324,7 @@ static void run(vw_app *a, vw_http *h)
     vw_buf b;
     vw_buf_init(&b);
     const double period = 1.0 / a->o.hz;
-    double last = mono(), last_pub = 0, last_progress = last, t0 = last;
+    double last = hio_now(), last_pub = 0, last_progress = last, t0 = last;
     int warned = 0;
     uint64_t published = (uint64_t)-1;
     while (!vw_stop) {
@@ -339,7 +333,7 @@ static void run(vw_app *a, vw_http *h)
         } else {
             usleep(10000);
         }
-        double now = mono();
+        double now = hio_now();
         pthread_mutex_lock(&a->lock);
         if (a->playing_log) {
             vw_player_tick(&a->player, &a->m, now - last);
