@@ -17,7 +17,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "hal/hal.h"
+#include "hal/hal_robot.h"
 
 #define DEG (M_PI / 180.0)
 
@@ -272,4 +272,18 @@ void hal_frame_clear(hal_frame *f, const hal_robot_desc *d)
         f->n_scan = (uint16_t)(beams > HAL_MAX_SCAN ? HAL_MAX_SCAN : beams);
     }
     f->pose_source = HAL_POSE_NONE;
+}
+
+double hal_norm_angle(double a)
+{
+    if (!isfinite(a)) {
+        return 0.0;
+    }
+    a = fmod(a, 2.0 * M_PI);
+    if (a <= -M_PI) {
+        a += 2.0 * M_PI;
+    } else if (a > M_PI) {
+        a -= 2.0 * M_PI;
+    }
+    return a;
 }

@@ -43,7 +43,7 @@ LABMATE_SIM_SRCS := host/simulator/sim_labmate.c host/simulator/sim_cmd_labmate.
 LABMATE_UNIT := codec slcan poll socketcan engine
 LABMATE_UNIT_BINS := $(patsubst %,$(BUILD)/tests/test_labmate_%,$(LABMATE_UNIT))
 $(LABMATE_UNIT_BINS): $(BUILD)/tests/test_labmate_%: $(BUILD)/san/tests/unit/test_labmate_%.o \
-                      $(LABMATE_SAN_LIB) $(BUILD)/san/libhal.a
+                      $(LABMATE_SAN_LIB) $(BUILD)/san/libhal.a $(AW_SAN_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(SAN) -o $@ $^ -lcmocka $(LABMATE_LDLIBS) -lm
 TESTS += $(LABMATE_UNIT_BINS)
@@ -89,12 +89,14 @@ FUZZERS += $(BUILD)/fuzz/fuzz_slcan
 # FGCTL= point them elsewhere): the command lines, a drive to the goal over
 # SLCAN on a pty, and the faults.
 TESTS += tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh \
-         tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh
+         tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh tests/e2e/labmate_svc.sh
+# --log and --pose-lcm on the Labmate (the log reader and localiser: test_svc)
+tests/e2e/labmate_svc.sh: $(BUILD)/tests/test_svc
 
 .PHONY: labmate-test
 labmate-test: $(LABMATE_UNIT_BINS) $(BUILD)/tests/test_labmate_groups $(BUILD)/tests/test_labmate_emu \
-              $(BUILD)/tests/test_labmate_hal sim fgctl
+              $(BUILD)/tests/test_labmate_hal $(BUILD)/tests/test_svc sim fgctl
 	@tools/run-tests $(LABMATE_UNIT_BINS) $(BUILD)/tests/test_labmate_groups \
 	    $(BUILD)/tests/test_labmate_emu $(BUILD)/tests/test_labmate_hal \
 	    tests/e2e/labmate_cli.sh tests/e2e/labmate_drive.sh tests/e2e/labmate_faults.sh \
-	    tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh
+	    tests/e2e/labmate_noise.sh tests/e2e/labmate_adapter.sh tests/e2e/labmate_svc.sh

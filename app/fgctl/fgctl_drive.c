@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "app/fgctl/fgctl.h"
+#include "hal/svc/svc_hal.h"
 #include "app/fgctl/fgctl_publish.h"
 #include "host/control/ctl.h"
 
@@ -212,6 +213,25 @@ static int exit_code(ctl_result_t r)
     return FGCTL_EXIT_LINK;
 }
 
+/* --log and --pose-lcm around whatever backend --hal made (hal/svc):
+ * 0, FGCTL_EXIT_IO when the log cannot be created, else non-zero. */
+static int wrap_services(hal_t *hal, const fgctl_backend_t *be, const fgctl_args_t *a,
+                         int *output_failed, char *err, size_t errlen)
+{
+    svc_opts so = svc_default_opts();
+    so.session = be->name;
+    so.log_path = a->log_path;
+    so.pose_lcm = a->pose_lcm;
+    so.lcm_url = a->lcm_url;
+    so.have_goal = a->have_goal;
+    so.goal_x = a->goal_x;
+    so.goal_y = a->goal_y;
+    so.quiet = a->quiet;
+    so.output_failed = output_failed;
+    int rc = svc_wrap(hal, &so, err, errlen);
+    return rc == SVC_ERR_OUTPUT ? FGCTL_EXIT_IO : rc;
+}
+
 /* The built-in rules' text, parsed for their names (the live view's rule
  * text); NULL when out of memory (the rules are then shown by number). */
 static rb_file_t *default_names(void)
@@ -229,29 +249,25 @@ static rb_file_t *default_names(void)
 /* The live view's publisher for this run, or NULL when there is none (a
  * real robot without --publish) or it cannot open (a warning: the view is
  * not worth stopping a robot for). */
-typedef struct {
-    const fgctl_backend_t *be;
-    hal_t *h;
-} record_to_t;
-
+/* The controller's state of every step into the run's --log (hal/svc). */
 static void record_state(void *user, const char *kind, const void *buf, int len)
 {
-    record_to_t *r = user;
-    (void)r->be->record(r->h, kind, buf, len);
+    (void)svc_record((hal_t *)user, kind, buf, len);
 }
 
-static fgctl_pub *open_publisher(const fgctl_args_t *a, const fgctl_backend_t *be, hal_t *h,
-                                 const hal_robot_desc *robot, const rb_file_t *names,
-                                 record_to_t *rec)
+/* backend: the backend itself (its session); h: what the loop drives (the
+ * services around it, whose log takes the states). */
+static fgctl_pub *open_publisher(const fgctl_args_t *a, const fgctl_backend_t *be, hal_t *backend,
+                                 hal_t *h, const hal_robot_desc *robot, const rb_file_t *names)
 {
     /* The simulator's robots always show (their frames are the server's);
      * a real robot when asked, and in its --log. */
     int is_sim = be->session != NULL;
-    int logs = be->record != NULL && a->log_path != NULL;
+    int logs = a->log_path != NULL;
     if (!is_sim && a->publish == NULL && !logs) {
         return NULL;
     }
-    const char *session = is_sim ? be->session(h) : a->hal;
+    const char *session = is_sim ? be->session(backend) : a->hal;
     const char *url = a->publish ? a->publish : is_sim ? a->lcm_url : "";
     char err[256];
     fgctl_pub *p = fgctl_pub_open(url, session, !is_sim, names, err, sizeof err);
@@ -261,9 +277,7 @@ static fgctl_pub *open_publisher(const fgctl_args_t *a, const fgctl_backend_t *b
     }
     fgctl_pub_robot(p, robot, a->goal_x, a->goal_y);
     if (logs) {
-        rec->be = be;
-        rec->h = h;
-        fgctl_pub_sink(p, record_state, rec);
+        fgctl_pub_sink(p, record_state, h);
     }
     return p;
 }
@@ -301,8 +315,11 @@ int fgctl_drive(int argc, char **argv)
 
     hal_t hal = {NULL, NULL};
     int output_failed = 0;
-    a.output_failed = &output_failed;
     int crc = be->create(&a, &hal, err, sizeof err);
+    hal_t backend = hal; /* the backend itself, for be->opened */
+    if (crc == 0) {
+        crc = wrap_services(&hal, be, &a, &output_failed, err, sizeof err);
+    }
     if (crc != 0) {
         fprintf(stderr, "fgctl: --hal %s: %s\n", a.hal, err);
         free(file);
@@ -325,6 +342,9 @@ int fgctl_drive(int argc, char **argv)
          * input, not a failed link: retrying will not help. */
         return orc == HAL_ERR_UNSUPPORTED ? FGCTL_EXIT_INPUT : FGCTL_EXIT_LINK;
     }
+    if (be->opened != NULL) {
+        be->opened(&backend, &a);
+    }
     hal_robot_desc robot;
     nav_def_t def;
     if (hal_describe(&hal, &robot) != HAL_OK) {
@@ -335,10 +355,11 @@ int fgctl_drive(int argc, char **argv)
         rc = FGCTL_EXIT_INPUT;
     } else if (!a.have_goal &&
                (be->goal_from_robot == NULL ||
-                be->goal_from_robot(&hal, &a.goal_x, &a.goal_y) != 0)) {
+                be->goal_from_robot(&backend, &a.goal_x, &a.goal_y) != 0)) {
         fprintf(stderr, "fgctl: no goal: give --goal X,Y\n");
         rc = FGCTL_EXIT_USAGE;
     } else {
+        (void)svc_set_goal(&hal, a.goal_x, a.goal_y); /* a goal the robot gave */
         def.selector = (nav_selector_t)a.selector;
         def.guard.enabled = a.no_guard ? 0 : 1;
         def.leave_step_m = a.no_leave ? 0 : def.leave_step_m;
@@ -350,8 +371,7 @@ int fgctl_drive(int argc, char **argv)
         o.quiet = a.quiet;
         o.stop_flag = &fgctl_stop_requested;
         rb_file_t *names = file != NULL ? file : default_names();
-        record_to_t rec;
-        fgctl_pub *pub = open_publisher(&a, be, &hal, &robot, names, &rec);
+        fgctl_pub *pub = open_publisher(&a, be, &backend, &hal, &robot, names);
         o.on_control = pub != NULL ? fgctl_pub_step : NULL;
         o.user = pub;
         ctl_report_t rep;

@@ -9,11 +9,12 @@
 #include <string.h>
 #include <time.h>
 
-#include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/control/ctl_state.h"
 #include "lcmtypes/fgctl_desc_t.h"
 #include "lcmtypes/fgctl_frame_t.h"
 #include "lcmtypes/fgctl_state_t.h"
+#include "host/io/hio_clock.h"
 
 #define PUB_TEXT_MAX 256
 
@@ -31,13 +32,6 @@ struct fgctl_pub {
     void (*sink)(void *user, const char *kind, const void *buf, int len);
     void *sink_user;
 };
-
-static double wall_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 const char *fgctl_pub_url(const char *url, char *buf, size_t len)
 {
@@ -92,7 +86,7 @@ static void publish(fgctl_pub *p, const char *kind, const void *buf, int size)
         return;
     }
     char ch[96];
-    hal_simlcm_channel(ch, sizeof ch, kind, p->robot.name);
+    fgctl_msg_channel(ch, sizeof ch, kind, p->robot.name);
     if (size <= 0 || lcm_publish(p->lcm, ch, buf, (unsigned)size) != 0) {
         p->failed++;
     }
@@ -115,7 +109,7 @@ static void pub_desc(fgctl_pub *p, double t)
 {
     fgctl_desc_t m;
     memset(&m, 0, sizeof m);
-    if (hal_simlcm_desc_to_msg(&p->robot, &m) != HAL_OK) {
+    if (fgctl_msg_desc_to(&p->robot, &m) != HAL_OK) {
         p->failed++;
         return;
     }
@@ -131,14 +125,14 @@ static void pub_desc(fgctl_pub *p, double t)
     m.goal_y = p->goal_y;
     m.goal_radius = 0.2;
     PUB_ENCODED(p, fgctl_desc_t, "DESC", &m);
-    hal_simlcm_desc_msg_free(&m);
+    fgctl_msg_desc_free(&m);
 }
 
 static void pub_frame(fgctl_pub *p, const hal_frame *f)
 {
     fgctl_frame_t m;
     memset(&m, 0, sizeof m);
-    hal_simlcm_frame_to_msg(f, &m);
+    fgctl_msg_frame_to(f, &m);
     m.session = p->session;
     m.seq = (int64_t)f->seq;
     m.robot = p->robot.name;
@@ -204,7 +198,7 @@ void fgctl_pub_step(void *pub, const hal_frame *f, const nav_ctrl_t *c, const na
         return;
     }
     if (p->with_frames) {
-        double now = wall_s();
+        double now = hio_now();
         if (now - p->last_desc >= 1.0) {
             p->last_desc = now;
             pub_desc(p, f->t);

@@ -1,5 +1,5 @@
 /* hal_labmate.c: hal_ops over the Labmate's CAN bus (hal_labmate.h). */
-#include "hal/labmate/hal_labmate.h"
+#include "hal/labmate/hal_labmate_i.h"
 
 #include <errno.h>
 #include <poll.h>
@@ -9,6 +9,8 @@
 #include <time.h>
 
 #include "hal/labmate/lm_transport.h"
+#include "host/io/hio_clock.h"
+#include "hal/hal_robot.h"
 
 typedef struct {
     lm_link_spec spec;
@@ -23,17 +25,10 @@ typedef struct {
     char err[512];
 } lmctx;
 
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static double op_now(void *p)
 {
     lmctx *c = p;
-    return mono() - c->t0;
+    return hio_now() - c->t0;
 }
 
 static int link_failed(lmctx *c)
@@ -47,7 +42,7 @@ static int flush(lmctx *c)
 {
     lm_frame f;
     while (lm_eng_pop_tx(&c->e, &f)) {
-        if (c->t->send(c->t, &f) != 0) {
+        if (c->t->send(c->t, &f, sizeof f) != 0) {
             return link_failed(c);
         }
     }
@@ -69,7 +64,7 @@ static int service(lmctx *c, double until, int want_frame, int want_ready, hal_f
         double now = op_now(c);
         lm_frame f;
         int r = 0;
-        for (int budget = 0; budget < 4096 && (r = c->t->recv(c->t, &f)) > 0; budget++) {
+        for (int budget = 0; budget < 4096 && (r = (int)c->t->recv(c->t, &f, sizeof f)) > 0; budget++) {
             lm_eng_rx(&c->e, &f, now);
         }
         if (r < 0 || c->t->tick(c->t, now) != 0) {
@@ -273,7 +268,7 @@ int hal_labmate_init(hal_t *h, const char *device, long baud, char *err, size_t 
              c->spec.kind == LM_LINK_SLCAN ? "slcan" : "socketcan", c->spec.path);
     c->desc = hal_robot_labmate();
     c->open_timeout = 3.0;
-    c->t0 = mono();
+    c->t0 = hio_now();
     h->ops = &hal_labmate_ops;
     h->ctx = c;
     return HAL_OK;

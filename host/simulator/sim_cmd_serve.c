@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/io/num.h"
 #include "host/simulator/sim_cmds.h"
 #include "host/simulator/sim_serve.h"
@@ -112,7 +112,7 @@ static int serve_args(int argc, char **argv, sim_serve_opts *po, const char **wo
         case O_QUIT_DONE: po->quit_when_done = 1; break;
         case O_QUIET: po->log = NULL; break;
         case O_SESSION:
-            if (!hal_simlcm_session_ok(optarg)) {
+            if (!fgctl_msg_session_ok(optarg)) {
                 fprintf(stderr, "sim: serve: --session '%s': expected 1..63 characters of "
                                 "[A-Za-z0-9_.-]\n", optarg);
                 return SIM_EXIT_USAGE;

@@ -14,7 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/simulator/sim_serve_msg.h"
 #include "lcm/fgctl_wire.h"
 #include "lcmtypes/fgctl_cmd_t.h"
@@ -24,6 +24,7 @@
 #include "lcmtypes/fgctl_hello_t.h"
 #include "lcmtypes/fgctl_status_t.h"
 #include "lcmtypes/fgctl_world_t.h"
+#include "host/io/hio_clock.h"
 
 
 /* lcm_handle_timeout, a signal's interruption (EINTR) counted as a timeout. */
@@ -91,16 +92,9 @@ struct sim_serve {
     sim_serve_counts counts;
 };
 
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static double wall_now(const sim_serve_t *s)
 {
-    return s->o.clock ? s->o.clock(s->o.clock_user) : mono();
+    return s->o.clock ? s->o.clock(s->o.clock_user) : hio_now();
 }
 
 static void logf_(const sim_serve_t *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -143,7 +137,7 @@ static void publish_frame(sim_serve_t *s, robot_t *r)
     }
     fgctl_frame_t m;
     memset(&m, 0, sizeof m);
-    hal_simlcm_frame_to_msg(&f, &m);
+    fgctl_msg_frame_to(&f, &m);
     m.session = s->session;
     m.seq = (int64_t)sim_steps(s->sim);
     m.robot = r->desc.robot;
@@ -199,7 +193,7 @@ static void publish_world(sim_serve_t *s)
     m.n_robots = (int16_t)s->n;
     m.robots = names;
     m.text = s->world_text ? s->world_text : "";
-    if (fgctl_world_t_publish(s->lcm, HAL_SIMLCM_WORLD, &m) != 0) {
+    if (fgctl_world_t_publish(s->lcm, FGCTL_MSG_WORLD, &m) != 0) {
         s->lcm_failed = 1;
     }
     free(names);
@@ -252,7 +246,7 @@ static void publish_status(sim_serve_t *s)
     m.n_robots = (int16_t)s->n;
     m.robots = rs;
     m.paused = (int8_t)s->paused;
-    if (fgctl_status_t_publish(s->lcm, HAL_SIMLCM_STATUS, &m) != 0) {
+    if (fgctl_status_t_publish(s->lcm, FGCTL_MSG_STATUS, &m) != 0) {
         s->lcm_failed = 1;
     }
     free(rs);
@@ -653,7 +647,7 @@ static int opts_ok(const sim_serve_opts *o, char *err, size_t err_len)
         snprintf(err, err_len, "pace %g, expected 0 (none) or simulated seconds per second", o->pace);
         return 0;
     }
-    if (o->session && !hal_simlcm_session_ok(o->session)) {
+    if (o->session && !fgctl_msg_session_ok(o->session)) {
         snprintf(err, err_len, "session '%s', expected 1..63 characters of [A-Za-z0-9_.-]",
                  o->session);
         return 0;
@@ -711,7 +705,7 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
     } else {
         uint64_t v = 0;
         if (getrandom(&v, sizeof v, 0) != (ssize_t)sizeof v) {
-            v = (uint64_t)getpid() * 0x9E3779B97F4A7C15ull ^ (uint64_t)(mono() * 1e9);
+            v = (uint64_t)getpid() * 0x9E3779B97F4A7C15ull ^ (uint64_t)(hio_now() * 1e9);
         }
         snprintf(s->session, sizeof s->session, "s%012" PRIx64, (uint64_t)(v & 0xFFFFFFFFFFFFull));
     }
@@ -743,10 +737,10 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
         r->goal_x = wr->goal_x;
         r->goal_y = wr->goal_y;
         r->t_reached = -1.0;
-        hal_simlcm_channel(r->ch_frame, sizeof r->ch_frame, "FRAME", wr->name);
-        hal_simlcm_channel(r->ch_desc, sizeof r->ch_desc, "DESC", wr->name);
-        hal_simlcm_channel(r->ch_cmd, sizeof r->ch_cmd, "CMD", wr->name);
-        if (hal_simlcm_desc_to_msg(sim_robot_desc(s->sim, i), &r->desc) != HAL_OK) {
+        fgctl_msg_channel(r->ch_frame, sizeof r->ch_frame, "FRAME", wr->name);
+        fgctl_msg_channel(r->ch_desc, sizeof r->ch_desc, "DESC", wr->name);
+        fgctl_msg_channel(r->ch_cmd, sizeof r->ch_cmd, "CMD", wr->name);
+        if (fgctl_msg_desc_to(sim_robot_desc(s->sim, i), &r->desc) != HAL_OK) {
             snprintf(err, err_len, "out of memory");
             sim_serve_destroy(s);
             return NULL;
@@ -759,11 +753,11 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
             return NULL;
         }
     }
-    s->sub_hello = lcm_subscribe(s->lcm, HAL_SIMLCM_HELLO, on_hello_bytes, s);
+    s->sub_hello = lcm_subscribe(s->lcm, FGCTL_MSG_HELLO, on_hello_bytes, s);
     s->sub_control = lcm_subscribe(s->lcm, "FGCTL_CONTROL", on_control_bytes, s);
     s->paused = s->o.lockstep && s->o.start_paused;
     if (s->sub_hello == NULL || s->sub_control == NULL) {
-        snprintf(err, err_len, "cannot subscribe to %s", HAL_SIMLCM_HELLO);
+        snprintf(err, err_len, "cannot subscribe to %s", FGCTL_MSG_HELLO);
         sim_serve_destroy(s);
         return NULL;
     }
@@ -830,7 +824,7 @@ void sim_serve_destroy(sim_serve_t *s)
         }
     }
     for (int i = 0; s->r && i < s->n; i++) {
-        hal_simlcm_desc_msg_free(&s->r[i].desc);
+        fgctl_msg_desc_free(&s->r[i].desc);
     }
     free(s->r);
     free(s->world_text);

@@ -13,6 +13,7 @@
 #include "host/trainer/trainer.h"
 #include "host/trainer/trainer_optab.h"
 #include "host/trainer/trainer_opts.h"
+#include "host/io/hio_clock.h"
 
 enum { PITT_EXIT_SIGNAL = 5 };
 
@@ -205,17 +206,10 @@ typedef struct {
     double t0;
 } progress_t;
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 static void print_progress(progress_t *p, int final)
 {
     pthread_mutex_lock(&p->lock);
-    double el = now_s() - p->t0;
+    double el = hio_now() - p->t0;
     uint32_t ep = pitt_episodes_done(p->run);
     double frac = 0;
     if (p->max_steps > 0) {
@@ -341,7 +335,7 @@ static pitt_gen_t run_generations(pitt_cmd_t *s, int *io)
     pg.max_steps = c->steps;
     pg.max_gen = (uint32_t)c->gens;
     pg.per_gen = c->d.population * c->d.episodes;
-    pg.t0 = now_s();
+    pg.t0 = hio_now();
     pthread_t pth;
     int have_pth = !c->quiet && pthread_create(&pth, NULL, progress_thread, &pg) == 0;
 

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hal/sim/hal_sim.h"
+#include "lcm/fgctl_msg.h"
 #include "host/simulator/world.h"
 #include "lcm/fgctl_wire.h"
 
@@ -204,7 +204,7 @@ static int feed_desc(vw_model *m, const fgctl_desc_t *d)
     vw_robot *r = robot_of(m, d->robot);
     hal_robot_desc desc;
     char why[256];
-    if (r == NULL || hal_simlcm_desc_from_msg(d, &desc, why, sizeof why) != HAL_OK) {
+    if (r == NULL || fgctl_msg_desc_from(d, &desc, why, sizeof why) != HAL_OK) {
         return VW_BAD;
     }
     if (!r->have_desc || memcmp(&desc, &r->desc, sizeof desc) != 0 || r->goal_x != d->goal_x ||
@@ -354,9 +354,9 @@ int vw_model_feed(vw_model *m, const char *ch, const void *data, size_t len)
     if (!only_ok(m, ch)) {
         return VW_IGNORED;
     }
-    if (strcmp(ch, HAL_SIMLCM_WORLD) == 0) {
+    if (strcmp(ch, FGCTL_MSG_WORLD) == 0) {
         VW_FEED(fgctl_world_t, world, feed_world);
-    } else if (strcmp(ch, HAL_SIMLCM_STATUS) == 0) {
+    } else if (strcmp(ch, FGCTL_MSG_STATUS) == 0) {
         VW_FEED(fgctl_status_t, status, feed_status);
     } else if (strncmp(ch, "FGCTL_DESC_", 11) == 0) {
         VW_FEED(fgctl_desc_t, desc, feed_desc);

@@ -29,6 +29,7 @@
 #include "hal/p2os/p2os_io.h"
 #include "hal/p2os/p2os_packet.h"
 #include "hal/p2os/p2os_sip.h"
+#include "host/io/hio_clock.h"
 
 typedef struct {
     int fd;
@@ -44,7 +45,7 @@ typedef struct {
 static void send_bytes(probe *p, const uint8_t *b, int n)
 {
     if (n > 0 && write(p->fd, b, (size_t)n) == n) {
-        p->last_tx = p2os_clock();
+        p->last_tx = hio_now();
     }
 }
 
@@ -58,12 +59,12 @@ static void send_cmd(probe *p, int cmd, int has, int arg)
 /* The next packet within seconds (PULSE going out every 0.5 s): 1, or 0. */
 static int next_packet(probe *p, p2os_packet *out, double seconds)
 {
-    double end = p2os_clock() + seconds;
+    double end = hio_now() + seconds;
     for (;;) {
         if (p2os_parser_next(&p->ps, out)) {
             return 1;
         }
-        double now = p2os_clock();
+        double now = hio_now();
         if (now >= end) {
             return 0;
         }
@@ -126,9 +127,9 @@ static void take_sip(probe *p, const p2os_packet *k)
  * after a moving one. */
 static void read_sips(probe *p, double seconds, int until_stopped)
 {
-    double end = p2os_clock() + seconds;
+    double end = hio_now() + seconds;
     p2os_packet k;
-    while (p2os_clock() < end && next_packet(p, &k, end - p2os_clock())) {
+    while (hio_now() < end && next_packet(p, &k, end - hio_now())) {
         take_sip(p, &k);
         if (until_stopped && p->moved && p->last.type == P2OS_PKT_SIP_STOPPED) {
             break;
@@ -147,7 +148,7 @@ static void report(const probe *p)
     const p2os_sip *s = &p->last;
     double dx = wrap15(s->x - p->first.x) * p->pr->dist_conv;
     double dy = wrap15(s->y - p->first.y) * p->pr->dist_conv;
-    double th = p2os_norm_angle((s->th - p->first.th) * p->pr->angle_conv) * 180.0 / M_PI;
+    double th = hal_norm_angle((s->th - p->first.th) * p->pr->angle_conv) * 180.0 / M_PI;
     printf("sip x %.0f y %.0f th %.1f lvel %.0f rvel %.0f stall %d moving %d motors %d sonars %d\n",
            dx, dy, th, s->lvel * p->pr->vel_conv, s->rvel * p->pr->vel_conv,
            (p2os_sip_left_stall(s) ? 1 : 0) | (p2os_sip_right_stall(s) ? 2 : 0),

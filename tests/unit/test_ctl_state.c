@@ -8,6 +8,7 @@
 
 #include "host/control/ctl.h"
 #include "host/control/ctl_state.h"
+#include "hal/hal_robot.h"
 
 typedef struct {
     hal_robot_desc robot;

@@ -12,6 +12,7 @@
 #include "host/control/ctl.h"
 #include "host/control/ctl_state.h"
 #include "lcm/fgctl_wire.h"
+#include "hal/hal_robot.h"
 
 extern const char fgctl_default_fcl[];
 extern const unsigned long fgctl_default_fcl_len;

@@ -26,10 +26,11 @@
 
 #include <cmocka.h>
 
-#include "hal/labmate/hal_labmate.h"
+#include "hal/labmate/hal_labmate_i.h"
 #include "hal/labmate/lm_transport.h"
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_labmate.h"
+#include "host/io/hio_clock.h"
 
 static const char *world_text = "world lm-hal\n"
                                 "bounds 12 6\n"
@@ -49,23 +50,16 @@ typedef struct {
     sim_labmate_status st; /* a copy, under mu */
 } emu;
 
-static double mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static void *emu_main(void *p)
 {
     emu *e = p;
     const double step = sim_labmate_default_def().step;
-    double base = mono();
+    double base = hio_now();
     long k = 0;
     uint8_t buf[4096];
     while (!atomic_load(&e->stop)) {
         sim_labmate_set_faults(e->m, atomic_load(&e->faults));
-        double now = mono();
+        double now = hio_now();
         if (now >= base + (double)(k + 1) * step) {
             if (now - (base + (double)(k + 1) * step) > 0.5) {
                 base = now - (double)k * step;
@@ -405,7 +399,7 @@ static lm_bus_state answer(lm_transport *t, int master, const char *text, double
     (void)!write(master, text, strlen(text));
     usleep(20000);
     lm_frame f;
-    while (t->recv(t, &f) > 0) {
+    while (t->recv(t, &f, sizeof f) > 0) {
     }
     assert_int_equal(t->tick(t, now), 0);
     return t->state(t);
