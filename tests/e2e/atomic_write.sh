@@ -23,8 +23,8 @@ is_full() { [ -c "$1" ] && [ "$(stat -c %t,%T "$1")" = 1,7 ]; }
 full_checks() { # device, label
   ./sim png --world open -o "$1" >/dev/null 2>"$tmp/err"; rc=$?
   check "$2: sim png exits 3 (got $rc)" "$([ $rc = 3 ]; echo $?)"
-  grep -q "$1: write failed: No space left on device" "$tmp/err"
-  check "$2: sim png says ENOSPC ($(cat "$tmp/err"))" $?
+  grep -q "$1: write failed: No space left on device" "$tmp/err"; r=$?
+  check "$2: sim png says ENOSPC ($(cat "$tmp/err"))" $r
   is_full "$1"; check "$2: still the character device 1,7 after sim png" $?
   ./sim --write-world open -o "$1" 2>"$tmp/err"; rc=$?
   check "$2: sim --write-world exits 3 (got $rc)" "$([ $rc = 3 ]; echo $?)"
@@ -99,8 +99,8 @@ if [ -c "$tmp/full" ] && is_full "$tmp/full"; then
   timeout 60 ./fgctl --hal p2os "$dev" --goal 5,0 --time-limit 2 --quiet --log "$tmp/full" \
     2>"$tmp/fgctl.err"; rc=$?
   check "fgctl --log on a full device: exit 3 (got $rc)" "$([ $rc = 3 ]; echo $?)"
-  grep -q "full: write failed: No space left on device (no log written)" "$tmp/fgctl.err"
-  check "fgctl says the log failed ($(grep -m1 'log\|write' "$tmp/fgctl.err"))" $?
+  grep -q "full: write failed: No space left on device (no log written)" "$tmp/fgctl.err"; r=$?
+  check "fgctl says the log failed ($(grep -m1 'log\|write' "$tmp/fgctl.err"))" $r
   is_full "$tmp/full"; check "the node is still the device after fgctl" $?
   kill -TERM "$simpid"; wait "$simpid"; simpid=""
 fi

@@ -14,7 +14,8 @@ tools/revise-rules --rules rules/expert-hand.fcl -o "$tmp/r.fcl" --bases BL --wo
 check "revise-rules runs (exit 0)" $?
 grep -q '^revise-rules: start ' "$tmp/err" && grep -q '^revise-rules: end ' "$tmp/err"
 check "progress: the start and end scores" $?
-[ "$(grep -c '^BL ' "$tmp/log")" -ge 60 ]; check "every BL step is logged ($(grep -c '^BL ' "$tmp/log"))" $?
+[ "$(grep -c '^BL ' "$tmp/log")" -ge 60 ]; r=$?
+check "every BL step is logged ($(grep -c '^BL ' "$tmp/log"))" $r
 ./trainer eval --rules "$tmp/r.fcl" --world open --seeds 1 >/dev/null 2>&1
 check "the output is a rule file the trainer runs" $?
 python3 - "$tmp/r.fcl" rules/expert-hand.fcl <<'PY'
