@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/hio_signal.h"
 #include "app/fgctl/fgctl.h"
 #include "hal/svc/svc_hal.h"
 #include "app/fgctl/fgctl_publish.h"
@@ -325,12 +326,7 @@ int fgctl_drive(int argc, char **argv)
         free(file);
         return crc == FGCTL_EXIT_IO ? FGCTL_EXIT_IO : FGCTL_EXIT_USAGE;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = fgctl_on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    hio_on_stop(fgctl_on_signal);
 
     int rc = FGCTL_EXIT_OK;
     int orc = hal_open(&hal);

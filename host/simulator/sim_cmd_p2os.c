@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/hio_signal.h"
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_cmds.h"
 #include "host/simulator/sim_p2os.h"
@@ -202,12 +203,7 @@ int sim_cmd_p2os(int argc, char **argv)
                    cos(th) * dx + sin(th) * dy, -sin(th) * dx + cos(th) * dy, r->goal_x, r->goal_y);
         }
         fflush(stdout);
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_signal;
-        sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, NULL);
-        sigaction(SIGTERM, &sa, NULL);
+        hio_on_stop(on_signal);
         signal(SIGPIPE, SIG_IGN);
         sim_p2os_serve(s, emu, n_robots, dt, &stop_flag, tlimit);
         for (int i = 0; i < n_robots; i++) {

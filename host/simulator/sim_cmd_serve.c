@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/hio_signal.h"
 #include "lcm/fgctl_msg.h"
 #include "host/io/num.h"
 #include "host/simulator/sim_cmds.h"
@@ -198,12 +199,7 @@ int sim_cmd_serve(int argc, char **argv)
         fprintf(stderr, "sim: serve: %s\n", err);
         return strstr(err, "LCM") ? SERVE_EXIT_LCM : SIM_EXIT_INPUT;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    hio_on_stop(on_signal);
     rc = sim_serve_run(s, &serve_stop);
     if (rc == SERVE_EXIT_LCM) {
         fprintf(stderr, "sim: serve: LCM failed%s%s\n", url ? " on " : "", url ? url : "");

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/hio_signal.h"
 #include "host/rules/rb_util.h"
 #include "host/simulator/world_gen.h"
 #include "host/trainer/learn_suite.h"
@@ -49,18 +50,12 @@ int trainer_opt_file(const char *prog, const char *opt, const char *arg, void *v
 
 void trainer_catch_signals(void (*on)(int))
 {
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    hio_on_stop(on);
 }
 
 void trainer_release_signals(void)
 {
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
+    hio_on_stop(SIG_DFL);
 }
 
 const char *trainer_train_world(nav_base_t base)

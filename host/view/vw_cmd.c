@@ -11,6 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "host/io/hio_signal.h"
 #include "host/view/vw.h"
 #include "host/view/vw_http.h"
 #include "host/view/vw_log.h"
@@ -398,12 +399,7 @@ int sim_cmd_view(int argc, char **argv)
         rc = VW_EXIT_IO;
     }
     if (h != NULL) {
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_signal;
-        sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, NULL);
-        sigaction(SIGTERM, &sa, NULL);
+        hio_on_stop(on_signal);
         signal(SIGPIPE, SIG_IGN);
         fprintf(stderr, "sim view: http://%s:%d/ — %s%s (Ctrl-C ends)\n", a->o.bind, a->o.port,
                 a->playing_log ? "playing " : "listening on ",
