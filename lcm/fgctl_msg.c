@@ -74,6 +74,27 @@ int fgctl_msg_desc_to(const hal_robot_desc *d, fgctl_desc_t *m)
     return HAL_OK;
 }
 
+int fgctl_msg_desc_real(const hal_robot_desc *d, const char *session, int64_t seq, double t,
+                        const char *robot, double goal_x, double goal_y, fgctl_desc_t *m)
+{
+    memset(m, 0, sizeof *m);
+    if (fgctl_msg_desc_to(d, m) != HAL_OK) {
+        return HAL_ERR_IO;
+    }
+    m->session = (char *)session;
+    m->seq = seq;
+    m->world = (char *)"";
+    m->mode = FGCTL_DESC_T_MODE_REALTIME;
+    m->dt = 0.1;
+    m->timeout = 2.0;
+    m->t = t;
+    m->robot = (char *)robot;
+    m->goal_x = goal_x;
+    m->goal_y = goal_y;
+    m->goal_radius = 0.2;
+    return HAL_OK;
+}
+
 void fgctl_msg_desc_free(fgctl_desc_t *m)
 {
     free(m->footprint_x);

@@ -10,6 +10,7 @@
 #define FGCTL_MSG_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "hal/hal.h"
 
@@ -27,6 +28,13 @@ struct _fgctl_world_t;
  * HAL_OK, or HAL_ERR_IO when out of memory. */
 int fgctl_msg_desc_to(const hal_robot_desc *d, struct _fgctl_desc_t *m);
 void fgctl_msg_desc_free(struct _fgctl_desc_t *m);
+/* A real robot's description (fgctl --log, --publish): fgctl_msg_desc_to
+ * and the run's part as a real robot has it: no world, real time, a 0.1 s
+ * period, a 2 s timeout, the goal within 0.2 m. session and robot must
+ * outlive m. HAL_OK, or HAL_ERR_IO when out of memory. */
+int fgctl_msg_desc_real(const hal_robot_desc *d, const char *session, int64_t seq, double t,
+                        const char *robot, double goal_x, double goal_y,
+                        struct _fgctl_desc_t *m);
 /* desc_t -> hal_robot_desc, checked (hal_robot_check and the counts).
  * HAL_OK, or HAL_ERR_ARG with a reason in why. */
 int fgctl_msg_desc_from(const struct _fgctl_desc_t *m, hal_robot_desc *d, char *why,

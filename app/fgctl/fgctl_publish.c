@@ -108,22 +108,11 @@ static void publish(fgctl_pub *p, const char *kind, const void *buf, int size)
 static void pub_desc(fgctl_pub *p, double t)
 {
     fgctl_desc_t m;
-    memset(&m, 0, sizeof m);
-    if (fgctl_msg_desc_to(&p->robot, &m) != HAL_OK) {
+    if (fgctl_msg_desc_real(&p->robot, p->session, p->seq++, t, p->robot.name, p->goal_x,
+                            p->goal_y, &m) != HAL_OK) {
         p->failed++;
         return;
     }
-    m.session = p->session;
-    m.seq = p->seq++;
-    m.world = (char *)"";
-    m.mode = FGCTL_DESC_T_MODE_REALTIME;
-    m.dt = 0.1;
-    m.timeout = 2.0;
-    m.t = t;
-    m.robot = p->robot.name;
-    m.goal_x = p->goal_x;
-    m.goal_y = p->goal_y;
-    m.goal_radius = 0.2;
     PUB_ENCODED(p, fgctl_desc_t, "DESC", &m);
     fgctl_msg_desc_free(&m);
 }

@@ -117,21 +117,10 @@ int svc_log_desc(svc_log *l, const hal_robot_desc *d, double goal_x, double goal
     l->goal_x = goal_x;
     l->goal_y = goal_y;
     fgctl_desc_t m;
-    memset(&m, 0, sizeof m);
-    if (fgctl_msg_desc_to(d, &m) != HAL_OK) {
+    if (fgctl_msg_desc_real(d, l->session, l->seq++, hio_now(), l->robot, goal_x, goal_y, &m) !=
+        HAL_OK) {
         return -1;
     }
-    m.session = l->session;
-    m.seq = l->seq++;
-    m.world = (char *)"";
-    m.mode = FGCTL_DESC_T_MODE_REALTIME;
-    m.dt = 0.1;
-    m.timeout = 2.0;
-    m.t = hio_now();
-    m.robot = l->robot;
-    m.goal_x = goal_x;
-    m.goal_y = goal_y;
-    m.goal_radius = 0.2;
     m.client_id = l->client_id;
     int size = fgctl_desc_t_encoded_size(&m);
     void *buf = size > 0 ? malloc((size_t)size) : NULL;
