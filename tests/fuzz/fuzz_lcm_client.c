@@ -75,14 +75,7 @@ static void world(const fgctl_world_t *m)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    static world_t w;
-    static int have_world;
-    if (!have_world) {
-        char err[WORLD_ERR_MAX];
-        world_init(&w);
-        CHECK(world_parse(&w, fuzz_lcm_world, "fuzz-lcm", err, sizeof err) == 0);
-        have_world = 1;
-    }
+    const world_t *wp = fuzz_lcm_the_world();
     fgctl_desc_t d;
     fgctl_frame_t f;
     fgctl_world_t wm;
@@ -94,7 +87,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (fgctl_wire_decode_frame(data, size, &f) == 0) {
         n++;
-        frame(&f, &w);
+        frame(&f, wp);
         fgctl_frame_t_decode_cleanup(&f);
     }
     if (fgctl_wire_decode_world(data, size, &wm) == 0) {

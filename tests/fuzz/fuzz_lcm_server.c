@@ -55,14 +55,7 @@ static void hello(const fgctl_hello_t *m, const world_t *w)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    static world_t w;
-    static int have_world;
-    if (!have_world) {
-        char err[WORLD_ERR_MAX];
-        world_init(&w);
-        CHECK(world_parse(&w, fuzz_lcm_world, "fuzz-lcm", err, sizeof err) == 0);
-        have_world = 1;
-    }
+    const world_t *wp = fuzz_lcm_the_world();
     fgctl_cmd_t c;
     fgctl_hello_t h;
     int is_cmd = fgctl_wire_decode_cmd(data, size, &c) == 0;
@@ -73,7 +66,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fgctl_cmd_t_decode_cleanup(&c);
     }
     if (is_hello) {
-        hello(&h, &w);
+        hello(&h, wp);
         fgctl_hello_t_decode_cleanup(&h);
     }
     return 0;

@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "host/simulator/world.h"
 #include "tests/fuzz/fuzz_check.h"
 
 #define FUZZ_LCM_SESSION "fuzz"
@@ -31,5 +32,20 @@ static const char fuzz_lcm_world[] = "world fuzz-lcm\n"
                                      "sonar-ring r1 rear\n"
                                      "pose r1 odometry slip 0.05\n"
                                      "robot r2 labmate 2 1 0 goal 8 1\n";
+
+/* fuzz_lcm_world parsed, once per process: the world the receivers check
+ * decoded messages against. */
+static inline const world_t *fuzz_lcm_the_world(void)
+{
+    static world_t w;
+    static int have;
+    if (!have) {
+        char err[WORLD_ERR_MAX];
+        world_init(&w);
+        CHECK(world_parse(&w, fuzz_lcm_world, "fuzz-lcm", err, sizeof err) == 0);
+        have = 1;
+    }
+    return &w;
+}
 
 #endif /* FUZZ_LCM_WORLD_H */

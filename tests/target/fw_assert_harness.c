@@ -13,22 +13,10 @@
 
 #include "firmware/fw_assert.h"
 #include "tests/target/fw_assert_harness.h"
+#include "tests/target/semihost.h"
 
 fw_harness_motor_t fw_harness_motor;
 
-static uint32_t harness_semihost(uint32_t op, const void *arg)
-{
-    register uint32_t r0 __asm__("r0") = op;
-    register const void *r1 __asm__("r1") = arg;
-    __asm__ volatile("bkpt 0xab" : "+r"(r0) : "r"(r1) : "memory");
-    return r0;
-}
-
-#define SYS_WRITE0 0x04u
-#define SYS_EXIT 0x18u
-#define SYS_EXIT_EXTENDED 0x20u
-#define ADP_STOPPED_APPLICATION_EXIT 0x20026u
-#define ADP_STOPPED_RUNTIME_ERROR 0x20023u
 
 /* n in decimal or hex into buf (at least 12 bytes), no C library. */
 static const char *harness_num(char *buf, uint32_t n, uint32_t base)
@@ -51,23 +39,23 @@ void fw_assert_failed(const char *file, uint32_t line)
     fw_harness_motor.right = 0;
     fw_harness_motor.stopped = 1;
     char buf[12];
-    (void)harness_semihost(SYS_WRITE0, "\nfw_assert: stopped: ");
+    (void)semihost_call(SYS_WRITE0, "\nfw_assert: stopped: ");
     if (file != 0) {
-        (void)harness_semihost(SYS_WRITE0, file);
-        (void)harness_semihost(SYS_WRITE0, " ");
+        (void)semihost_call(SYS_WRITE0, file);
+        (void)semihost_call(SYS_WRITE0, " ");
     }
-    (void)harness_semihost(SYS_WRITE0, "line ");
-    (void)harness_semihost(SYS_WRITE0, harness_num(buf, line, 10u));
-    (void)harness_semihost(SYS_WRITE0, ", called from 0x");
-    (void)harness_semihost(SYS_WRITE0, harness_num(buf, from, 16u));
-    (void)harness_semihost(SYS_WRITE0, ", motors ");
-    (void)harness_semihost(SYS_WRITE0, harness_num(buf, (uint32_t)fw_harness_motor.left, 10u));
-    (void)harness_semihost(SYS_WRITE0, " ");
-    (void)harness_semihost(SYS_WRITE0, harness_num(buf, (uint32_t)fw_harness_motor.right, 10u));
-    (void)harness_semihost(SYS_WRITE0, "\n");
+    (void)semihost_call(SYS_WRITE0, "line ");
+    (void)semihost_call(SYS_WRITE0, harness_num(buf, line, 10u));
+    (void)semihost_call(SYS_WRITE0, ", called from 0x");
+    (void)semihost_call(SYS_WRITE0, harness_num(buf, from, 16u));
+    (void)semihost_call(SYS_WRITE0, ", motors ");
+    (void)semihost_call(SYS_WRITE0, harness_num(buf, (uint32_t)fw_harness_motor.left, 10u));
+    (void)semihost_call(SYS_WRITE0, " ");
+    (void)semihost_call(SYS_WRITE0, harness_num(buf, (uint32_t)fw_harness_motor.right, 10u));
+    (void)semihost_call(SYS_WRITE0, "\n");
     uint32_t block[2] = {ADP_STOPPED_APPLICATION_EXIT, FW_HARNESS_ASSERT_EXIT};
-    (void)harness_semihost(SYS_EXIT_EXTENDED, block);
-    (void)harness_semihost(SYS_EXIT, (const void *)(uintptr_t)ADP_STOPPED_RUNTIME_ERROR);
+    (void)semihost_call(SYS_EXIT_EXTENDED, block);
+    (void)semihost_call(SYS_EXIT, (const void *)(uintptr_t)ADP_STOPPED_RUNTIME_ERROR);
     for (;;) {
     }
 }

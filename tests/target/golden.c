@@ -1415,22 +1415,10 @@ int main(void)
 
 #if defined(__arm__) && !defined(__linux__)
 #include "firmware/target/mps2_startup.h"
+#include "tests/target/semihost.h"
 
 extern void initialise_monitor_handles(void);
 
-static uint32_t golden_semihost(uint32_t op, const void *arg)
-{
-    register uint32_t r0 __asm__("r0") = op;
-    register const void *r1 __asm__("r1") = arg;
-    __asm__ volatile("bkpt 0xab" : "+r"(r0) : "r"(r1) : "memory");
-    return r0;
-}
-
-#define SYS_WRITE0 0x04u
-#define SYS_EXIT 0x18u
-#define SYS_EXIT_EXTENDED 0x20u
-#define ADP_STOPPED_APPLICATION_EXIT 0x20026u
-#define ADP_STOPPED_RUNTIME_ERROR 0x20023u
 
 /* Exit with a status qemu passes on: SYS_EXIT_EXTENDED carries the code
  * (qemu exits with it); plain SYS_EXIT only tells success from failure. */
@@ -1439,8 +1427,8 @@ static void golden_exit(int status)
 {
     fflush(stdout);
     uint32_t block[2] = {ADP_STOPPED_APPLICATION_EXIT, (uint32_t)status};
-    (void)golden_semihost(SYS_EXIT_EXTENDED, block);
-    (void)golden_semihost(SYS_EXIT, (const void *)(uintptr_t)(status == 0 ? ADP_STOPPED_APPLICATION_EXIT
+    (void)semihost_call(SYS_EXIT_EXTENDED, block);
+    (void)semihost_call(SYS_EXIT, (const void *)(uintptr_t)(status == 0 ? ADP_STOPPED_APPLICATION_EXIT
                                                                           : ADP_STOPPED_RUNTIME_ERROR));
     for (;;) {
     }
@@ -1456,10 +1444,10 @@ void fw_fault(uint32_t vector)
 {
     static const char *const names[] = {"?", "reset", "NMI", "HardFault", "MemManage", "BusFault",
                                         "UsageFault"};
-    (void)golden_semihost(SYS_WRITE0, "\ngolden: fault: ");
-    (void)golden_semihost(SYS_WRITE0, vector < 7u ? names[vector] : "exception");
-    (void)golden_semihost(SYS_WRITE0, "\n");
-    (void)golden_semihost(SYS_EXIT, (const void *)(uintptr_t)ADP_STOPPED_RUNTIME_ERROR);
+    (void)semihost_call(SYS_WRITE0, "\ngolden: fault: ");
+    (void)semihost_call(SYS_WRITE0, vector < 7u ? names[vector] : "exception");
+    (void)semihost_call(SYS_WRITE0, "\n");
+    (void)semihost_call(SYS_EXIT, (const void *)(uintptr_t)ADP_STOPPED_RUNTIME_ERROR);
     for (;;) {
     }
 }
