@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* Not a number at all (-1), or one outside the range (-2). */
 enum { NUM_NAN = -1, NUM_RANGE = -2 };
@@ -74,6 +75,20 @@ static int lng(const char *s, long lo, long hi, long *out)
     return 0;
 }
 
+static int i64(const char *s, int64_t lo, int64_t hi, int64_t *out)
+{
+    if (!digits(s, 1)) {
+        return NUM_NAN;
+    }
+    errno = 0;
+    long long v = strtoll(s, NULL, 10);
+    if (errno == ERANGE || v < lo || v > hi) {
+        return NUM_RANGE;
+    }
+    *out = (int64_t)v;
+    return 0;
+}
+
 int num_double(const char *s, double lo, double hi, double *out)
 {
     return dbl(s, lo, hi, out) == 0 ? 0 : -1;
@@ -87,6 +102,44 @@ int num_u64(const char *s, uint64_t lo, uint64_t hi, uint64_t *out)
 int num_long(const char *s, long lo, long hi, long *out)
 {
     return lng(s, lo, hi, out) == 0 ? 0 : -1;
+}
+
+int num_i64(const char *s, int64_t lo, int64_t hi, int64_t *out)
+{
+    return i64(s, lo, hi, out) == 0 ? 0 : -1;
+}
+
+int num_hex64(const char *s, uint64_t *out)
+{
+    size_t n = 0;
+    for (; s != NULL && s[n] != '\0'; n++) {
+        if (!isxdigit((unsigned char)s[n]) || n == 16) {
+            return -1;
+        }
+    }
+    if (n == 0) {
+        return -1;
+    }
+    *out = (uint64_t)strtoull(s, NULL, 16); /* at most 16 digits: no overflow */
+    return 0;
+}
+
+int num_double_pair(const char *s, char sep, double lo, double hi, double *x, double *y)
+{
+    const char *mid = s != NULL ? strchr(s, sep) : NULL;
+    char first[64];
+    if (mid == NULL || (size_t)(mid - s) >= sizeof first) {
+        return -1;
+    }
+    memcpy(first, s, (size_t)(mid - s));
+    first[mid - s] = '\0';
+    double a, b;
+    if (dbl(first, lo, hi, &a) != 0 || dbl(mid + 1, lo, hi, &b) != 0) {
+        return -1;
+    }
+    *x = a;
+    *y = b;
+    return 0;
 }
 
 static int say(int rc, const char *prog, const char *opt, const char *s, const char *what)

@@ -13,8 +13,11 @@
  * floats), finite and not out of double's range (ERANGE). num_u64 and
  * num_long take decimal digits only (num_long a leading '-' too): no
  * sign for num_u64, no 0x, no octal (a leading 0 is just a 0), so that a
- * seed means the same to every program. Each checks lo <= value <= hi and
- * leaves *out alone when it fails.
+ * seed means the same to every program; num_i64 is num_long for int64_t.
+ * num_hex64 takes 1 to 16 hexadecimal digits only (no 0x, no sign).
+ * num_double_pair takes two of num_double's numbers with one sep between
+ * them ("4.5,-1"). Each checks lo <= value <= hi and leaves *out alone
+ * when it fails.
  *
  * The num_opt_ forms are for command lines: on failure they print
  *   "PROG: OPT 'VALUE' is not a number; expected WHAT"  or
@@ -31,6 +34,9 @@
 int num_double(const char *s, double lo, double hi, double *out);
 int num_u64(const char *s, uint64_t lo, uint64_t hi, uint64_t *out);
 int num_long(const char *s, long lo, long hi, long *out);
+int num_i64(const char *s, int64_t lo, int64_t hi, int64_t *out);
+int num_hex64(const char *s, uint64_t *out);
+int num_double_pair(const char *s, char sep, double lo, double hi, double *x, double *y);
 
 /* The same, with the message above on stderr when it fails. */
 int num_opt_double(const char *prog, const char *opt, const char *s, double lo, double hi,

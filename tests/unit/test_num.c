@@ -1,6 +1,7 @@
 /* test_num.c: the number parser (host/io/num.h): whole strings only, ranges
  * inclusive, no sign/space/hex/octal for integers, *out untouched on a
- * failure, and the num_opt_ forms' one-line messages. */
+ * failure, hexadecimal words, pairs "X,Y", and the num_opt_ forms' one-line
+ * messages. */
 #include <float.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -72,6 +73,69 @@ static void test_long(void **st)
     }
 }
 
+static void test_i64(void **st)
+{
+    (void)st;
+    int64_t v = 7;
+    assert_int_equal(num_i64("-9223372036854775808", INT64_MIN, INT64_MAX, &v), 0);
+    assert_true(v == INT64_MIN);
+    assert_int_equal(num_i64("9223372036854775807", INT64_MIN, INT64_MAX, &v), 0);
+    assert_true(v == INT64_MAX);
+    assert_int_equal(num_i64("-0", -1, 1, &v), 0);
+    assert_true(v == 0);
+    v = 7;
+    const char *bad[] = {"", "-", "+1", " 1", "1 ", "0x10", "9223372036854775808",
+                         "-9223372036854775809", "1.0", "11"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(num_i64(bad[i], -10, 10, &v), -1);
+        assert_true(v == 7);
+    }
+    /* beyond int64_t is refused, not clamped to its end */
+    assert_int_equal(num_i64("9223372036854775808", INT64_MIN, INT64_MAX, &v), -1);
+    assert_int_equal(num_i64("-9223372036854775809", INT64_MIN, INT64_MAX, &v), -1);
+    assert_true(v == 7);
+}
+
+static void test_hex64(void **st)
+{
+    (void)st;
+    uint64_t v = 7;
+    assert_int_equal(num_hex64("00000000000000ff", &v), 0);
+    assert_true(v == 255);
+    assert_int_equal(num_hex64("FFFFFFFFFFFFFFFF", &v), 0);
+    assert_true(v == UINT64_MAX);
+    assert_int_equal(num_hex64("a", &v), 0);
+    assert_true(v == 10);
+    v = 7;
+    const char *bad[] = {"", "0x12345678901234", "-123456789abcdef", "+123456789abcdef",
+                         " 123456789abcdef", "123456789abcdefg", "10000000000000000", NULL};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(num_hex64(bad[i], &v), -1);
+        assert_true(v == 7);
+    }
+}
+
+static void test_double_pair(void **st)
+{
+    (void)st;
+    double x = 7, y = 7;
+    assert_int_equal(num_double_pair("4.5,-1", ',', -10, 10, &x, &y), 0);
+    assert_true(x == 4.5 && y == -1);
+    assert_int_equal(num_double_pair("1e1,-1e1", ',', -10, 10, &x, &y), 0); /* inclusive */
+    assert_true(x == 10 && y == -10);
+    x = y = 7;
+    const char *bad[] = {"", "1", "1,", ",1", "1,2,3", " 1,2", "1, 2", "1 ,2", "x,1",
+                         "inf,0", "0,nan", "11,0", "0,-11", "1;2", NULL};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(num_double_pair(bad[i], ',', -10, 10, &x, &y), -1);
+        assert_true(x == 7 && y == 7); /* both untouched, the first too */
+    }
+    char longer[80];
+    memset(longer, '0', sizeof longer);
+    memcpy(longer + 70, "1,2", 4); /* a first number longer than any needs to be */
+    assert_int_equal(num_double_pair(longer, ',', -10, 10, &x, &y), -1);
+}
+
 /* What f(...) printed on stderr. */
 static char err_text[512];
 static void capture_begin(int *saved, FILE **f)
@@ -139,6 +203,9 @@ int main(void)
         cmocka_unit_test(test_double),
         cmocka_unit_test(test_u64),
         cmocka_unit_test(test_long),
+        cmocka_unit_test(test_i64),
+        cmocka_unit_test(test_hex64),
+        cmocka_unit_test(test_double_pair),
         cmocka_unit_test(test_opt_messages),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
