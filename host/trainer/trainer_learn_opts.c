@@ -1,7 +1,6 @@
 /* trainer_learn_opts.c: `./trainer [learn]`'s options: the table (one row
  * per option: parser, --help and validation), the two passes, and the
  * checks between options (trainer_learn_opts.h). */
-#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -105,20 +104,6 @@ static int set_f_bid(const char *prog, const char *opt, const char *arg, void *v
         bad = optab_bad(prog, opt, arg, "a rate of at least 1e-9");
     }
     return bad;
-}
-
-static int set_stop_after(const char *prog, const char *opt, const char *arg, void *vals,
-                          const optab_row_t *r)
-{
-    (void)r;
-    learn_cli_t *c = vals;
-    char *end;
-    errno = 0;
-    c->stop_after = strtoull(arg, &end, 10);
-    if (arg[0] < '0' || arg[0] > '9' || *end != '\0' || errno != 0 || c->stop_after == 0) {
-        return optab_bad(prog, opt, arg, "a number of steps from 1");
-    }
-    return 0;
 }
 
 /* ---- the table ----------------------------------------------------------- */
@@ -287,7 +272,8 @@ static const optab_row_t rows[] = {
              "episode steps seconds runs successes collisions kept\n"
              "(--check suite: measured on validation worlds; written\n"
              "as --log is)"},
-    {"stop-after", 0, O_STOP_AFTER, OPTAB_SET, "N", .set = set_stop_after,
+    {"stop-after", 0, O_STOP_AFTER, OPTAB_COUNT, "N", F(stop_after), .min = 1,
+     .max = UINT64_MAX, .expect = "a number of steps from 1",
      .help = "stop after N steps in all, as on a signal"},
     {"quiet", 0, O_QUIET, OPTAB_FLAG, F(quiet), .value = 1, .help = "no progress line"},
     {"help", 'h', O_HELP, OPTAB_HELP, .help = NULL},
@@ -310,6 +296,7 @@ static const optab_t table = {
     "Exit codes: 0 done; 1 bad input (rule, world or population file: file:line:\n"
     "message); 2 bad command line; 3 a file could not be written (an old file is\n"
     "left in place); 5 stopped by a signal or --stop-after, files saved.\n",
+    0, /* no words after the options */
 };
 
 /* ---- checks between options ----------------------------------------------- */

@@ -1,5 +1,4 @@
 /* trainer_optab.c: options from a table (trainer_optab.h). */
-#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdint.h>
@@ -7,6 +6,7 @@
 #include <string.h>
 
 #include "firmware/lcs/lcs.h"
+#include "host/io/num.h"
 #include "host/rules/rb.h"
 #include "host/trainer/trainer_optab.h"
 
@@ -20,34 +20,41 @@ int optab_bad(const char *prog, const char *opt, const char *arg, const char *ex
     return -1;
 }
 
-int optab_count(const char *prog, const char *opt, const char *arg, unsigned long long lo,
-                      unsigned long long hi, unsigned long long *out)
+/* A count, or the message with expect (NULL: the bounds). */
+static int count_or(const char *prog, const char *opt, const char *arg, unsigned long long lo,
+                    unsigned long long hi, const char *expect, unsigned long long *out)
 {
-    char *end;
-    errno = 0;
-    unsigned long long v = strtoull(arg, &end, 10);
-    if (arg[0] < '0' || arg[0] > '9' || *end != '\0' || errno != 0 || v < lo || v > hi) {
+    uint64_t v;
+    if (num_u64(arg, lo, hi, &v) != 0) {
         char what[96];
         snprintf(what, sizeof what, "a whole number from %llu to %llu", lo, hi);
-        return optab_bad(prog, opt, arg, what);
+        return optab_bad(prog, opt, arg, expect != NULL ? expect : what);
     }
     *out = v;
     return 0;
 }
 
+static int num_or(const char *prog, const char *opt, const char *arg, double lo, double hi,
+                  const char *expect, double *out)
+{
+    if (num_double(arg, lo, hi, out) != 0) {
+        char what[96];
+        snprintf(what, sizeof what, "a number from %g to %g", lo, hi);
+        return optab_bad(prog, opt, arg, expect != NULL ? expect : what);
+    }
+    return 0;
+}
+
+int optab_count(const char *prog, const char *opt, const char *arg, unsigned long long lo,
+                      unsigned long long hi, unsigned long long *out)
+{
+    return count_or(prog, opt, arg, lo, hi, NULL, out);
+}
+
 int optab_num(const char *prog, const char *opt, const char *arg, double lo, double hi,
                     double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(arg, &end);
-    if (arg[0] == '\0' || *end != '\0' || errno != 0 || !isfinite(v) || v < lo || v > hi) {
-        char what[96];
-        snprintf(what, sizeof what, "a number from %g to %g", lo, hi);
-        return optab_bad(prog, opt, arg, what);
-    }
-    *out = v;
-    return 0;
+    return num_or(prog, opt, arg, lo, hi, NULL, out);
 }
 
 void optab_unknown(const char *prog, int c, const char *on)
@@ -67,7 +74,7 @@ void optab_extra(const char *prog, const char *arg)
 static int takes_value(const optab_row_t *r)
 {
     return r->kind != OPTAB_HEADING && r->kind != OPTAB_HELP && r->kind != OPTAB_GIVEN &&
-           r->kind != OPTAB_FLAG;
+           r->kind != OPTAB_FLAG && r->kind != OPTAB_DO;
 }
 
 static void *field(void *vals, const optab_row_t *r)
@@ -128,10 +135,8 @@ static int take_choice(const char *prog, const char *opt, const char *arg, void 
 /* A probability as fx_q16_t (the message names no bounds). */
 static int take_prob(const char *prog, const char *opt, const char *arg, fx_q16_t *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(arg, &end);
-    if (arg[0] == '\0' || *end != '\0' || errno != 0 || !isfinite(v) || v < 0 || v > 1) {
+    double v;
+    if (num_double(arg, 0, 1, &v) != 0) {
         return optab_bad(prog, opt, arg, "a probability from 0 to 1");
     }
     *out = (fx_q16_t)llround(v * 65536.0);
@@ -150,7 +155,7 @@ static int take_real(const char *prog, const char *opt, const char *arg, void *v
         return 0;
     }
     double v;
-    if (optab_num(prog, opt, arg, r->lo, r->hi, &v) != 0) {
+    if (num_or(prog, opt, arg, r->lo, r->hi, r->expect, &v) != 0) {
         return -1;
     }
     if (r->kind == OPTAB_NUM) {
@@ -176,7 +181,7 @@ static int take(const optab_t *t, const optab_row_t *r, const char *arg, void *v
     case OPTAB_FLAG: put_int(vals, r, r->value); return 0;
     case OPTAB_STR: memcpy(field(vals, r), &arg, sizeof arg); return 0;
     case OPTAB_COUNT:
-        if (optab_count(t->prog, opt, arg, r->min, r->max, &u) != 0) {
+        if (count_or(t->prog, opt, arg, r->min, r->max, r->expect, &u) != 0) {
             return -1;
         }
         put_int(vals, r, (long long)u);
@@ -187,7 +192,8 @@ static int take(const optab_t *t, const optab_row_t *r, const char *arg, void *v
     case OPTAB_PROB:
         return take_real(t->prog, opt, arg, vals, r);
     case OPTAB_CHOICE: return take_choice(t->prog, opt, arg, vals, r);
-    case OPTAB_SET: return r->set(t->prog, opt, arg, vals, r);
+    case OPTAB_SET:
+    case OPTAB_DO: return r->set(t->prog, opt, arg, vals, r);
     default: return 0; /* OPTAB_GIVEN; OPTAB_HELP and headings never come here */
     }
 }
@@ -265,7 +271,7 @@ optab_result_t optab_parse(const optab_t *t, int argc, char **argv, void *vals,
             return OPTAB_BAD;
         }
     }
-    if (!first_pass && optind != argc) {
+    if (!first_pass && !t->words && optind != argc) {
         optab_extra(t->prog, argv[optind]);
         return OPTAB_BAD;
     }

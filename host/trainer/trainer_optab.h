@@ -12,7 +12,8 @@
  *
  * Messages go to stderr as "PROG: --OPT 'ARG': expected EXPECTED"; the
  * exit codes are the command's (2 for a bad option). A function that
- * reports returns -1.
+ * reports returns -1. Numbers are read by host/io/num.h: the whole word,
+ * decimal digits only for a count.
  */
 #ifndef TRAINER_OPTAB_H
 #define TRAINER_OPTAB_H
@@ -33,6 +34,8 @@ typedef enum {
     OPTAB_PROB,    /* a probability from 0 to 1, as fx_q16_t */
     OPTAB_CHOICE,  /* one of choices' words; its value into the field (an integer) */
     OPTAB_SET,     /* set() takes the value */
+    OPTAB_DO,      /* no value; set() is called with arg NULL (an option that sets
+                      several fields, in its place among the others) */
 } optab_kind_t;
 
 typedef struct {
@@ -55,6 +58,9 @@ typedef struct optab_row {
     /* OPTAB_SET: 0, or -1 reported; opt is "--NAME" */
     int (*set)(const char *prog, const char *opt, const char *arg, void *vals,
                const struct optab_row *row);
+    /* OPTAB_COUNT, OPTAB_NUM, OPTAB_Q16, OPTAB_RATE: the EXPECTED of the
+     * message instead of "a whole number from LO to HI" (NULL: that) */
+    const char *expect;
     unsigned flags;    /* OPTAB_FIRST, and the command's own bits from OPTAB_OWN */
     /* --help: '\n' starts a continuation line; "{}" (OPTAB_COUNT, OPTAB_PROB)
      * stands for the field's value in the defaults given to optab_usage */
@@ -77,6 +83,8 @@ typedef struct {
     int width;               /* --help's option column */
     const char *intro;       /* --help before the options */
     const char *outro;       /* and after them */
+    int words;               /* 1: words after the options are the command's
+                                (optab_parse leaves optind at the first) */
 } optab_t;
 
 typedef enum {
@@ -105,7 +113,8 @@ void optab_extra(const char *prog, const char *arg);
  * (before its value is checked), when not NULL. first_pass: only the
  * OPTAB_FIRST rows are taken, everything else (unknown options too) passed
  * over, so that the values that decide defaults are known before the rest
- * is parsed with the same abbreviations. Words after the options are bad. */
+ * is parsed with the same abbreviations. Words after the options are bad
+ * unless the table takes words. */
 optab_result_t optab_parse(const optab_t *t, int argc, char **argv, void *vals,
                            unsigned char *given, int first_pass);
 

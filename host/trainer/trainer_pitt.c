@@ -116,6 +116,7 @@ static const optab_t table = {
     "Exit codes: 0 done; 1 bad input (rule file or world: file:line: message);\n"
     "2 bad command line; 3 a file could not be written; 5 stopped by a signal,\n"
     "files saved.\n",
+    0, /* no words after the options */
 };
 
 static void cli_defaults(pitt_cli_t *c)
