@@ -41,8 +41,10 @@ TESTS += tests/e2e/code_structure.sh
 
 # ---- learning (host/trainer/learn*.c, docs/trainer.md) ----
 # Unit tests (cmocka, sanitizers): the reward, start poses, determinism,
-# resuming mid-episode, the controller file; the population file.
-LEARN_TESTS := $(BUILD)/tests/test_learn $(BUILD)/tests/test_learn_pop $(BUILD)/tests/test_learn_vote
+# resuming mid-episode, the controller file; the population file; the vote;
+# the option tables every subcommand parses with (trainer_optab).
+LEARN_TESTS := $(BUILD)/tests/test_learn $(BUILD)/tests/test_learn_pop $(BUILD)/tests/test_learn_vote \
+               $(BUILD)/tests/test_optab
 $(LEARN_TESTS): $(BUILD)/tests/%: $(BUILD)/san/tests/unit/%.o $(TRAINER_LINK_SAN)
 	@mkdir -p $(@D)
 	$(CXX) $(SAN) -o $@ $^ -lcmocka $(TRAINER_LDLIBS)

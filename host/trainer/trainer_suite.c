@@ -8,26 +8,6 @@
 #include "host/trainer/trainer.h"
 #include "host/trainer/trainer_suite.h"
 
-int trainer_suite_arg(trainer_suite_args_t *a, int opt, const char *arg)
-{
-    switch (opt) {
-    case 1001: a->suite = arg; return 0;
-    case 1002: a->split = arg; return 0;
-    case 1003:
-        if (a->n_family == SUITE_MAX_FAMILIES) {
-            fprintf(stderr, "trainer eval: more than %d --family options\n", SUITE_MAX_FAMILIES);
-            return TRAINER_EXIT_USAGE;
-        }
-        a->family[a->n_family++] = arg;
-        return 0;
-    case 1004: a->worlds = arg; return 0;
-    case 1005: a->jobs = arg; return 0;
-    case 1006: a->png_failures = arg; return 0;
-    case 1007: a->first = arg; return 0;
-    default: return TRAINER_EXIT_USAGE;
-    }
-}
-
 /* Which of the suite's families to score: all, or those --family names. */
 static int pick_families(const trainer_suite_args_t *a, const suite_def *s, int *keep)
 {
@@ -65,32 +45,10 @@ static int check_args(const trainer_suite_args_t *a, suite_def *s, eval_suite_op
     }
     memset(so, 0, sizeof *so);
     so->suite = s;
-    int split = suite_split_parse(a->split != NULL ? a->split : "validation");
-    if (split < 0) {
-        fprintf(stderr, "trainer eval: --split '%s': expected train, validation or test\n",
-                a->split);
-        return TRAINER_EXIT_USAGE;
-    }
-    so->split = (suite_split)split;
-    uint32_t worlds = 0, jobs = 1;
-    if (a->worlds != NULL && suite_parse_count(a->worlds, 1, SUITE_SPLIT_SPAN - 1, &worlds) != 0) {
-        fprintf(stderr, "trainer eval: --worlds '%s': expected a count of worlds per family, "
-                "1..999999\n", a->worlds);
-        return TRAINER_EXIT_USAGE;
-    }
-    if (a->jobs != NULL && suite_parse_count(a->jobs, 1, 64, &jobs) != 0) {
-        fprintf(stderr, "trainer eval: --jobs '%s': expected 1..64 threads\n", a->jobs);
-        return TRAINER_EXIT_USAGE;
-    }
-    so->max_worlds = worlds;
-    uint32_t first = 0;
-    if (a->first != NULL && suite_parse_count(a->first, 0, SUITE_SPLIT_SPAN - 1, &first) != 0) {
-        fprintf(stderr, "trainer eval: --first '%s': expected how many worlds of each family "
-                "to skip, 0..999999\n", a->first);
-        return TRAINER_EXIT_USAGE;
-    }
-    so->first_world = first;
-    so->jobs = (int)jobs;
+    so->split = (suite_split)a->split;
+    so->max_worlds = a->worlds;
+    so->first_world = a->first;
+    so->jobs = (int)a->jobs;
     so->png_failures = a->png_failures;
     return pick_families(a, s, so->keep);
 }

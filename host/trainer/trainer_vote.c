@@ -1,40 +1,15 @@
 /* trainer_vote.c: `trainer vote`: one controller from the rule files of
  * independent runs, by the per-antecedent medoid (learn_vote.h). */
-#include <getopt.h>
+#include <getopt.h> /* optind */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "host/trainer/learn_vote.h"
 #include "host/trainer/trainer.h"
+#include "host/trainer/trainer_optab.h"
 
 #define VOTE_MAX_BLOCKS RB_MAX_BLOCKS
-
-static void vote_usage(FILE *f)
-{
-    fprintf(f,
-            "usage: trainer vote [--base NAME ...] [--into BASE.fcl] -o OUT.fcl FILE.fcl ...\n"
-            "\n"
-            "Combines controllers learned by independent runs (trainer --runs N --keep-runs,\n"
-            "or one run per machine of a cluster) into one: for every antecedent of each\n"
-            "voted block, the message the runs chose that lies nearest all of theirs (the\n"
-            "medoid: the smallest sum of term-rank distances; ties to the message more runs\n"
-            "chose, then to the earliest file's). The blocks not voted, the variables and\n"
-            "the rule weights come from the first file, or from --into's. `trainer --runs N\n"
-            "--combine vote` does the same inside one command. See docs/trainer.md,\n"
-            "\"Voting over runs\".\n"
-            "\n"
-            "  --base NAME   a block to vote (BG, BL, BR, ...); repeatable (default: every\n"
-            "                block of the first file)\n"
-            "  --into F      the blocks not voted come from F instead (which does not\n"
-            "                vote), e.g. BL and BR voted into a file with a BG learned\n"
-            "                elsewhere; F must have every voted block (of any shape)\n"
-            "  -o, --out F   the combined controller, written atomically (required)\n"
-            "  --quiet       no summary line\n"
-            "\n"
-            "Exit codes: 0 done, 1 bad input (a file that does not read, or blocks that\n"
-            "differ between files), 2 bad command line, 3 the output could not be written.\n");
-}
 
 enum { GO = -1 };
 
@@ -49,26 +24,22 @@ typedef struct {
     rb_file_t *out, *into;
 } vote_cmd_t;
 
-static const struct option vote_options[] = {
-    {"base", required_argument, NULL, 'b'},
-    {"out", required_argument, NULL, 'o'},
-    {"into", required_argument, NULL, 'i'},
-    {"quiet", no_argument, NULL, 'q'},
-    {"help", no_argument, NULL, 'h'},
-    {NULL, 0, NULL, 0},
-};
+#define PROG "trainer vote"
 
 /* --base NAME, once per block. 0, or -1 reported. */
-static int vote_base(vote_cmd_t *v, const char *arg)
+static int set_base(const char *prog, const char *opt, const char *arg, void *vals,
+                    const optab_row_t *row)
 {
+    (void)row;
+    vote_cmd_t *v = vals;
     if (v->n_blocks == VOTE_MAX_BLOCKS) {
-        fprintf(stderr, "trainer vote: more than %d --base; expected at most one per block\n",
-                VOTE_MAX_BLOCKS);
+        fprintf(stderr, "%s: more than %d %s; expected at most one per block\n", prog,
+                VOTE_MAX_BLOCKS, opt);
         return -1;
     }
     for (int k = 0; k < v->n_blocks; k++) {
         if (strcmp(v->blocks[k], arg) == 0) {
-            fprintf(stderr, "trainer vote: --base %s twice; expected each block once\n", arg);
+            fprintf(stderr, "%s: %s %s twice; expected each block once\n", prog, opt, arg);
             return -1;
         }
     }
@@ -76,35 +47,61 @@ static int vote_base(vote_cmd_t *v, const char *arg)
     return 0;
 }
 
+enum { O_BASE, O_INTO, O_OUT, O_QUIET, O_HELP };
+
+#define F(f) OPTAB_FIELD(vote_cmd_t, f)
+
+static const optab_row_t rows[] = {
+    {"base", 0, O_BASE, OPTAB_SET, "NAME", .set = set_base,
+     .help = "a block to vote (BG, BL, BR, ...); repeatable (default: every\n"
+             "block of the first file)"},
+    {"into", 0, O_INTO, OPTAB_STR, "F", F(into_path),
+     .help = "the blocks not voted come from F instead (which does not\n"
+             "vote), e.g. BL and BR voted into a file with a BG learned\n"
+             "elsewhere; F must have every voted block (of any shape)"},
+    {"out", 'o', O_OUT, OPTAB_STR, "F", F(out_path),
+     .help = "the combined controller, written atomically (required)"},
+    {"quiet", 0, O_QUIET, OPTAB_FLAG, F(quiet), .value = 1, .help = "no summary line"},
+    {"help", 'h', O_HELP, OPTAB_HELP, .help = "this text"},
+};
+
+static const optab_t table = {
+    PROG, rows, (int)(sizeof rows / sizeof rows[0]), 13,
+    "usage: trainer vote [--base NAME ...] [--into BASE.fcl] -o OUT.fcl FILE.fcl ...\n"
+    "\n"
+    "Combines controllers learned by independent runs (trainer --runs N --keep-runs,\n"
+    "or one run per machine of a cluster) into one: for every antecedent of each\n"
+    "voted block, the message the runs chose that lies nearest all of theirs (the\n"
+    "medoid: the smallest sum of term-rank distances; ties to the message more runs\n"
+    "chose, then to the earliest file's). The blocks not voted, the variables and\n"
+    "the rule weights come from the first file, or from --into's. `trainer --runs N\n"
+    "--combine vote` does the same inside one command. See docs/trainer.md,\n"
+    "\"Voting over runs\".\n"
+    "\n",
+    "\n"
+    "Exit codes: 0 done, 1 bad input (a file that does not read, or blocks that\n"
+    "differ between files), 2 bad command line, 3 the output could not be written.\n",
+    1, /* the rule files */
+};
+
 /* The command line: GO, or the exit code. */
 static int vote_parse(vote_cmd_t *v, int argc, char **argv)
 {
-    optind = 1;
-    int c;
-    while ((c = getopt_long(argc, argv, "ho:", vote_options, NULL)) != -1) {
-        switch (c) {
-        case 'b':
-            if (vote_base(v, optarg) != 0) {
-                return TRAINER_EXIT_USAGE;
-            }
-            break;
-        case 'o': v->out_path = optarg; break;
-        case 'i': v->into_path = optarg; break;
-        case 'q': v->quiet = 1; break;
-        case 'h': vote_usage(stdout); return TRAINER_EXIT_OK;
-        default: vote_usage(stderr); return TRAINER_EXIT_USAGE;
-        }
+    switch (optab_parse(&table, argc, argv, v, NULL, 0)) {
+    case OPTAB_GO: break;
+    case OPTAB_HELP_ASKED: optab_usage(&table, NULL, stdout); return TRAINER_EXIT_OK;
+    default: return TRAINER_EXIT_USAGE;
     }
     v->n = argc - optind;
     v->names = (const char *const *)&argv[optind];
     if (v->out_path == NULL || v->n < 1) {
-        fprintf(stderr, "trainer vote: %s\n",
+        fprintf(stderr, PROG ": %s\n",
                 v->out_path == NULL ? "no -o OUT.fcl" : "no rule files to vote; expected one or more");
-        vote_usage(stderr);
+        optab_usage(&table, NULL, stderr);
         return TRAINER_EXIT_USAGE;
     }
     if (v->n > LEARN_VOTE_MAX_FILES) {
-        fprintf(stderr, "trainer vote: %d files; expected at most %d\n", v->n, LEARN_VOTE_MAX_FILES);
+        fprintf(stderr, PROG ": %d files; expected at most %d\n", v->n, LEARN_VOTE_MAX_FILES);
         return TRAINER_EXIT_USAGE;
     }
     return GO;

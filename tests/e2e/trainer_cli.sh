@@ -92,6 +92,38 @@ check "bad world exits 1" "$([ $rc -eq 1 ]; echo $?)"
 grep -q "^$tmp/bad.world:3: " "$tmp/err"; check "bad world message names file:line" $?
 ./trainer eval --seeds x >/dev/null 2>&1; check "bad option exits 2" "$([ $? -eq 2 ]; echo $?)"
 
+# trainer eval's and trainer vote's options come from their tables
+# (trainer_optab.h): one message shape, exit 2, what was expected.
+said() { # WHAT ARGS...: exit 2 and exactly WHAT on stderr
+  local what=$1; shift
+  ./trainer "$@" >/dev/null 2>"$tmp/err"; local rc=$?
+  [ $rc -eq 2 ] && [ "$(cat "$tmp/err")" = "$what" ]; local ok=$? # before the message's $(...)
+  check "trainer $*: exit 2, '$what' (exit $rc, '$(head -c 200 "$tmp/err")')" $ok
+}
+said "trainer eval: --seeds 'x': expected a count from 1" eval --seeds x
+said "trainer eval: --seeds '+5': expected a count from 1" eval --seeds +5
+said "trainer eval: --seed-base '-1': expected an unsigned integer" eval --seed-base -1
+said "trainer eval: --time-limit '0': expected seconds > 0" eval --time-limit 0
+said "trainer eval: --time-limit 'inf': expected seconds > 0" eval --time-limit inf
+said "trainer eval: --px-per-m '0.5': expected 1..1000" eval --px-per-m 0.5
+said "trainer eval: --frame-every '1000001': expected 1..1000000 steps" eval --frame-every 1000001
+said "trainer eval: --guard 'ON': expected on or off" eval --guard ON
+said "trainer eval: --selector 'x': expected distance or bearing" eval --selector x
+said "trainer eval: --sonar 'beam': expected exact or rays" eval --sonar beam
+said "trainer eval: --jobs '65': expected 1..64 threads" eval --suite nav --jobs 65
+said "trainer eval: --split 'tset': expected train, validation or test" eval --suite nav --split tset
+said "trainer eval: --split, --family, --worlds, --jobs and --png-failures go with --suite; expected --suite NAME|FILE too" eval --worlds 3
+said "trainer eval: unexpected argument 'open'" eval open
+said "trainer vote: --base BG twice; expected each block once" vote --base BG --base BG -o "$tmp/v.fcl" rules/expert.fcl
+./trainer eval --help >"$tmp/help"; rc=$?
+[ $rc -eq 0 ] && grep -q -- '^  --world W          .* gen-SEED (a generated$' "$tmp/help" &&
+  grep -q 'at most 10000 in$' "$tmp/help" && grep -q -- '^  --seeds N          simulations per world (5; 1 with --suite)' "$tmp/help" &&
+  grep -q -- '^  --png-failures DIR pictures of each family.s first 3 failing worlds$' "$tmp/help"
+check "trainer eval --help: every option from the table, with its default" $?
+./trainer vote --help | grep -q -- '^  -o, --out F   the combined controller'; check "trainer vote --help from its table" $?
+./trainer vote rules/expert.fcl --quiet -o "$tmp/v.fcl" && [ -s "$tmp/v.fcl" ]
+check "trainer vote: the files before and after the options" $?
+
 # generated worlds: gen:N and gen:A-B name gen-SEED worlds; one is a name too
 ./trainer eval --world gen:3 --world gen:7-8 --world gen-3 --seeds 1 --json >"$tmp/gen.json" 2>"$tmp/err"
 check "eval --world gen:3 --world gen:7-8 --world gen-3 exits 0" $?
