@@ -1,12 +1,15 @@
 /* fgctl_drive.c: `fgctl --hal BACKEND [DEVICE] --goal X,Y`: drive a robot
  * to a goal with the controller, through any backend. */
+#include <float.h>
 #include <getopt.h>
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "host/io/hio_signal.h"
+#include "host/io/num.h"
 #include "app/fgctl/fgctl.h"
 #include "hal/svc/svc_hal.h"
 #include "app/fgctl/fgctl_publish.h"
@@ -78,18 +81,6 @@ static void drive_usage(FILE *f)
             "place; a symbolic link to its target).\n");
 }
 
-static int parse_goal(const char *s, double *x, double *y)
-{
-    char *end = NULL;
-    *x = strtod(s, &end);
-    if (end == s || *end != ',') {
-        return -1;
-    }
-    const char *t = end + 1;
-    *y = strtod(t, &end);
-    return (end == t || *end != '\0') ? -1 : 0;
-}
-
 static int parse_args(int argc, char **argv, fgctl_args_t *a)
 {
     enum { O_GOAL = 256, O_RULES, O_SEL, O_RATE, O_TLIM, O_ROBOT, O_LCM, O_BAUD, O_LOG, O_POSE,
@@ -111,7 +102,6 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
     a->selector = NAV_SEL_DISTANCE;
     optind = 1;
     int c;
-    char *end;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
         case O_HAL:
@@ -122,7 +112,7 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
             }
             break;
         case O_GOAL:
-            if (parse_goal(optarg, &a->goal_x, &a->goal_y) != 0) {
+            if (num_double_pair(optarg, ',', -DBL_MAX, DBL_MAX, &a->goal_x, &a->goal_y) != 0) {
                 fprintf(stderr, "fgctl: --goal '%s': expected X,Y in metres, e.g. 4.5,-1\n", optarg);
                 return -1;
             }
@@ -140,15 +130,13 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
             }
             break;
         case O_RATE:
-            a->rate_hz = strtod(optarg, &end);
-            if (*end != '\0' || !(a->rate_hz >= 0.5 && a->rate_hz <= 1000)) {
+            if (num_double(optarg, 0.5, 1000, &a->rate_hz) != 0) {
                 fprintf(stderr, "fgctl: --rate '%s': expected a rate in Hz from 0.5 to 1000\n", optarg);
                 return -1;
             }
             break;
         case O_TLIM:
-            a->time_limit = strtod(optarg, &end);
-            if (*end != '\0' || !(a->time_limit >= 0)) {
+            if (num_double(optarg, 0, DBL_MAX, &a->time_limit) != 0) {
                 fprintf(stderr, "fgctl: --time-limit '%s': expected seconds >= 0\n", optarg);
                 return -1;
             }
@@ -156,8 +144,7 @@ static int parse_args(int argc, char **argv, fgctl_args_t *a)
         case O_ROBOT: a->robot = optarg; break;
         case O_LCM: a->lcm_url = optarg; break;
         case O_BAUD:
-            a->baud = strtol(optarg, &end, 10);
-            if (*end != '\0' || a->baud <= 0) {
+            if (num_long(optarg, 1, LONG_MAX, &a->baud) != 0) {
                 fprintf(stderr, "fgctl: --baud '%s': expected a baud rate such as 9600\n", optarg);
                 return -1;
             }

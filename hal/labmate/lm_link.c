@@ -1,27 +1,37 @@
 /* lm_link.c: the device argument (slcan:DEV, socketcan:IF) and transport choice. */
+#include <float.h>
+#include <limits.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "hal/labmate/lm_slcan.h"
 #include "hal/labmate/lm_transport.h"
+#include "host/io/num.h"
 
 /* "500000", "500k", "1M" -> bit/s; 0 when not a number. */
 static uint32_t parse_bitrate(const char *s)
 {
-    char *end;
-    double v = strtod(s, &end);
-    if (end == s || !(v > 0)) {
+    size_t n = strlen(s);
+    double scale = 1;
+    if (n > 0 && (s[n - 1] == 'k' || s[n - 1] == 'K')) {
+        scale = 1e3;
+        n--;
+    } else if (n > 0 && (s[n - 1] == 'M' || s[n - 1] == 'm')) {
+        scale = 1e6;
+        n--;
+    }
+    char num[64];
+    double v;
+    if (n >= sizeof num) {
         return 0;
     }
-    if (*end == 'k' || *end == 'K') {
-        v *= 1e3;
-        end++;
-    } else if (*end == 'M' || *end == 'm') {
-        v *= 1e6;
-        end++;
+    memcpy(num, s, n);
+    num[n] = '\0';
+    if (num_double(num, DBL_MIN, DBL_MAX, &v) != 0) {
+        return 0;
     }
-    if (*end != '\0' || v > 1e6 + 0.5 || v < 1000) {
+    v *= scale;
+    if (v > 1e6 + 0.5 || v < 1000) {
         return 0;
     }
     return (uint32_t)(v + 0.5);
@@ -86,9 +96,8 @@ int lm_link_parse(const char *arg, long baud, lm_link_spec *out, char *err, size
                 return -1;
             }
         } else if (strncmp(buf, "baud=", 5) == 0) {
-            char *end;
-            long b = strtol(buf + 5, &end, 10);
-            if (end == buf + 5 || *end || b <= 0) {
+            long b;
+            if (num_long(buf + 5, 1, LONG_MAX, &b) != 0) {
                 snprintf(err, errlen, "'%s': baud '%s' is not valid; expected e.g. 115200", arg,
                          buf + 5);
                 return -1;

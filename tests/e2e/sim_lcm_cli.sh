@@ -48,6 +48,21 @@ grep -q 'no robot' "$tmp/err"; check "fgctl without --robot: message" $?
 code 2 ./fgctl --hal sim --robot 'a b' --lcm "$URL"; check "fgctl bad robot name: 2" $?
 code 2 ./fgctl --hal sim 'bad session' --robot r1 --lcm "$URL"; check "fgctl bad session: 2" $?
 code 2 ./fgctl --hal sim --robot r1 --baud 9600 --lcm "$URL"; check "fgctl --baud for sim: 2" $?
+# fgctl's numbers (host/io/num.h): the whole word a finite number, in range.
+for ok in "--goal 4.5,-1" "--goal -1e1,0x10" "--rate 0.5" "--rate 1000" "--time-limit 0" \
+          "--time-limit 1e3" "--baud 9600"; do
+  code 2 ./fgctl --hal nosuch $ok && grep -q 'no such backend' "$tmp/err"
+  check "fgctl $ok: taken (then the unknown backend: 2)" $?
+done
+for bad in "--goal 1" "--goal 1,x" "--goal 1,2,3" "--goal ,1" "--goal inf,0" "--goal 0,nan" \
+           "--rate 0.4" "--rate 1001" "--rate x" "--time-limit -1" "--time-limit inf" \
+           "--baud 0" "--baud 96x" "--baud +9600" "--baud 99999999999999999999"; do
+  set -- $bad
+  code 2 ./fgctl --hal nosuch "$1" "$2" && grep -q "^fgctl: $1 '$2': expected " "$tmp/err"
+  check "fgctl $bad: 2, what was expected" $?
+done
+code 2 ./fgctl --hal nosuch --goal ' 1,2' && grep -q "^fgctl: --goal ' 1,2': expected X,Y" "$tmp/err"
+check "fgctl --goal ' 1,2': 2 (no space before a number)" $?
 
 # A robot the world does not have: named, with the robots it has.
 timeout 30 ./sim serve --world open --lcm "$URL" --max-time 20 --quiet >/dev/null 2>&1 &

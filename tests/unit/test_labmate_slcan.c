@@ -386,6 +386,32 @@ static void test_link_parse(void **state)
     assert_int_equal(lm_link_parse("slcan:/dev/x,speed=3", 0, &s, err, sizeof err), -1);
     assert_non_null(strstr(err, "unknown option 'speed=3'"));
     assert_int_equal(lm_link_parse("slcan:/dev/x,baud=-3", 0, &s, err, sizeof err), -1);
+
+    /* the numbers (host/io/num.h): bit/s as a number, 'k' or 'M' after it,
+     * 1k to 1M; baud a whole positive number */
+    static const struct { const char *arg; uint32_t bitrate; } good[] = {
+        {"can0,bitrate=1000", 1000},     {"can0,bitrate=1k", 1000},
+        {"can0,bitrate=0.5M", 500000},   {"can0,bitrate=125K", 125000},
+        {"can0,bitrate=1m", 1000000},    {"can0,bitrate=1e3", 1000},
+        {"can0,bitrate=1000000.4", 1000000}, {"can0,bitrate=0x3e8", 1000},
+    };
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+        assert_int_equal(lm_link_parse(good[i].arg, 0, &s, err, sizeof err), 0);
+        assert_int_equal(s.bitrate, good[i].bitrate);
+    }
+    static const char *const bad[] = {
+        "can0,bitrate=",      "can0,bitrate=k",     "can0,bitrate=999",  "can0,bitrate=1.1M",
+        "can0,bitrate=500kk", "can0,bitrate= 500k", "can0,bitrate=500 k", "can0,bitrate=inf",
+        "can0,bitrate=nan",   "can0,bitrate=-500k", "can0,bitrate=0",    "can0,baud=",
+        "can0,baud=0",        "can0,baud=+9600",    "can0,baud=96x",     "can0,baud=9.6k",
+        "can0,baud=99999999999999999999",
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(lm_link_parse(bad[i], 0, &s, err, sizeof err), -1);
+        assert_non_null(strstr(err, "is not valid; expected"));
+    }
+    assert_int_equal(lm_link_parse("can0,baud=9223372036854775807", 0, &s, err, sizeof err), 0);
+    assert_true(s.baud == 9223372036854775807L);
 }
 
 int main(void)
