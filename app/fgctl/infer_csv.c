@@ -1,11 +1,12 @@
 /* infer_csv.c: the CSV rows of `fgctl infer` (infer_csv.h). */
 #include "app/fgctl/infer_csv.h"
 
-#include <errno.h>
+#include <float.h>
 #include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
+
+#include "host/io/num.h"
 
 /* Split a CSV line in place; returns the field count or -1 if too many. */
 static int split_csv(char *line, char **field, int max)
@@ -111,10 +112,8 @@ int infer_csv_row(const rb_block_t *b, const int *col_of_input, int ncols, char 
     }
     for (int i = 0; i < b->n_inputs; i++) {
         const char *s = field[col_of_input[i]];
-        char *end = NULL;
-        errno = 0;
-        double v = strtod(s, &end);
-        if (end == s || *end != '\0' || errno != 0 || rb_q16_from_double(v, &in[i]) != 0) {
+        double v = 0;
+        if (num_double(s, -DBL_MAX, DBL_MAX, &v) != 0 || rb_q16_from_double(v, &in[i]) != 0) {
             snprintf(err, errlen, "stdin:%ld: '%s' for input '%s' is not a number, expected a "
                      "decimal with |x| < 32768", lineno, s, b->in[i].name);
             return INFER_ROW_BAD;

@@ -1,13 +1,14 @@
 /* learn_pop.c: the population file's writer and reader (learn_pop.h,
  * docs/trainer.md; the classifier system's section is docs/lcs.md's format). */
 #include <ctype.h>
-#include <errno.h>
+#include <float.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/io/num.h"
 #include "host/rules/rb_util.h"
 #include "host/simulator/world_gen_spec.h"
 #include "host/trainer/learn_pop.h"
@@ -351,10 +352,8 @@ static int rd_u64(rd_t *r, const char *kw, uint64_t max, uint64_t *out)
         return -1;
     }
     const char *s = r->tok[1];
-    char *end;
-    errno = 0;
-    unsigned long long v = strtoull(s, &end, 10);
-    if (!isdigit((unsigned char)s[0]) || *end != '\0' || errno != 0 || v > max) {
+    uint64_t v;
+    if (num_u64(s, 0, max, &v) != 0) {
         return rd_fail(r, "%s '%s': expected an integer from 0 to %llu", kw, s,
                        (unsigned long long)max);
     }
@@ -381,10 +380,8 @@ static int rd_i64(rd_t *r, const char *kw, int64_t *out)
         return -1;
     }
     const char *s = r->tok[1];
-    char *end;
-    errno = 0;
-    long long v = strtoll(s, &end, 10);
-    if (s[0] == '\0' || *end != '\0' || errno != 0) {
+    int64_t v;
+    if (num_i64(s, INT64_MIN, INT64_MAX, &v) != 0) {
         return rd_fail(r, "%s '%s': expected an integer", kw, s);
     }
     *out = v;
@@ -393,9 +390,8 @@ static int rd_i64(rd_t *r, const char *kw, int64_t *out)
 
 static int parse_q16(const char *s, fx_q16_t *out)
 {
-    char *end;
-    double v = strtod(s, &end);
-    if (s[0] == '\0' || *end != '\0' || !isfinite(v)) {
+    double v;
+    if (num_double(s, -DBL_MAX, DBL_MAX, &v) != 0) {
         return -1;
     }
     return rb_q16_from_double(v, out);
@@ -417,9 +413,8 @@ static int rd_double(rd_t *r, const char *kw, double min, double max, double *ou
     if (rd_kw(r, kw, 1, "X") != 0) {
         return -1;
     }
-    char *end;
-    double v = strtod(r->tok[1], &end);
-    if (*end != '\0' || !isfinite(v) || v < min || v > max) {
+    double v;
+    if (num_double(r->tok[1], min, max, &v) != 0) {
         return rd_fail(r, "%s '%s': expected a number from %g to %g", kw, r->tok[1], min, max);
     }
     *out = v;
@@ -432,10 +427,8 @@ static int rd_hex(rd_t *r, const char *kw, uint64_t *out)
         return -1;
     }
     const char *s = r->tok[1];
-    char *end;
-    errno = 0;
-    unsigned long long v = strtoull(s, &end, 16);
-    if (strlen(s) != 16 || *end != '\0' || errno != 0) {
+    uint64_t v;
+    if (strlen(s) != 16 || num_hex64(s, &v) != 0) {
         return rd_fail(r, "%s '%s': expected 16 hexadecimal digits", kw, s);
     }
     *out = v;
@@ -698,10 +691,9 @@ static int rd_best(rd_t *r, learn_pop_t *p)
  * 1..FZ_MAX_TERMS. */
 static int rd_term_counts(rd_t *r, int *k, long n, uint8_t *out)
 {
-    char *end;
     for (long i = 0; i < n; i++, (*k)++) {
-        long t = strtol(r->tok[*k], &end, 10);
-        if (*end != '\0' || t < 1 || t > FZ_MAX_TERMS) {
+        long t;
+        if (num_long(r->tok[*k], 1, FZ_MAX_TERMS, &t) != 0) {
             return rd_fail(r, "shape: term count '%s': expected 1..%d", r->tok[*k], FZ_MAX_TERMS);
         }
         out[i] = (uint8_t)t;
@@ -729,9 +721,9 @@ static int rd_header(rd_t *r, learn_pop_t *p)
         return r->n_tok == -1 ? -1 : rd_fail(r, "expected 'shape N_INPUTS TERMS... N_OUTPUTS TERMS...'");
     }
     int k = 1;
-    char *end;
-    long ni = r->n_tok > k ? strtol(r->tok[k], &end, 10) : -1;
-    if (ni < 1 || ni > FZ_MAX_INPUTS || r->n_tok < k + (int)ni + 2) {
+    long ni = -1;
+    if (r->n_tok <= k || num_long(r->tok[k], 1, FZ_MAX_INPUTS, &ni) != 0 ||
+        r->n_tok < k + (int)ni + 2) {
         return rd_fail(r, "shape: expected N_INPUTS (1..%d), their term counts, N_OUTPUTS "
                           "(1..%d) and theirs", FZ_MAX_INPUTS, FZ_MAX_OUTPUTS);
     }
@@ -740,8 +732,8 @@ static int rd_header(rd_t *r, learn_pop_t *p)
     if (rd_term_counts(r, &k, ni, p->in_terms) != 0) {
         return -1;
     }
-    long no = strtol(r->tok[k], &end, 10);
-    if (*end != '\0' || no < 1 || no > FZ_MAX_OUTPUTS || r->n_tok != k + 1 + (int)no) {
+    long no = -1;
+    if (num_long(r->tok[k], 1, FZ_MAX_OUTPUTS, &no) != 0 || r->n_tok != k + 1 + (int)no) {
         return rd_fail(r, "shape: expected N_OUTPUTS (1..%d) and as many term counts",
                        FZ_MAX_OUTPUTS);
     }

@@ -32,6 +32,14 @@ check "unknown column message" "$(grep -q "^stdin:1: unknown column 'Bogus'" "$t
 printf 'Heading,Left,Front,Right\n0,1,1,1\n0,1,x,1\n' | ./fgctl infer --base BG >/dev/null 2>"$tmp/err"
 check "bad number exits 1" "$([ $? -eq 1 ]; echo $?)"
 check "bad number names line 3" "$(grep -q "^stdin:3: 'x' for input 'Front' is not a number" "$tmp/err"; echo $?)"
+# The numbers are host/io/num.h's, inside |x| < 32768; spaces around a field are the CSV's.
+printf 'Heading,Left,Front,Right\n 0 ,1e0,0x1,\t1\n' | ./fgctl infer --base BG >"$tmp/out" 2>"$tmp/err"
+check "numbers with spaces around, exponents, hex: exit 0" "$([ $? -eq 0 ] && [ "$(wc -l <"$tmp/out")" -eq 2 ]; echo $?)"
+for bad in nan inf 1e999 32768 -32768 1x 1,5; do
+  printf 'Heading,Left,Front,Right\n0,1,1,%s\n' "$bad" | ./fgctl infer --base BG >/dev/null 2>"$tmp/err"; rc=$?
+  [ $rc -eq 1 ] && grep -q "^stdin:2: .* for input 'Right' is not a number\|^stdin:2: 5 values" "$tmp/err"
+  check "Right = $bad: exit 1, line 2 named" $?
+done
 printf 'Heading,Left,Front,Right\n0,1,1\n' | ./fgctl infer --base BG >/dev/null 2>"$tmp/err"
 check "short row exits 1" "$([ $? -eq 1 ]; echo $?)"
 check "short row message" "$(grep -q '^stdin:2: 3 values, expected 4' "$tmp/err"; echo $?)"
