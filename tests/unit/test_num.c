@@ -9,8 +9,9 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
-#include <unistd.h>
 #include <cmocka.h>
+
+#include "test_stderr.h"
 
 #include "host/io/num.h"
 
@@ -136,63 +137,41 @@ static void test_double_pair(void **st)
     assert_int_equal(num_double_pair(longer, ',', -10, 10, &x, &y), -1);
 }
 
-/* What f(...) printed on stderr. */
-static char err_text[512];
-static void capture_begin(int *saved, FILE **f)
-{
-    fflush(stderr);
-    *f = tmpfile();
-    assert_non_null(*f);
-    *saved = dup(2);
-    dup2(fileno(*f), 2);
-}
-static void capture_end(int saved, FILE *f)
-{
-    fflush(stderr);
-    dup2(saved, 2);
-    close(saved);
-    rewind(f);
-    size_t n = fread(err_text, 1, sizeof err_text - 1, f);
-    err_text[n] = '\0';
-    fclose(f);
-}
-
 static void test_opt_messages(void **st)
 {
     (void)st;
-    int saved;
-    FILE *f;
+    test_stderr_t c;
     double d = 0;
     uint64_t u = 0;
     int i = 0;
 
-    capture_begin(&saved, &f);
+    test_stderr_begin(&c);
     assert_int_equal(num_opt_double("sim: serve", "--rate", "fast", 0.1, 1000, "0.1..1000 Hz", &d),
                      -1);
-    capture_end(saved, f);
-    assert_string_equal(err_text, "sim: serve: --rate 'fast' is not a number; expected 0.1..1000 Hz\n");
+    test_stderr_end(&c);
+    assert_string_equal(c.text, "sim: serve: --rate 'fast' is not a number; expected 0.1..1000 Hz\n");
 
-    capture_begin(&saved, &f);
+    test_stderr_begin(&c);
     assert_int_equal(num_opt_double("sim: serve", "--rate", "0", 0.1, 1000, "0.1..1000 Hz", &d), -1);
-    capture_end(saved, f);
-    assert_string_equal(err_text, "sim: serve: --rate '0' is out of range; expected 0.1..1000 Hz\n");
+    test_stderr_end(&c);
+    assert_string_equal(c.text, "sim: serve: --rate '0' is out of range; expected 0.1..1000 Hz\n");
 
-    capture_begin(&saved, &f);
+    test_stderr_begin(&c);
     assert_int_equal(num_opt_u64("sim: run", "--seed", "-1", 0, UINT64_MAX,
                                  "an unsigned integer", &u), -1);
     assert_int_equal(num_opt_int("x", "--n", "5", 1, 4, "1..4", &i), -1);
-    capture_end(saved, f);
-    assert_string_equal(err_text,
+    test_stderr_end(&c);
+    assert_string_equal(c.text,
                         "sim: run: --seed '-1' is not a number; expected an unsigned integer\n"
                         "x: --n '5' is out of range; expected 1..4\n");
     assert_int_equal(i, 0);
 
-    capture_begin(&saved, &f);
+    test_stderr_begin(&c);
     assert_int_equal(num_opt_int("x", "--n", "4", 1, 4, "1..4", &i), 0);
     assert_int_equal(num_opt_u64("x", "--s", "42", 0, 100, "0..100", &u), 0);
     assert_int_equal(num_opt_double("x", "--d", "2.5", 0, 3, "0..3", &d), 0);
-    capture_end(saved, f);
-    assert_string_equal(err_text, ""); /* silent when it parses */
+    test_stderr_end(&c);
+    assert_string_equal(c.text, ""); /* silent when it parses */
     assert_int_equal(i, 4);
     assert_true(u == 42 && d == 2.5);
 }

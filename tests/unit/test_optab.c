@@ -5,9 +5,9 @@
  * defaults. */
 #include <stdio.h>
 #include <string.h>
-#include <unistd.h>
 #include <getopt.h>
 
+#include "test_stderr.h"
 #include "test_util.h"
 
 #include "host/trainer/trainer_optab.h"
@@ -68,19 +68,11 @@ static optab_result_t parse(const optab_t *t, const char *line, vals_t *v, unsig
     argv[argc] = NULL;
     memset(v, 0, sizeof *v);
     v->seeds = 5;
-    fflush(stderr);
-    FILE *f = tmpfile();
-    assert_non_null(f);
-    int saved = dup(2);
-    dup2(fileno(f), 2);
+    test_stderr_t c;
+    test_stderr_begin(&c);
     optab_result_t r = optab_parse(t, argc, argv, v, given, 0);
-    fflush(stderr);
-    dup2(saved, 2);
-    close(saved);
-    rewind(f);
-    size_t n = fread(err, 1, sizeof err - 1, f);
-    err[n] = '\0';
-    fclose(f);
+    test_stderr_end(&c);
+    snprintf(err, sizeof err, "%s", c.text);
     if (argv_out != NULL) {
         *argc_out = argc;
         memcpy(argv_out, argv, sizeof argv);
