@@ -1,8 +1,9 @@
 /*
  * trainer_optab.h: a command's options declared once, as a table of rows,
  * from which its getopt_long parser, its --help and the validation of every
- * value come (`./trainer [learn]`, trainer_learn.c; `./trainer pitt`,
- * trainer_pitt.c).
+ * value come (`./trainer [learn]`, trainer_learn_opts.c; `./trainer pitt`,
+ * trainer_pitt.c; `./trainer eval`, trainer_eval_opts.c; `./trainer vote`,
+ * trainer_vote.c).
  *
  * A row is one option: its long name (and short letter), what its value is
  * (the kind, the bounds, the words it may be), where the value goes (a
