@@ -71,6 +71,7 @@
 /* Classifier flags (transient: both are clear between steps). */
 #define LCS_F_WINNER 0x01u /* won its antecedent's last auction */
 #define LCS_F_NEW 0x02u    /* created by the GA run in progress */
+#define LCS_F_FIRED 0x04u  /* its antecedent fired in the step whose GA runs */
 
 /* A rate (f_bid, life_tax): unsigned Q2.30, r / 2^30, so 1.0 is
  * LCS_RATE_ONE and the step is 9.3e-10. */
@@ -168,6 +169,12 @@ typedef enum {
     LCS_REPLACE_GLOBAL = 1, /* the weakest of the population whose antecedent keeps another */
 } lcs_replace_t;
 
+typedef enum {
+    LCS_GA_ALL = 0,   /* the paper: parents from the whole population, the cut anywhere */
+    LCS_GA_FIRED = 1, /* parents from the antecedents that fired in the step, the cut in
+                         the message: every offspring lands in a niche being tried */
+} lcs_ga_scope_t;
+
 /* The parameters (Box2D style: fill with lcs_default_def, then change what
  * differs). Defaults in docs/lcs.md and lcs_init.c. */
 typedef struct {
@@ -186,6 +193,7 @@ typedef struct {
     fx_q16_t p_mutation;        /* per term index of an offspring */
     fx_q16_t p_mutation_raised; /* the same after a collision or no progress */
     lcs_replace_t replace;      /* which classifier an offspring replaces */
+    lcs_ga_scope_t ga_scope;    /* where the GA takes its parents from */
     uint8_t ga_after_collision; /* run the GA (raised) after a collision */
     uint32_t no_progress_steps; /* window: this many steps without progress run the GA (raised); 0 off */
     fx_q16_t progress_margin_m; /* progress: the goal distance fell this much below its best */
@@ -373,11 +381,15 @@ void lcs_end_episode(lcs_t *s);
  * auction. */
 lcs_status_t lcs_ga(lcs_t *s, int raised);
 /* A classifier chosen with probability S_i / sum S (uniformly when every
- * strength is 0): its index. */
+ * strength is 0): its index. With LCS_GA_FIRED, among the classifiers
+ * flagged LCS_F_FIRED when there are any (lcs_reinforce flags the match
+ * sets of the step's antecedents before its GA); else among all. */
 uint16_t lcs_roulette(lcs_t *s);
 /* The GA's operators on whole classifiers. Crossover (with probability
  * p_crossover): one cut point, uniform among the n_inputs + n_outputs - 1
- * field boundaries of the string; c1 and c2 are copies of a and b with the
+ * field boundaries of the string (LCS_GA_FIRED: among the n_outputs - 1
+ * boundaries inside the message, so that the children keep their parents'
+ * antecedents; no cut with one output); c1 and c2 are copies of a and b with the
  * fields after the cut swapped, strength 0 and flags 0; returns 1 when the
  * pair was crossed. Mutation: each term index of a variable with two terms
  * or more changes with probability p to one of its other n_terms - 1 terms,

@@ -170,6 +170,20 @@ __attribute__((noinline)) static void lcs_credit_fired(lcs_t *s, const fz_work_t
     }
 }
 
+/* Flag the classifiers of the antecedents that fired in w: the GA's
+ * parents with LCS_GA_FIRED (lcs_ga_run clears every flag). */
+static void lcs_flag_fired(lcs_t *s, const fz_work_t *w)
+{
+    for (uint16_t i = 0; i < s->size;) {
+        uint16_t end = lcs_group_end(s, i);
+        uint8_t f = lcs_cond_degree(s, w, s->pop[i].cond) > 0 ? LCS_F_FIRED : 0u;
+        for (uint16_t j = i; j < end; j++) {
+            s->pop[j].flags = f;
+        }
+        i = end;
+    }
+}
+
 void lcs_end_episode(lcs_t *s)
 {
     if (s != NULL) {
@@ -248,6 +262,9 @@ lcs_status_t lcs_reinforce(lcs_t *s, const fz_work_t *w, const lcs_feedback_t *f
     }
     int periodic = s->def.n_gen > 0u && s->run.since_ga >= s->def.n_gen;
     if (raised != 0 || periodic != 0) {
+        if (s->def.ga_scope == LCS_GA_FIRED && w != NULL) {
+            lcs_flag_fired(s, w);
+        }
         return lcs_ga_run(s, raised, rep);
     }
     return LCS_OK;

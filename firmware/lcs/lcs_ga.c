@@ -3,23 +3,60 @@
  * that keeps every antecedent covered. */
 #include "lcs_int.h"
 
+/* Whether pop[i] is a candidate parent: with mask, only the flagged. */
+static int lcs_parent_ok(const lcs_t *s, uint16_t i, uint8_t mask)
+{
+    return mask == 0u || (s->pop[i].flags & mask) != 0u;
+}
+
+/* The k-th candidate parent (k < their count). */
+static uint16_t lcs_nth_parent(const lcs_t *s, uint8_t mask, uint32_t k)
+{
+    for (uint16_t i = 0; i < s->size; i++) {
+        if (lcs_parent_ok(s, i, mask) != 0) {
+            if (k == 0u) {
+                return i;
+            }
+            k--;
+        }
+    }
+    return (uint16_t)(s->size - 1u); /* not reached: k < the count */
+}
+
 uint16_t lcs_roulette(lcs_t *s)
 {
-    int64_t total = lcs_total_strength(s);
+    uint8_t mask = 0;
+    if (s->def.ga_scope == LCS_GA_FIRED) {
+        for (uint16_t i = 0; i < s->size && mask == 0u; i++) {
+            mask = (uint8_t)(s->pop[i].flags & LCS_F_FIRED);
+        }
+    }
+    int64_t total = 0;
+    uint32_t n = 0;
+    for (uint16_t i = 0; i < s->size; i++) {
+        if (lcs_parent_ok(s, i, mask) != 0) {
+            total += s->pop[i].strength;
+            n++;
+        }
+    }
     if (total <= 0) {
-        return (uint16_t)lcs_rng_below(&s->rng, s->size);
+        return lcs_nth_parent(s, mask, lcs_rng_below(&s->rng, n));
     }
     uint64_t hi = lcs_rng_next(&s->rng);
     uint64_t lo = lcs_rng_next(&s->rng);
     int64_t r = (int64_t)(((hi << 32) | lo) % (uint64_t)total);
     int64_t acc = 0;
+    uint16_t last = 0;
     for (uint16_t i = 0; i < s->size; i++) {
-        acc += s->pop[i].strength;
-        if (r < acc) {
-            return i;
+        if (lcs_parent_ok(s, i, mask) != 0) {
+            acc += s->pop[i].strength;
+            last = i;
+            if (r < acc) {
+                return i;
+            }
         }
     }
-    return (uint16_t)(s->size - 1u); /* not reached: r < total */
+    return last; /* not reached: r < total */
 }
 
 /* Gene g of a classifier: the antecedent's fields, then the message's. */
@@ -58,10 +95,11 @@ int lcs_crossover(lcs_t *s, const lcs_classifier_t *a, const lcs_classifier_t *b
     c2->flags = 0;
     c1->strength = 0;
     c2->strength = 0;
-    if (lcs_rng_chance(&s->rng, s->def.p_crossover) == 0 || n < 2u) {
+    uint8_t first = s->def.ga_scope == LCS_GA_FIRED ? s->in.n_fields : 0u;
+    if (lcs_rng_chance(&s->rng, s->def.p_crossover) == 0 || (uint8_t)(n - first) < 2u) {
         return 0;
     }
-    uint8_t cut = (uint8_t)(1u + lcs_rng_below(&s->rng, (uint32_t)n - 1u));
+    uint8_t cut = (uint8_t)(first + 1u + lcs_rng_below(&s->rng, (uint32_t)(n - first) - 1u));
     for (uint8_t g = cut; g < n; g++) {
         uint8_t va = lcs_gene(s, a, g);
         uint8_t vb = lcs_gene(s, b, g);
@@ -165,6 +203,10 @@ static lcs_status_t lcs_insert(lcs_t *s, const lcs_classifier_t *child, lcs_repo
     }
     fx_q16_t strength = lcs_niche_mean(s, child->cond);
     rep->ga_delta += (int64_t)strength - (int64_t)s->pop[v].strength;
+    /* A child that takes a fired classifier's place in its own niche is of
+     * that niche's match set: the run's later parents may still come from
+     * it when its first classifiers have all been replaced. */
+    uint8_t fired = (uint8_t)(s->pop[v].cond == child->cond ? s->pop[v].flags & LCS_F_FIRED : 0u);
     uint16_t last = (uint16_t)(s->size - 1u);
     for (uint16_t j = v; j < last; j++) {
         s->pop[j] = s->pop[j + 1u];
@@ -178,7 +220,7 @@ static lcs_status_t lcs_insert(lcs_t *s, const lcs_classifier_t *child, lcs_repo
     }
     s->pop[p] = *child;
     s->pop[p].strength = strength;
-    s->pop[p].flags = LCS_F_NEW;
+    s->pop[p].flags = (uint8_t)(LCS_F_NEW | fired);
     return LCS_OK;
 }
 

@@ -19,6 +19,7 @@ lcs_def_t lcs_default_def(void)
     d.p_mutation = FX_Q16_RATIO(1, 10);
     d.p_mutation_raised = FX_Q16_RATIO(3, 10);
     d.replace = LCS_REPLACE_NICHE;
+    d.ga_scope = LCS_GA_ALL;
     d.ga_after_collision = 1;
     d.no_progress_steps = 300;
     d.progress_margin_m = FX_Q16_RATIO(5, 100);
@@ -46,7 +47,8 @@ static lcs_status_t lcs_def_check(const lcs_def_t *d)
     if ((d->payment != LCS_PAY_MATCH_SET && d->payment != LCS_PAY_NONE &&
          d->payment != LCS_PAY_BUCKET) ||
         !lcs_is_prob(d->discount) ||
-        (d->replace != LCS_REPLACE_NICHE && d->replace != LCS_REPLACE_GLOBAL)) {
+        (d->replace != LCS_REPLACE_NICHE && d->replace != LCS_REPLACE_GLOBAL) ||
+        (d->ga_scope != LCS_GA_ALL && d->ga_scope != LCS_GA_FIRED)) {
         return LCS_ERR_PARAM;
     }
     if (d->ga_offspring == 0u || d->ga_offspring > LCS_MAX_OFFSPRING ||

@@ -35,7 +35,7 @@ learn_def_t learn_default_def(nav_base_t base)
     d.control_dt = 0.1;
     d.jitter_m = 0.5;
     d.jitter_deg = base == NAV_BG ? 90.0 : 20.0;
-    d.shaping = 1;
+    d.shaping = LEARN_SHAPING_SHAPED;
     d.danger_m = FX_Q16_RATIO(8, 10);
     d.reward = lcs_reward_default_def();
     d.check_every = base == NAV_BG ? 100u : 50u;

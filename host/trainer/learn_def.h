@@ -26,6 +26,12 @@
 /* Where a run's episodes take their worlds (learn_env_t.gen). */
 enum { LEARN_GEN_NONE = 0, LEARN_GEN_WORLDS = 1, LEARN_GEN_SUITE = 2 };
 
+/* learn_def_t.shaping (learn_reward.h) */
+#define LEARN_SHAPING_NONE 0
+#define LEARN_SHAPING_SHAPED 1
+#define LEARN_SHAPING_CENTRED 2
+#define LEARN_SHAPING_VMG 3
+
 /* What a run learns from: shared, read-only while runs use it. */
 typedef struct {
     const world_t *world;             /* the training world; with gen, its first */
@@ -75,7 +81,9 @@ typedef struct {
     double control_dt;      /* s (0.1) */
     double jitter_m;        /* start position: uniform in a disc of this radius (0.5) */
     double jitter_deg;      /* start heading: uniform within +- this (BG 90, BL/BR 20) */
-    int shaping;            /* 0: lcs_reward alone; 1: shaped; 2: shaped and centred (1) */
+    int shaping;            /* LEARN_SHAPING_*: lcs_reward alone, shaped (the default),
+                               shaped and centred, or shaped with BG's progress against
+                               the top speed (learn_reward.h) */
     fx_q16_t danger_m;      /* shaping: the danger zone, ahead (0.8 m; beside: half) */
     lcs_reward_def_t reward;
     uint32_t check_every;   /* check the rules every this many episodes (BG 100, BL/BR 50; 0 off) */

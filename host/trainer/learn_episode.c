@@ -364,6 +364,8 @@ int learn_episode_step(learn_episode_t *e, learn_outcome_t *x, nav_status_t *hal
     double d1 = goal_dist(e, &x->bearing_after_deg);
     sim_pose p1 = sim_truth_pose(e->sim, robot);
     x->travel_m = hal_to_q16(hypot(p1.x - p0.x, p1.y - p0.y));
+    /* truncated, as the Q15.16 product would be */
+    x->reach_m = (fx_q16_t)((double)nd->base[e->def->base]->outputs[0].max * e->def->control_dt);
     double v = 0, w = 0;
     sim_truth_speed(e->sim, robot, &v, &w);
     x->o.goal_dist_after_m = hal_to_q16(d1);

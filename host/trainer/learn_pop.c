@@ -134,7 +134,8 @@ static void write_lcs(FILE *f, const learn_pop_t *p, const rb_block_t *names)
     fprintf(f, "p_crossover %.6f\n", q16d(d->p_crossover));
     fprintf(f, "p_mutation %.6f\n", q16d(d->p_mutation));
     fprintf(f, "p_mutation_raised %.6f\n", q16d(d->p_mutation_raised));
-    fprintf(f, "replace %s\n", d->replace == LCS_REPLACE_GLOBAL ? "global" : "niche");
+    fprintf(f, "replace %s%s\n", d->replace == LCS_REPLACE_GLOBAL ? "global" : "niche",
+            d->ga_scope == LCS_GA_FIRED ? " fired" : "");
     fprintf(f, "ga_after_collision %u\n", (unsigned)d->ga_after_collision);
     fprintf(f, "no_progress_steps %" PRIu32 "\n", d->no_progress_steps);
     fprintf(f, "progress_margin_m %.6f\n", q16d(d->progress_margin_m));
@@ -435,21 +436,6 @@ static int rd_hex(rd_t *r, const char *kw, uint64_t *out)
     return 0;
 }
 
-static int rd_word(rd_t *r, const char *kw, const char *a, const char *b, int *out)
-{
-    if (rd_kw(r, kw, 1, a) != 0) {
-        return -1;
-    }
-    if (strcmp(r->tok[1], a) == 0) {
-        *out = 0;
-    } else if (strcmp(r->tok[1], b) == 0) {
-        *out = 1;
-    } else {
-        return rd_fail(r, "%s '%s': expected %s or %s", kw, r->tok[1], a, b);
-    }
-    return 0;
-}
-
 /* check train | val | suite */
 static int rd_check(rd_t *r, learn_check_t *out)
 {
@@ -463,6 +449,34 @@ static int rd_check(rd_t *r, learn_check_t *out)
         }
     }
     return rd_fail(r, "check '%s': expected train, val or suite", r->tok[1]);
+}
+
+/* replace niche | global, then "fired" when the GA's parents are the
+ * step's match sets (the word absent: the whole population, as in files
+ * written before it existed) */
+static int rd_replace(rd_t *r, lcs_def_t *d)
+{
+    const char *what = "niche or global, then optionally fired";
+    int at_end = rd_next(r) != 0;
+    if (r->n_tok == -1) {
+        return -1;
+    }
+    if (at_end) {
+        return rd_fail(r, "the file ends, expected 'replace %s'", what);
+    }
+    if (r->n_tok < 0 || strcmp(r->tok[0], "replace") != 0) {
+        return rd_fail(r, "'%s', expected 'replace %s'", r->n_tok > 0 ? r->tok[0] : "?", what);
+    }
+    int global = r->n_tok >= 2 && strcmp(r->tok[1], "global") == 0;
+    int niche = r->n_tok >= 2 && strcmp(r->tok[1], "niche") == 0;
+    int fired = r->n_tok == 3 && strcmp(r->tok[2], "fired") == 0;
+    if ((!global && !niche) || (r->n_tok != 2 && !fired)) {
+        return rd_fail(r, "replace '%s%s%s': expected %s", r->n_tok > 1 ? r->tok[1] : "",
+                       r->n_tok > 2 ? " " : "", r->n_tok > 2 ? r->tok[2] : "", what);
+    }
+    d->replace = global ? LCS_REPLACE_GLOBAL : LCS_REPLACE_NICHE;
+    d->ga_scope = fired ? LCS_GA_FIRED : LCS_GA_ALL;
+    return 0;
 }
 
 /* payment match_set | none | bucket GAMMA */
@@ -752,7 +766,6 @@ static int rd_header(rd_t *r, learn_pop_t *p)
 static int rd_lcs_def(rd_t *r, learn_pop_t *p)
 {
     uint32_t v = 0;
-    int w = 0;
     lcs_def_t *d = &p->def.lcs;
     *d = lcs_default_def();
     if (rd_u32(r, "per_antecedent", 1, 65535, &v) != 0) {
@@ -778,10 +791,9 @@ static int rd_lcs_def(rd_t *r, learn_pop_t *p)
     if (rd_q16(r, "p_crossover", 0, 1, &d->p_crossover) != 0 ||
         rd_q16(r, "p_mutation", 0, 1, &d->p_mutation) != 0 ||
         rd_q16(r, "p_mutation_raised", 0, 1, &d->p_mutation_raised) != 0 ||
-        rd_word(r, "replace", "niche", "global", &w) != 0) {
+        rd_replace(r, d) != 0) {
         return -1;
     }
-    d->replace = w ? LCS_REPLACE_GLOBAL : LCS_REPLACE_NICHE;
     if (rd_u32(r, "ga_after_collision", 0, 1, &v) != 0) {
         return -1;
     }
@@ -826,7 +838,7 @@ static int rd_trainer(rd_t *r, learn_pop_t *p)
         rd_double(r, "control_dt", 1e-4, 10, &e->control_dt) != 0 ||
         rd_double(r, "jitter_m", 0, 1e6, &e->jitter_m) != 0 ||
         rd_double(r, "jitter_deg", 0, 360, &e->jitter_deg) != 0 ||
-        rd_u32(r, "shaping", 0, 2, &v) != 0) {
+        rd_u32(r, "shaping", 0, 3, &v) != 0) {
         return -1;
     }
     e->shaping = (int)v;

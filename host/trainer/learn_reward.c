@@ -40,10 +40,11 @@ fx_q16_t learn_reward(const learn_def_t *def, const learn_outcome_t *x)
             r = grew >= def->reward.min_progress_m ? unit
                 : grew <= -(int64_t)def->reward.min_progress_m ? -unit : 0;
         } else if (def->base == NAV_BG) {
-            if (r > 0 && x->travel_m > 0) {
+            int64_t per = def->shaping == LEARN_SHAPING_VMG ? x->reach_m : x->travel_m;
+            if (r > 0 && per > 0) {
                 int64_t gain = (int64_t)x->o.goal_dist_before_m - x->o.goal_dist_after_m;
-                gain = gain > x->travel_m ? x->travel_m : gain;
-                r = (fx_q16_t)((int64_t)r * gain / x->travel_m);
+                gain = gain > per ? per : gain;
+                r = (fx_q16_t)((int64_t)r * gain / per);
             }
             int64_t b0 = x->bearing_before_deg < 0 ? -(int64_t)x->bearing_before_deg
                                                    : x->bearing_before_deg;
@@ -63,7 +64,7 @@ fx_q16_t learn_reward(const learn_def_t *def, const learn_outcome_t *x)
                 r = unit;
             }
         }
-        if (def->shaping >= 2 && !(x->near_after_m != NAV_NO_ECHO && x->near_after_m < def->danger_m)) {
+        if (def->shaping == LEARN_SHAPING_CENTRED && !(x->near_after_m != NAV_NO_ECHO && x->near_after_m < def->danger_m)) {
             r = (fx_q16_t)(2 * (int64_t)r - unit); /* centred: a step that misses costs */
         }
     }

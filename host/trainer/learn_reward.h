@@ -18,6 +18,8 @@ typedef struct {
     fx_q16_t bearing_before_deg; /* BG: the goal's bearing from the heading, before the step */
     fx_q16_t bearing_after_deg;  /* and after it (degrees, (-180, 180]) */
     fx_q16_t travel_m;           /* how far the robot moved over the step */
+    fx_q16_t reach_m;            /* how far it could: the base's top LinVel times the
+                                    control period */
     fx_q16_t front_m;            /* the front group's reading after the step */
 } learn_outcome_t;
 
@@ -32,12 +34,17 @@ typedef struct {
  *     goal's bearing turning towards ahead by at least
  *     LEARN_TURN_PROGRESS_DEG earns goal_reward (turning towards the goal is
  *     getting towards it, when the goal is beside or behind): the larger;
+ *     with shaping 3 (vmg) the progress is scaled by (d_before - d_after) /
+ *     reach instead: the velocity made good as a share of the top speed, so
+ *     that of two rules that both head for the goal the faster earns more,
+ *     and a robot that circles or weaves earns less than one that drives
+ *     straight at it;
  * (3) BL/BR, otherwise: lcs_reward's wall_reward only with the front clear
  *     (front reading at least wall_near_m: heading into a wall puts it in
  *     the side group's band too), and out of the band, moving forward at
  *     forward_min or more with the front clear and getting closer to the
  *     band by at least min_progress_m earns wall_reward;
- * (4) with shaping 2 (centred), outside the danger zone the reward r in
+ * (4) with shaping 2 (centred) only, outside the danger zone the reward r in
  *     [0, unit] becomes 2r - unit: a step that misses costs what a good one
  *     earns, so that a rule that rarely earns loses its niche.
  * Plus the speed term; 0 after a collision. */

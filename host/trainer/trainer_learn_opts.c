@@ -21,7 +21,7 @@
 enum {
     O_BASE, O_WORLD, O_ROBOT, O_SCRATCH, O_SEED, O_TIME, O_JITTER, O_SPEED, O_NO_SHAPING,
     O_DANGER, O_BAND, O_MIN_PROGRESS, O_FORWARD, O_K, O_SEED_COPIES, O_S0, O_FBID, O_SIGMA,
-    O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM, O_PMR, O_REPLACE, O_NO_GA_COLL,
+    O_NOISE, O_TAX, O_PAYMENT, O_NGEN, O_OFFSPRING, O_PX, O_PM, O_PMR, O_REPLACE, O_GA_PARENTS, O_NO_GA_COLL,
     O_NO_PROGRESS, O_MARGIN, O_RUNS, O_KEEP, O_CHECK_EVERY, O_CHECK_EPISODES, O_CHECK,
     O_KEEP_LAST, O_SHAPING, O_DISCOUNT, O_LEARNER, O_COMBINE,
     /* the rest */
@@ -35,11 +35,16 @@ enum {
 static const optab_choice_t learners[] = {{"paper", 0}, {"td", 1}, {NULL, 0}};
 static const optab_choice_t checks[] = {
     {"train", LEARN_CHECK_TRAIN}, {"val", LEARN_CHECK_VAL}, {"suite", LEARN_CHECK_SUITE}, {NULL, 0}};
-static const optab_choice_t shapings[] = {{"none", 0}, {"shaped", 1}, {"centred", 2}, {NULL, 0}};
+static const optab_choice_t shapings[] = {{"none", LEARN_SHAPING_NONE},
+                                          {"shaped", LEARN_SHAPING_SHAPED},
+                                          {"centred", LEARN_SHAPING_CENTRED},
+                                          {"vmg", LEARN_SHAPING_VMG},
+                                          {NULL, 0}};
 static const optab_choice_t payments[] = {
     {"match_set", LCS_PAY_MATCH_SET}, {"none", LCS_PAY_NONE}, {"bucket", LCS_PAY_BUCKET}, {NULL, 0}};
 static const optab_choice_t replaces[] = {
     {"niche", LCS_REPLACE_NICHE}, {"global", LCS_REPLACE_GLOBAL}, {NULL, 0}};
+static const optab_choice_t ga_scopes[] = {{"all", LCS_GA_ALL}, {"fired", LCS_GA_FIRED}, {NULL, 0}};
 static const optab_choice_t combines[] = {{"best", 0}, {"vote", 1}, {NULL, 0}};
 
 /* ---- values that need more than a kind --------------------------------- */
@@ -178,7 +183,7 @@ static const optab_row_t rows[] = {
     {"speed-weight", 0, O_SPEED, OPTAB_Q16, "W", F(d.reward.speed_weight), .lo = -100, .hi = 100,
      .flags = RUN, .help = "+ W * v (m/s) per step (0)"},
     {"shaping", 0, O_SHAPING, OPTAB_CHOICE, F(d.shaping), .choices = shapings, .flags = RUN,
-     .help = "the trainer's reward shaping (shaped)"},
+     .help = "the trainer's reward shaping (shaped; vmg: BG's progress against the top speed)"},
     {"no-shaping", 0, O_NO_SHAPING, OPTAB_FLAG, F(d.shaping), .value = 0, .flags = RUN,
      .help = "the same as --shaping none: lcs_reward alone"},
     {"danger", 0, O_DANGER, OPTAB_Q16, "M", F(d.danger_m), .lo = 0, .hi = 100, .flags = RUN,
@@ -232,6 +237,9 @@ static const optab_row_t rows[] = {
      .flags = RUN, .help = "after a collision or no progress (0.3)"},
     {"replace", 0, O_REPLACE, OPTAB_CHOICE, F(d.lcs.replace), .choices = replaces, .flags = RUN,
      .help = "(niche)"},
+    {"ga-parents", 0, O_GA_PARENTS, OPTAB_CHOICE, F(d.lcs.ga_scope), .choices = ga_scopes,
+     .flags = RUN,
+     .help = "all (the paper) or fired: from the step's match sets, crossed in the message (all)"},
     {"no-ga-after-collision", 0, O_NO_GA_COLL, OPTAB_FLAG, F(d.lcs.ga_after_collision),
      .value = 0, .flags = RUN},
     {"no-progress", 0, O_NO_PROGRESS, OPTAB_COUNT, "N", F(d.lcs.no_progress_steps),

@@ -341,13 +341,75 @@ static void test_ga_run_rates(void **state)
     }
 }
 
+/* LCS_GA_FIRED: the GA's parents come from the antecedent that fired and,
+ * without mutation (which can move an antecedent's term), its offspring
+ * stay in it (the cut in the message), so every other antecedent's
+ * classifiers are untouched; LCS_GA_ALL (the paper) breeds from the whole
+ * population and changes others. */
+static void test_ga_fired_stays_in_niche(void **state)
+{
+    (void)state;
+    static lcs_classifier_t before[243];
+    static uint8_t rin[81 * 4], rout[81 * 2];
+    static fz_work_t w;
+    for (int scope = LCS_GA_ALL; scope <= LCS_GA_FIRED; scope++) {
+        lcs_t s;
+        lcs_table_t t;
+        lcs_def_t d = lcs_default_def();
+        d.ga_scope = (lcs_ga_scope_t)scope;
+        d.n_gen = 1;
+        d.ga_offspring = 8;
+        d.p_mutation = 0;
+        d.p_mutation_raised = 0;
+        assert_int_equal(lcs_init(&s, &d, &nav_default_BG, NULL, pop, 2048), LCS_OK);
+        assert_int_equal(lcs_table_init(&s, &t, rin, rout, FZ_MAX_RULES), LCS_OK);
+        uint32_t cond = lcs_cond_of_index(&s, 40);
+        int changed_outside = 0, offspring_inside = 0;
+        for (int k = 0; k < 50; k++) {
+            memcpy(before, s.pop, sizeof before);
+            lcs_crisp_work(&s, cond, &w);
+            lcs_feedback_t fb = {FX_Q16_ONE, 0, 1, FX_Q16_INT(2)};
+            assert_int_equal(lcs_auction(&s, &t), LCS_OK);
+            assert_int_equal(lcs_reinforce(&s, &w, &fb), LCS_OK);
+            assert_int_equal(s.last.ga, 1);
+            assert_int_equal(lcs_check(&s), LCS_OK); /* flags clear, sorted, covered */
+            for (int i = 0; i < s.size; i++) {
+                if (s.pop[i].cond == cond) {
+                    offspring_inside += s.pop[i].msg != before[i].msg;
+                } else {
+                    /* the tax changes every strength: compare the strings */
+                    changed_outside += s.pop[i].cond != before[i].cond ||
+                                       s.pop[i].msg != before[i].msg;
+                }
+            }
+        }
+        /* Parents of two antecedents: crossed, the children keep theirs only
+         * with the cut in the message. */
+        lcs_classifier_t a = s.pop[0], b = s.pop[s.size - 1u], c1, c2;
+        int moved = 0;
+        s.def.p_crossover = FX_Q16_ONE;
+        for (int k = 0; k < 200; k++) {
+            assert_int_equal(lcs_crossover(&s, &a, &b, &c1, &c2), 1);
+            moved += c1.cond != a.cond || c2.cond != b.cond;
+        }
+        if (scope == LCS_GA_FIRED) {
+            assert_int_equal(moved, 0);
+            assert_int_equal(changed_outside, 0);
+            assert_true(offspring_inside > 0);
+        } else {
+            assert_true(moved > 0);
+            assert_true(changed_outside > 0);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_roulette_chi2),     cmocka_unit_test(test_crossover_rate),
         cmocka_unit_test(test_mutation_rate),     cmocka_unit_test(test_ga_validity),
         cmocka_unit_test(test_global_keeps_last), cmocka_unit_test(test_niche_offspring_strength),
-        cmocka_unit_test(test_ga_run_rates),
+        cmocka_unit_test(test_ga_run_rates),      cmocka_unit_test(test_ga_fired_stays_in_niche),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

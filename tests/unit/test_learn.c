@@ -71,6 +71,26 @@ static void test_reward_shaping_bg(void **state)
     assert_int_equal(learn_reward(&d, &x), FX_Q16_ONE);
     x.bearing_after_deg = Q(-94);
     assert_int_equal(learn_reward(&d, &x), 0);
+    /* vmg: against the top speed's reach, not the step's own travel: half
+     * the top speed straight at the goal earns half, at 60 degrees a
+     * quarter; the turn on the spot still earns the whole reward. */
+    d.shaping = LEARN_SHAPING_VMG;
+    x = outcome(5.0, 4.97, 0.03, -1, -1);
+    x.reach_m = Q(0.06);
+    assert_near(dbl(learn_reward(&d, &x)), 0.5, 1e-3);
+    x = outcome(5.0, 5.0 - 0.015, 0.03, -1, -1);
+    x.reach_m = Q(0.06);
+    assert_near(dbl(learn_reward(&d, &x)), 0.25, 1e-3);
+    x = outcome(5.0, 4.94, 0.06, -1, -1);
+    x.reach_m = Q(0.06);
+    assert_int_equal(learn_reward(&d, &x), FX_Q16_ONE);
+    x = outcome(5.0, 5.0, 0.0, 2.0, 2.0);
+    x.reach_m = Q(0.06);
+    x.bearing_before_deg = Q(-90);
+    x.bearing_after_deg = Q(-86);
+    assert_int_equal(learn_reward(&d, &x), FX_Q16_ONE);
+    x.bearing_after_deg = Q(-94);
+    assert_int_equal(learn_reward(&d, &x), 0); /* not centred */
     /* Centred: a step that misses costs as much. */
     d.shaping = 2;
     assert_int_equal(learn_reward(&d, &x), -FX_Q16_ONE);

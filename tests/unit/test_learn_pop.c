@@ -73,6 +73,10 @@ static void test_round_trip(void **state)
     }
 }
 
+/* `replace niche fired` reads as the niche GA and is written back so;
+ * a file without the word (as written before it existed) is the paper's. */
+static void test_ga_parents_line(void **state);
+
 /* The text with line n (1-based) replaced by repl (NULL: removed). */
 static char *edit_line(const char *text, int n, const char *repl)
 {
@@ -144,6 +148,9 @@ static void test_bad_lines(void **state)
         {"f_bid", "f_bid 0", 0, "f_bid 0: expected 1 to"},
         {"life_tax", NULL, 0, "expected 'life_tax N'"},
         {"payment", "payment some", 0, "expected match_set, none or bucket GAMMA"},
+        {"replace", "replace nowhere", 0, "expected niche or global, then optionally fired"},
+        {"replace", "replace niche all", 0, "replace 'niche all': expected niche or global"},
+        {"replace", "replace global fired x", 0, "expected niche or global"},
         {"p_mutation ", "p_mutation 1.5", 0, "expected a number from 0 to 1"},
         {"rng", "rng 12345", 0, "expected 16 hexadecimal digits"},
         /* numbers are host/io/num.h's: the whole word, digits only */
@@ -185,6 +192,28 @@ static void test_bad_lines(void **state)
         assert_true(strncmp(err, "t.pop:", 6) == 0);
         free(t);
     }
+}
+
+static void test_ga_parents_line(void **state)
+{
+    (void)state;
+    learn_pop_t p;
+    char err[RB_ERR_MAX];
+    assert_int_equal(learn_pop_parse("x.pop", good, &p, err, sizeof err), 0);
+    assert_int_equal(p.def.lcs.ga_scope, LCS_GA_ALL);
+    assert_int_equal(p.def.lcs.replace, LCS_REPLACE_NICHE);
+    learn_pop_free(&p);
+    char *t = edit_line(good, line_of(good, "replace"), "replace global fired");
+    if (learn_pop_parse("x.pop", t, &p, err, sizeof err) != 0) {
+        fail_msg("%s", err);
+    }
+    assert_int_equal(p.def.lcs.ga_scope, LCS_GA_FIRED);
+    assert_int_equal(p.def.lcs.replace, LCS_REPLACE_GLOBAL);
+    char *again = write_back(&p);
+    assert_string_equal(again, t);
+    free(again);
+    learn_pop_free(&p);
+    free(t);
 }
 
 /* A population that does not fit the run is refused by learn_resume. */
@@ -243,6 +272,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_bad_lines),
+        cmocka_unit_test(test_ga_parents_line),
         cmocka_unit_test(test_resume_checks),
         cmocka_unit_test(test_save_atomic),
     };
