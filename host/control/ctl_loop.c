@@ -38,6 +38,22 @@ static ctl_result_t ctl_finish(hal_t *hal, ctl_report_t *rep, ctl_result_t r, do
     return r;
 }
 
+/* One progress line, over the last one (\r). */
+static void ctl_progress(const ctl_opts_t *opts, const hal_frame *frame, const nav_command_t *cmd,
+                         double v, double elapsed)
+{
+    /* From the pose, not cmd->goal_dist: a step that a bumper cut
+     * short never measured the goal (it would read 0 at start). */
+    double goal_m = hypot(opts->goal_x - frame->x, opts->goal_y - frame->y);
+    char status[64];
+    fprintf(opts->progress,
+            "\rt %6.1f s  pose (%6.2f, %6.2f, %4.0f deg)  goal %5.2f m  base %s  v %4.2f  w %5.1f  %-40s",
+            elapsed, frame->x, frame->y, frame->theta * 180.0 / M_PI,
+            goal_m, cmd->base == NAV_BG ? "BG" : cmd->base == NAV_BL ? "BL" : "BR",
+            v, (double)cmd->w_deg / 65536.0, ctl_status_str(cmd, status, sizeof status));
+    fflush(opts->progress);
+}
+
 ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, ctl_report_t *rep)
 {
     memset(rep, 0, sizeof *rep);
@@ -139,16 +155,7 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
         }
         if (!opts->quiet && opts->progress != NULL && now - last_progress >= 1.0) {
             last_progress = now;
-            /* From the pose, not cmd.goal_dist: a step that a bumper cut
-             * short never measured the goal (it would read 0 at start). */
-            double goal_m = hypot(opts->goal_x - frame.x, opts->goal_y - frame.y);
-            char status[64];
-            fprintf(opts->progress,
-                    "\rt %6.1f s  pose (%6.2f, %6.2f, %4.0f deg)  goal %5.2f m  base %s  v %4.2f  w %5.1f  %-40s",
-                    now - t0, frame.x, frame.y, frame.theta * 180.0 / M_PI,
-                    goal_m, cmd.base == NAV_BG ? "BG" : cmd.base == NAV_BL ? "BL" : "BR",
-                    out.v, (double)cmd.w_deg / 65536.0, ctl_status_str(&cmd, status, sizeof status));
-            fflush(opts->progress);
+            ctl_progress(opts, &frame, &cmd, out.v, now - t0);
         }
         if (opts->time_limit > 0 && now - t0 >= opts->time_limit) {
             return ctl_finish(hal, rep, CTL_TIMED_OUT, t0);
