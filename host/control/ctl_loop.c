@@ -54,22 +54,35 @@ static void ctl_progress(const ctl_opts_t *opts, const hal_frame *frame, const n
     fflush(opts->progress);
 }
 
+/* The robot's description and a controller aimed at the goal; 0 (the
+ * robot stopped, rep filled in) when either cannot be had. */
+static int ctl_start(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, nav_ctrl_t *ctrl,
+                     hal_robot_desc *robot, ctl_report_t *rep)
+{
+    if (hal_describe(hal, robot) != HAL_OK) {
+        snprintf(rep->error, sizeof rep->error, "describe: %s", hal_error(hal));
+        (void)ctl_finish(hal, rep, CTL_LINK_LOST, hal_now(hal));
+        return 0;
+    }
+    nav_status_code_t ns = nav_init(ctrl, def);
+    if (ns != NAV_OK) {
+        snprintf(rep->error, sizeof rep->error, "controller: %s", nav_status_code_str(ns));
+        (void)ctl_finish(hal, rep, CTL_BAD_ROBOT, hal_now(hal));
+        return 0;
+    }
+    nav_set_goal(ctrl, hal_to_q16(opts->goal_x), hal_to_q16(opts->goal_y));
+    return 1;
+}
+
 ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, ctl_report_t *rep)
 {
     memset(rep, 0, sizeof *rep);
     nav_ctrl_t ctrl_storage;
     nav_ctrl_t *ctrl = &ctrl_storage;
     hal_robot_desc robot;
-    if (hal_describe(hal, &robot) != HAL_OK) {
-        snprintf(rep->error, sizeof rep->error, "describe: %s", hal_error(hal));
-        return ctl_finish(hal, rep, CTL_LINK_LOST, hal_now(hal));
+    if (!ctl_start(hal, def, opts, ctrl, &robot, rep)) {
+        return rep->result;
     }
-    nav_status_code_t ns = nav_init(ctrl, def);
-    if (ns != NAV_OK) {
-        snprintf(rep->error, sizeof rep->error, "controller: %s", nav_status_code_str(ns));
-        return ctl_finish(hal, rep, CTL_BAD_ROBOT, hal_now(hal));
-    }
-    nav_set_goal(ctrl, hal_to_q16(opts->goal_x), hal_to_q16(opts->goal_y));
 
     const double period = 1.0 / (opts->rate_hz > 0 ? opts->rate_hz : 10.0);
     const double t0 = hal_now(hal);
