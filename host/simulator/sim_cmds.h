@@ -26,4 +26,9 @@ int sim_cmd_run(int argc, char **argv);         /* sim_cmd_run.c */
  * 'OPT'", then usage, on stderr; returns SIM_EXIT_USAGE (sim_opt.c). */
 int sim_opt_bad(const char *prog, int c, char **argv, const char *usage);
 
+/* 1 when -h or --help is anywhere in argv[1..]: for `sim --p2os` and `sim
+ * --labmate`, whose robot option would otherwise take `sim --p2os --help`'s
+ * --help as its value, and which print their help whatever else is there. */
+int sim_opt_help(int argc, char **argv);
+
 #endif /* SIM_CMDS_H */

@@ -1,6 +1,8 @@
-/* sim_opt.c: the message of a ./sim subcommand's getopt_long error
- * (sim_cmds.h): every subcommand parses with optstring ":..." and
- * opterr = 0, so that the message names the subcommand, not argv[0]. */
+/* sim_opt.c: what every ./sim subcommand's getopt_long parser shares
+ * (sim_cmds.h): the message of its errors (every subcommand parses with
+ * optstring ":..." and opterr = 0, so that the message names the
+ * subcommand, not argv[0]), and the search for --help of the two
+ * emulators. */
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
@@ -20,4 +22,14 @@ int sim_opt_bad(const char *prog, int c, char **argv, const char *usage)
         fprintf(stderr, "%s: unknown option '%s'\n%s", prog, opt, usage);
     }
     return SIM_EXIT_USAGE;
+}
+
+int sim_opt_help(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+            return 1;
+        }
+    }
+    return 0;
 }
