@@ -4,6 +4,7 @@
  * fgctl drives it with `fgctl --hal labmate slcan:/dev/pts/N --goal X,Y`.
  */
 #include <errno.h>
+#include <getopt.h>
 #include <inttypes.h>
 #include <math.h>
 #include <poll.h>
@@ -14,6 +15,8 @@
 #include <unistd.h>
 
 #include "hal/labmate/lm_slcan.h"
+#include "host/io/hio_signal.h"
+#include "host/io/num.h"
 #include "host/simulator/sim.h"
 #include "host/simulator/sim_cmds.h"
 #include "host/simulator/sim_emu.h"
@@ -36,45 +39,42 @@ static void on_usr(int sig)
     }
 }
 
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "usage: sim --world FILE|NAME --labmate ROBOT [--seed S] [--link PATH]\n"
-            "           [--time-limit S] [--goal-tol M] [--inject NOISE[,NOISE]]\n"
-            "           [--refuse-f N] [--quiet]\n"
-            "\n"
-            "Emulates the Labmate ROBOT of the world on its CAN bus (docs/labmate-can.md)\n"
-            "behind an SLCAN (Lawicel) USB-CAN adapter on a pseudo-terminal, in real time:\n"
-            "the drive (node 2), sonar (node 3) and IR/bumper (node 5) controllers with\n"
-            "their heartbeats, odometry and sensor frames; wheel commands from the PC are\n"
-            "applied; the drive stops when the PC's heartbeat is lost for 0.5 s. Prints\n"
-            "\"labmate: ROBOT on /dev/pts/N ...\"; drive it with\n"
-            "  fgctl --hal labmate slcan:/dev/pts/N --goal X,Y\n"
-            "(goals relative to the robot's start pose: the PC's pose is odometry).\n"
-            "\n"
-            "  --world FILE|NAME  the world (a file, or a built-in world: sim --list-worlds)\n"
-            "  --labmate ROBOT    the robot to emulate (its model must be labmate)\n"
-            "  --seed S           the simulation's seed (1)\n"
-            "  --link PATH        also make PATH a symbolic link to the pty\n"
-            "  --time-limit S     exit after S simulated seconds (default: run until a signal)\n"
-            "  --goal-tol M       \"at goal\" within M metres of the world's goal (0.3)\n"
-            "  --inject NOISE     line noise the adapter adds, for tests: forged-lf (every\n"
-            "                     0.25 s \"t12 LF t70217F CR\", a forged heartbeat behind a\n"
-            "                     LF), extra-status (an extra F20 after every F answer and\n"
-            "                     one 0.1 s later, unprompted), bumper (the front bumper\n"
-            "                     reads pressed)\n"
-            "  --refuse-f N       refuse (BEL) the first N F commands\n"
-            "  --quiet            no event lines on stderr\n"
-            "  -h, --help         this text\n"
-            "\n"
-            "Signals: SIGTERM or SIGINT ends the run and prints\n"
-            "  labmate: ROBOT collisions N at goal yes|no\n"
-            "SIGUSR1 toggles dropping the drive's heartbeat (it keeps driving); SIGUSR2\n"
-            "toggles the adapter's error-passive flag (F answers 0x24).\n"
-            "\n"
-            "Exit codes: 0 ended by a signal or the time limit, 1 bad input (the world, a\n"
-            "robot that is not a labmate), 2 usage, 3 the pseudo-terminal failed.\n");
-}
+static const char *lm_usage =
+    "usage: sim --world FILE|NAME --labmate ROBOT [--seed S] [--link PATH]\n"
+    "           [--time-limit S] [--goal-tol M] [--inject NOISE[,NOISE]]\n"
+    "           [--refuse-f N] [--quiet]\n"
+    "\n"
+    "Emulates the Labmate ROBOT of the world on its CAN bus (docs/labmate-can.md)\n"
+    "behind an SLCAN (Lawicel) USB-CAN adapter on a pseudo-terminal, in real time:\n"
+    "the drive (node 2), sonar (node 3) and IR/bumper (node 5) controllers with\n"
+    "their heartbeats, odometry and sensor frames; wheel commands from the PC are\n"
+    "applied; the drive stops when the PC's heartbeat is lost for 0.5 s. Prints\n"
+    "\"labmate: ROBOT on /dev/pts/N ...\"; drive it with\n"
+    "  fgctl --hal labmate slcan:/dev/pts/N --goal X,Y\n"
+    "(goals relative to the robot's start pose: the PC's pose is odometry).\n"
+    "\n"
+    "  --world FILE|NAME  the world (a file, or a built-in world: sim --list-worlds)\n"
+    "  --labmate ROBOT    the robot to emulate (its model must be labmate)\n"
+    "  --seed S           the simulation's seed (1)\n"
+    "  --link PATH        also make PATH a symbolic link to the pty\n"
+    "  --time-limit S     exit after S simulated seconds (default: run until a signal)\n"
+    "  --goal-tol M       \"at goal\" within M metres of the world's goal (0.3)\n"
+    "  --inject NOISE     line noise the adapter adds, for tests: forged-lf (every\n"
+    "                     0.25 s \"t12 LF t70217F CR\", a forged heartbeat behind a\n"
+    "                     LF), extra-status (an extra F20 after every F answer and\n"
+    "                     one 0.1 s later, unprompted), bumper (the front bumper\n"
+    "                     reads pressed)\n"
+    "  --refuse-f N       refuse (BEL) the first N F commands\n"
+    "  --quiet            no event lines on stderr\n"
+    "  -h, --help         this text\n"
+    "\n"
+    "Signals: SIGTERM or SIGINT ends the run and prints\n"
+    "  labmate: ROBOT collisions N at goal yes|no\n"
+    "SIGUSR1 toggles dropping the drive's heartbeat (it keeps driving); SIGUSR2\n"
+    "toggles the adapter's error-passive flag (F answers 0x24).\n"
+    "\n"
+    "Exit codes: 0 ended by a signal or the time limit, 1 bad input (the world, a\n"
+    "robot that is not a labmate), 2 usage, 3 the pseudo-terminal failed.\n";
 
 static void log_line(void *user, double t, const char *msg)
 {
@@ -108,17 +108,6 @@ static int parse_inject(const char *v, unsigned *bits)
             p++;
         }
     }
-    return 0;
-}
-
-static int parse_num(const char *s, double lo, double hi, double *out)
-{
-    char *end;
-    double v = strtod(s, &end);
-    if (end == s || *end || !(v >= lo && v <= hi)) {
-        return -1;
-    }
-    *out = v;
     return 0;
 }
 
@@ -213,158 +202,120 @@ static void lm_late(void *user, double by)
     }
 }
 
-int sim_cmd_labmate(int argc, char **argv)
+/* The command line, with its defaults. */
+typedef struct {
+    const char *world, *robot, *link;
+    uint64_t seed;
+    double time_limit, goal_tol;
+    int quiet;
+    unsigned inject;
+    int refuse_f;
+} lm_args;
+
+static lm_args lm_default_args(void)
 {
-    const char *world_arg = NULL, *robot = NULL, *link = NULL;
-    uint64_t seed = 1;
-    double time_limit = 0, goal_tol = 0.3;
-    int quiet = 0;
-    unsigned inject = 0;
-    double refuse_f = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return SIM_EXIT_OK;
-        }
-    }
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "--quiet") == 0) {
-            quiet = 1;
-            continue;
-        } else if (a[0] != '-' && !robot && i == 1) {
-            robot = a; /* `sim --labmate ROBOT ...`: the table passed its name as argv[0] */
-            continue;
-        }
-        if (!v) {
-            fprintf(stderr, "sim: labmate: '%s' needs a value or is unknown\n", a);
-            usage(stderr);
-            return SIM_EXIT_USAGE;
-        }
-        double d;
-        if (strcmp(a, "--world") == 0) {
-            world_arg = v;
-        } else if (strcmp(a, "--labmate") == 0) {
-            robot = v;
-        } else if (strcmp(a, "--link") == 0) {
-            link = v;
-        } else if (strcmp(a, "--seed") == 0) {
-            char *end;
-            errno = 0;
-            unsigned long long s = strtoull(v, &end, 0);
-            if (end == v || *end || errno || v[0] == '-') {
-                fprintf(stderr, "sim: labmate: --seed '%s' is not an unsigned integer\n", v);
-                return SIM_EXIT_USAGE;
-            }
-            seed = s;
-        } else if (strcmp(a, "--time-limit") == 0) {
-            if (parse_num(v, 0, 1e7, &d) != 0) {
-                fprintf(stderr, "sim: labmate: --time-limit '%s' is not seconds >= 0\n", v);
-                return SIM_EXIT_USAGE;
-            }
-            time_limit = d;
-        } else if (strcmp(a, "--inject") == 0) {
-            if (parse_inject(v, &inject) != 0) {
+    lm_args a = {.seed = 1, .goal_tol = 0.3};
+    return a;
+}
+
+/* The options into *a: 0, or the exit code (the message on stderr). */
+static int lm_args_parse(int argc, char **argv, lm_args *a)
+{
+    enum { O_WORLD = 256, O_LABMATE, O_LINK, O_SEED, O_TLIMIT, O_INJECT, O_REFUSE_F, O_GOAL_TOL,
+           O_QUIET };
+    static const struct option opts[] = {
+        {"world", required_argument, NULL, O_WORLD},
+        {"labmate", required_argument, NULL, O_LABMATE},
+        {"link", required_argument, NULL, O_LINK},
+        {"seed", required_argument, NULL, O_SEED},
+        {"time-limit", required_argument, NULL, O_TLIMIT},
+        {"inject", required_argument, NULL, O_INJECT},
+        {"refuse-f", required_argument, NULL, O_REFUSE_F},
+        {"goal-tol", required_argument, NULL, O_GOAL_TOL},
+        {"quiet", no_argument, NULL, O_QUIET},
+        {NULL, 0, NULL, 0},
+    };
+    static const char *prog = "sim: labmate";
+    optind = 1;
+    opterr = 0;
+    int bad = 0;
+    for (int c; !bad && (c = getopt_long(argc, argv, ":", opts, NULL)) != -1;) {
+        switch (c) {
+        case O_WORLD: a->world = optarg; break;
+        case O_LABMATE: a->robot = optarg; break;
+        case O_LINK: a->link = optarg; break;
+        case O_QUIET: a->quiet = 1; break;
+        case O_SEED:
+            bad = num_opt_u64(prog, "--seed", optarg, 0, UINT64_MAX, "an unsigned integer",
+                              &a->seed);
+            break;
+        case O_TLIMIT:
+            bad = num_opt_double(prog, "--time-limit", optarg, 0, 1e7, "seconds, 0..1e7",
+                                 &a->time_limit);
+            break;
+        case O_INJECT:
+            if (parse_inject(optarg, &a->inject) != 0) {
                 fprintf(stderr, "sim: labmate: --inject '%s': expected forged-lf, extra-status "
-                                "or bumper, comma-separated\n", v);
+                                "or bumper, comma-separated\n", optarg);
                 return SIM_EXIT_USAGE;
             }
-        } else if (strcmp(a, "--refuse-f") == 0) {
-            if (parse_num(v, 0, 1e6, &refuse_f) != 0 || refuse_f != floor(refuse_f)) {
-                fprintf(stderr, "sim: labmate: --refuse-f '%s' is not a count >= 0\n", v);
-                return SIM_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--goal-tol") == 0) {
-            if (parse_num(v, 0.01, 100, &d) != 0) {
-                fprintf(stderr, "sim: labmate: --goal-tol '%s' is not metres in 0.01..100\n", v);
-                return SIM_EXIT_USAGE;
-            }
-            goal_tol = d;
-        } else {
-            fprintf(stderr, "sim: labmate: unknown option '%s'\n", a);
-            usage(stderr);
-            return SIM_EXIT_USAGE;
+            break;
+        case O_REFUSE_F:
+            bad = num_opt_int(prog, "--refuse-f", optarg, 0, 1000000, "a count, 0..1000000",
+                              &a->refuse_f);
+            break;
+        case O_GOAL_TOL:
+            bad = num_opt_double(prog, "--goal-tol", optarg, 0.01, 100, "metres in 0.01..100",
+                                 &a->goal_tol);
+            break;
+        default: return sim_opt_bad(prog, c, argv, lm_usage);
         }
-        i++;
     }
-    if (!world_arg || !robot) {
-        fprintf(stderr, "sim: labmate: needs --world and --labmate ROBOT\n");
-        usage(stderr);
+    if (bad) {
         return SIM_EXIT_USAGE;
     }
-    world_t w;
-    char err[WORLD_ERR_MAX];
-    if (world_load_arg(&w, world_arg, err, sizeof err) != 0) {
-        fprintf(stderr, "%s\n", err);
-        return SIM_EXIT_INPUT;
+    if (optind < argc) {
+        fprintf(stderr, "sim: labmate: unexpected '%s'\n%s", argv[optind], lm_usage);
+        return SIM_EXIT_USAGE;
     }
-    sim_t *s = sim_create(&w, seed, NULL);
-    if (!s) {
-        fprintf(stderr, "sim: labmate: cannot create the simulation (out of memory)\n");
-        world_free(&w);
-        return SIM_EXIT_INPUT;
+    if (!a->world || !a->robot) {
+        fprintf(stderr, "sim: labmate: needs --world and --labmate ROBOT\n%s", lm_usage);
+        return SIM_EXIT_USAGE;
     }
-    int ri = sim_robot_index(s, robot);
-    if (ri < 0) {
-        fprintf(stderr, "sim: labmate: world %s has no robot '%s'\n", w.name, robot);
-        sim_destroy(s);
-        world_free(&w);
-        return SIM_EXIT_INPUT;
-    }
-    sim_labmate *m = sim_labmate_create(s, ri, NULL, seed, err, sizeof err);
-    if (!m) {
-        fprintf(stderr, "sim: labmate: %s\n", err);
-        sim_destroy(s);
-        world_free(&w);
-        return SIM_EXIT_INPUT;
-    }
-    if (!quiet) {
-        sim_labmate_set_log(m, log_line, NULL);
-    }
-    sim_labmate_set_faults(m, inject);
-    sim_labmate_refuse_f(m, (unsigned)refuse_f);
+    return 0;
+}
 
-    sim_emu_pty pty;
-    if (sim_emu_pty_open(&pty, 1, err, sizeof err) != 0) {
-        fprintf(stderr, "sim: labmate: %s\n", err);
-        sim_labmate_destroy(m);
-        sim_destroy(s);
-        world_free(&w);
-        return SIM_EXIT_IO;
+/* --link: PATH made a symbolic link to the pty, atomically. 0, or -1 (said). */
+static int lm_link_make(const char *link, const char *pts)
+{
+    char link_tmp[4096];
+    snprintf(link_tmp, sizeof link_tmp, "%s.tmp%ld", link, (long)getpid());
+    if (symlink(pts, link_tmp) != 0 || rename(link_tmp, link) != 0) {
+        fprintf(stderr, "sim: labmate: --link %s: %s\n", link, strerror(errno));
+        unlink(link_tmp);
+        return -1;
     }
-    const char *pts = pty.path;
-    char link_tmp[4096] = "";
-    if (link) {
-        snprintf(link_tmp, sizeof link_tmp, "%s.tmp%ld", link, (long)getpid());
-        if (symlink(pts, link_tmp) != 0 || rename(link_tmp, link) != 0) {
-            fprintf(stderr, "sim: labmate: --link %s: %s\n", link, strerror(errno));
-            unlink(link_tmp);
-            sim_emu_pty_close(&pty);
-            sim_labmate_destroy(m);
-            sim_destroy(s);
-            world_free(&w);
-            return SIM_EXIT_IO;
-        }
-    }
+    return 0;
+}
 
+/* SIGINT, SIGTERM end the run; SIGUSR1, SIGUSR2 toggle faults (toggle_faults). */
+static void lm_signals(void)
+{
+    hio_on_stop(on_quit);
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sigemptyset(&sa.sa_mask);
-    sa.sa_handler = on_quit;
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGINT, &sa, NULL);
     sa.sa_handler = on_usr;
     sigaction(SIGUSR1, &sa, NULL);
     sigaction(SIGUSR2, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
+}
 
-    const world_robot *wr = sim_robot(s, ri);
-    printf("labmate: %s on %s (SLCAN adapter, CAN %u kbit/s; world %s, goal %.2f %.2f)\n",
-           wr->name, pts, (unsigned)(lm_sl_bitrate(6) / 1000), w.name, wr->goal_x, wr->goal_y);
-    fflush(stdout);
-
-    lm_run r = {s, m, pty.master, quiet, time_limit, 0};
+/* The emulator on the pty in real time until a signal or the time limit:
+ * the exit code. */
+static int lm_serve(sim_t *s, sim_labmate *m, int master, const lm_args *a)
+{
+    lm_run r = {s, m, master, a->quiet, a->time_limit, 0};
     sim_emu_loop loop = {
         .step = sim_labmate_default_def().step,
         .behind = 0.5,
@@ -374,14 +325,19 @@ int sim_cmd_labmate(int argc, char **argv)
         .tick = lm_tick,
         .late = lm_late,
     };
-    int rc = SIM_EXIT_OK;
     if (sim_emu_run(&loop, &r) != 0) {
         if (!r.failed) {
             fprintf(stderr, "sim: labmate: poll: %s\n", strerror(errno));
         }
-        rc = SIM_EXIT_IO;
+        return SIM_EXIT_IO;
     }
+    return SIM_EXIT_OK;
+}
 
+/* The two lines after the run: where the robot ended, and the verdict. */
+static void lm_summary(sim_t *s, sim_labmate *m, int ri, double goal_tol)
+{
+    const world_robot *wr = sim_robot(s, ri);
     sim_pose p = sim_truth_pose(s, ri);
     double v, om;
     sim_truth_speed(s, ri, &v, &om);
@@ -397,11 +353,85 @@ int sim_cmd_labmate(int argc, char **argv)
     printf("labmate: %s collisions %" PRIu32 " at goal %s\n", wr->name, sim_collisions(s, ri),
            gd <= goal_tol ? "yes" : "no");
     fflush(stdout);
-    if (link) {
-        unlink(link);
+}
+
+/* The robot's emulator on a pty (and --link), announced, run and summed
+ * up: the exit code. */
+static int lm_run_robot(sim_t *s, const world_t *w, int ri, const lm_args *a)
+{
+    char err[WORLD_ERR_MAX];
+    sim_labmate *m = sim_labmate_create(s, ri, NULL, a->seed, err, sizeof err);
+    if (!m) {
+        fprintf(stderr, "sim: labmate: %s\n", err);
+        return SIM_EXIT_INPUT;
+    }
+    if (!a->quiet) {
+        sim_labmate_set_log(m, log_line, NULL);
+    }
+    sim_labmate_set_faults(m, a->inject);
+    sim_labmate_refuse_f(m, (unsigned)a->refuse_f);
+    sim_emu_pty pty;
+    if (sim_emu_pty_open(&pty, 1, err, sizeof err) != 0) {
+        fprintf(stderr, "sim: labmate: %s\n", err);
+        sim_labmate_destroy(m);
+        return SIM_EXIT_IO;
+    }
+    if (a->link && lm_link_make(a->link, pty.path) != 0) {
+        sim_emu_pty_close(&pty);
+        sim_labmate_destroy(m);
+        return SIM_EXIT_IO;
+    }
+    lm_signals();
+    const world_robot *wr = sim_robot(s, ri);
+    printf("labmate: %s on %s (SLCAN adapter, CAN %u kbit/s; world %s, goal %.2f %.2f)\n",
+           wr->name, pty.path, (unsigned)(lm_sl_bitrate(6) / 1000), w->name, wr->goal_x,
+           wr->goal_y);
+    fflush(stdout);
+    int rc = lm_serve(s, m, pty.master, a);
+    lm_summary(s, m, ri, a->goal_tol);
+    if (a->link) {
+        unlink(a->link);
     }
     sim_emu_pty_close(&pty);
     sim_labmate_destroy(m);
+    return rc;
+}
+
+int sim_cmd_labmate(int argc, char **argv)
+{
+    if (sim_opt_help(argc, argv)) {
+        fputs(lm_usage, stdout);
+        return SIM_EXIT_OK;
+    }
+    lm_args a = lm_default_args();
+    if (argc > 1 && argv[1][0] != '-') {
+        a.robot = argv[1]; /* `sim labmate ROBOT ...` (--labmate overrides it) */
+        argc--;
+        argv++;
+    }
+    int rc = lm_args_parse(argc, argv, &a);
+    if (rc != 0) {
+        return rc;
+    }
+    world_t w;
+    char err[WORLD_ERR_MAX];
+    if (world_load_arg(&w, a.world, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return SIM_EXIT_INPUT;
+    }
+    sim_t *s = sim_create(&w, a.seed, NULL);
+    if (!s) {
+        fprintf(stderr, "sim: labmate: cannot create the simulation (out of memory)\n");
+        world_free(&w);
+        return SIM_EXIT_INPUT;
+    }
+    int ri = sim_robot_index(s, a.robot);
+    if (ri < 0) {
+        fprintf(stderr, "sim: labmate: world %s has no robot '%s'\n", w.name, a.robot);
+        rc = SIM_EXIT_INPUT;
+    } else {
+        rc = lm_run_robot(s, &w, ri, &a);
+    }
     sim_destroy(s);
     world_free(&w);
     return rc;
