@@ -655,6 +655,57 @@ static int opts_ok(const sim_serve_opts *o, char *err, size_t err_len)
     return 1;
 }
 
+/* The run's session id: the one asked for, or a random one. */
+static void set_session(sim_serve_t *s, const sim_serve_opts *o)
+{
+    if (o->session) {
+        snprintf(s->session, sizeof s->session, "%s", o->session);
+    } else {
+        uint64_t v = 0;
+        if (getrandom(&v, sizeof v, 0) != (ssize_t)sizeof v) {
+            v = (uint64_t)getpid() * 0x9E3779B97F4A7C15ull ^ (uint64_t)(hio_now() * 1e9);
+        }
+        snprintf(s->session, sizeof s->session, "s%012" PRIx64, (uint64_t)(v & 0xFFFFFFFFFFFFull));
+    }
+    s->o.session = s->session;
+}
+
+/* Every robot's channels, description and command subscription: 0, or -1
+ * with err (the caller destroys s). */
+static int robots_create(sim_serve_t *s, char *err, size_t err_len)
+{
+    s->n = sim_n_robots(s->sim);
+    s->r = calloc((size_t)s->n, sizeof *s->r);
+    if (s->r == NULL) {
+        snprintf(err, err_len, "out of memory");
+        return -1;
+    }
+    for (int i = 0; i < s->n; i++) {
+        robot_t *r = &s->r[i];
+        const world_robot *wr = sim_robot(s->sim, i);
+        r->owner = s;
+        r->index = i;
+        r->last_seq = -1;
+        r->goal_x = wr->goal_x;
+        r->goal_y = wr->goal_y;
+        r->t_reached = -1.0;
+        fgctl_msg_channel(r->ch_frame, sizeof r->ch_frame, "FRAME", wr->name);
+        fgctl_msg_channel(r->ch_desc, sizeof r->ch_desc, "DESC", wr->name);
+        fgctl_msg_channel(r->ch_cmd, sizeof r->ch_cmd, "CMD", wr->name);
+        if (fgctl_msg_desc_to(sim_robot_desc(s->sim, i), &r->desc) != HAL_OK) {
+            snprintf(err, err_len, "out of memory");
+            return -1;
+        }
+        r->desc.robot = (char *)wr->name;
+        r->sub = lcm_subscribe(s->lcm, r->ch_cmd, on_cmd_bytes, r);
+        if (r->sub == NULL) {
+            snprintf(err, err_len, "cannot subscribe to %s", r->ch_cmd);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const char *lcm_url,
                               lcm_t *shared, char *err, size_t err_len)
 {
@@ -700,16 +751,7 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
         sim_serve_destroy(s);
         return NULL;
     }
-    if (o->session) {
-        snprintf(s->session, sizeof s->session, "%s", o->session);
-    } else {
-        uint64_t v = 0;
-        if (getrandom(&v, sizeof v, 0) != (ssize_t)sizeof v) {
-            v = (uint64_t)getpid() * 0x9E3779B97F4A7C15ull ^ (uint64_t)(hio_now() * 1e9);
-        }
-        snprintf(s->session, sizeof s->session, "s%012" PRIx64, (uint64_t)(v & 0xFFFFFFFFFFFFull));
-    }
-    s->o.session = s->session;
+    set_session(s, o);
     if (shared) {
         s->lcm = shared;
     } else {
@@ -721,37 +763,9 @@ sim_serve_t *sim_serve_create(const world_t *w, const sim_serve_opts *o, const c
         }
         s->own_lcm = 1;
     }
-    s->n = sim_n_robots(s->sim);
-    s->r = calloc((size_t)s->n, sizeof *s->r);
-    if (s->r == NULL) {
-        snprintf(err, err_len, "out of memory");
+    if (robots_create(s, err, err_len) != 0) {
         sim_serve_destroy(s);
         return NULL;
-    }
-    for (int i = 0; i < s->n; i++) {
-        robot_t *r = &s->r[i];
-        const world_robot *wr = sim_robot(s->sim, i);
-        r->owner = s;
-        r->index = i;
-        r->last_seq = -1;
-        r->goal_x = wr->goal_x;
-        r->goal_y = wr->goal_y;
-        r->t_reached = -1.0;
-        fgctl_msg_channel(r->ch_frame, sizeof r->ch_frame, "FRAME", wr->name);
-        fgctl_msg_channel(r->ch_desc, sizeof r->ch_desc, "DESC", wr->name);
-        fgctl_msg_channel(r->ch_cmd, sizeof r->ch_cmd, "CMD", wr->name);
-        if (fgctl_msg_desc_to(sim_robot_desc(s->sim, i), &r->desc) != HAL_OK) {
-            snprintf(err, err_len, "out of memory");
-            sim_serve_destroy(s);
-            return NULL;
-        }
-        r->desc.robot = (char *)wr->name;
-        r->sub = lcm_subscribe(s->lcm, r->ch_cmd, on_cmd_bytes, r);
-        if (r->sub == NULL) {
-            snprintf(err, err_len, "cannot subscribe to %s", r->ch_cmd);
-            sim_serve_destroy(s);
-            return NULL;
-        }
     }
     s->sub_hello = lcm_subscribe(s->lcm, FGCTL_MSG_HELLO, on_hello_bytes, s);
     s->sub_control = lcm_subscribe(s->lcm, "FGCTL_CONTROL", on_control_bytes, s);
