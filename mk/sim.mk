@@ -22,6 +22,7 @@ SIM_LIB_SRCS := \
 	host/simulator/world.c \
 	host/simulator/world_parse.c \
 	host/simulator/world_parse_robot.c \
+	host/simulator/world_parse_util.c \
 	host/simulator/world_check.c \
 	host/simulator/world_write.c \
 	host/simulator/worlds_builtin.c \
