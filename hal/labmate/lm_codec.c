@@ -178,23 +178,12 @@ static int need(const lm_frame *f, uint8_t dlc, lm_msg *m)
     return LM_OK;
 }
 
-int lm_decode(const lm_frame *f, lm_msg *m)
+/* The CANopen services: NMT, SYNC, EMCY, heartbeats; LM_E_UNKNOWN for
+ * any other identifier (m untouched). */
+static int decode_canopen(const lm_frame *f, lm_msg *m)
 {
-    memset(m, 0, sizeof *m);
-    if (!f) {
-        return LM_E_ARG;
-    }
-    if (f->flags & (LM_FRAME_EXT | LM_FRAME_RTR)) {
-        /* Nothing on this bus is extended or remote (CANopen's RTR node
-         * guarding is not used: heartbeats replace it). */
-        return (f->flags & LM_FRAME_EXT) ? LM_E_UNKNOWN : LM_E_FORMAT;
-    }
-    if (f->id > 0x7FFu || f->dlc > 8) {
-        return LM_E_FORMAT;
-    }
     const uint8_t *d = f->data;
     int rc;
-    int b;
     if (f->id == LM_ID_NMT) {
         if ((rc = need(f, 2, m)) != LM_OK) {
             return rc;
@@ -240,6 +229,16 @@ int lm_decode(const lm_frame *f, lm_msg *m)
         m->hb.state = d[0];
         return LM_OK;
     }
+    return LM_E_UNKNOWN;
+}
+
+/* The robot's process data: wheels, odometry, drive status, sonar and IR
+ * banks; LM_E_UNKNOWN for any other identifier (m untouched). */
+static int decode_pdo(const lm_frame *f, lm_msg *m)
+{
+    const uint8_t *d = f->data;
+    int rc;
+    int b;
     if (f->id == LM_ID_WHEEL_CMD) {
         if ((rc = need(f, 4, m)) != LM_OK) {
             return rc;
@@ -300,6 +299,24 @@ int lm_decode(const lm_frame *f, lm_msg *m)
         return LM_OK;
     }
     return LM_E_UNKNOWN;
+}
+
+int lm_decode(const lm_frame *f, lm_msg *m)
+{
+    memset(m, 0, sizeof *m);
+    if (!f) {
+        return LM_E_ARG;
+    }
+    if (f->flags & (LM_FRAME_EXT | LM_FRAME_RTR)) {
+        /* Nothing on this bus is extended or remote (CANopen's RTR node
+         * guarding is not used: heartbeats replace it). */
+        return (f->flags & LM_FRAME_EXT) ? LM_E_UNKNOWN : LM_E_FORMAT;
+    }
+    if (f->id > 0x7FFu || f->dlc > 8) {
+        return LM_E_FORMAT;
+    }
+    int rc = decode_canopen(f, m);
+    return rc != LM_E_UNKNOWN ? rc : decode_pdo(f, m);
 }
 
 lm_frame lm_nmt(uint8_t cmd, uint8_t target)
