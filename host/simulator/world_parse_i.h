@@ -1,7 +1,9 @@
 /*
- * world_parse_i.h: internals shared by the world parser's two files:
- * world_parse.c (lines, the world's own statements, obstacles) and
- * world_parse_robot.c (robot, sensor, laser, sonar-ring, pose). Not a public API.
+ * world_parse_i.h: internals shared by the world parser's three files:
+ * world_parse.c (lines, the world's own statements, obstacles),
+ * world_parse_robot.c (robot, sensor, laser, sonar-ring, pose) and
+ * world_parse_util.c (messages, numbers, names), which the other two call
+ * and which calls neither. Not a public API.
  */
 #ifndef WORLD_PARSE_I_H
 #define WORLD_PARSE_I_H
@@ -18,7 +20,7 @@ typedef struct {
     int world_line, bounds_line;
 } wp_ctx;
 
-/* Set the message "fname:line: ..." (printf-style); returns -1. */
+/* world_parse_util.c. Set the message "fname:line: ..." (printf-style); returns -1. */
 int wp_err(wp_ctx *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* A whole token as a finite number within +-1e6: 0, or -1. */
 int wp_num(const char *tok, double *out);
