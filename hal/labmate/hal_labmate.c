@@ -1,4 +1,5 @@
 /* hal_labmate.c: hal_ops over the Labmate's CAN bus (hal_labmate.h). */
+#include "hal/labmate/hal_labmate.h"
 #include "hal/labmate/hal_labmate_i.h"
 
 #include <errno.h>

@@ -26,6 +26,7 @@
 
 #include <cmocka.h>
 
+#include "hal/labmate/hal_labmate.h"
 #include "hal/labmate/hal_labmate_i.h"
 #include "hal/labmate/lm_transport.h"
 #include "host/simulator/sim.h"
