@@ -1,6 +1,7 @@
 /* hal_p2os.c: the P2OS HAL backend: the protocol engine (p2os_engine.h)
  * fed from a transport (hal_link.h: serial or TCP, p2os_io.h) on the
  * host's clock (hal_p2os.h). */
+#include "hal/p2os/hal_p2os.h"
 #include "hal/p2os/hal_p2os_i.h"
 
 #include <stdio.h>

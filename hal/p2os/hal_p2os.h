@@ -81,9 +81,8 @@ hal_p2os_opts hal_p2os_default_opts(void);
  * HAL_ERR_IO (out of memory) with err. */
 int hal_p2os_init(hal_t *h, const char *device, const hal_p2os_opts *o, char *err, size_t errlen);
 
-/* What the robot said about itself, valid after open; counters since init. */
+/* What the robot said about itself, valid after open. */
 typedef p2os_eng_info hal_p2os_info;
-typedef p2os_eng_stats hal_p2os_stats;
 
 /* What the robot said about itself: HAL_OK, HAL_ERR_ARG when h is not a
  * p2os backend, HAL_ERR_STATE before open. */

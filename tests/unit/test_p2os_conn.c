@@ -28,6 +28,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
+#include "hal/p2os/hal_p2os.h"
 #include "hal/p2os/hal_p2os_i.h"
 #include "hal/p2os/p2os_cmd.h"
 #include "hal/p2os/p2os_io.h"
