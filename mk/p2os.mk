@@ -11,7 +11,7 @@
 # (mk/p2os.mk is read after mk/lcm.mk and before mk/sim.mk.)
 
 P2OS_CORE_SRCS := hal/p2os/p2os_packet.c hal/p2os/p2os_cmd.c hal/p2os/p2os_sip.c hal/p2os/p2os_io.c \
-                  hal/p2os/p2os_engine.c hal/p2os/p2os_eng_run.c
+                  hal/p2os/p2os_eng_open.c hal/p2os/p2os_eng_run.c hal/p2os/p2os_eng_input.c
 P2OS_SRCS := $(P2OS_CORE_SRCS) hal/p2os/hal_p2os.c
 P2OS_HOST_LIB := $(BUILD)/host/libp2os.a
 P2OS_SAN_LIB := $(BUILD)/san/libp2os.a

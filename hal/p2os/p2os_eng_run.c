@@ -11,39 +11,6 @@
 
 #define DEG (M_PI / 180.0)
 
-void eng_take_sip(p2os_engine *e, const p2os_packet *p, double now)
-{
-    p2os_sip s;
-    if (p2os_sip_parse(p, &s) != 0) {
-        e->stats.bad_sips++;
-        return;
-    }
-    p2os_odom_update(&e->odom, e->pr, &s);
-    for (int i = 0; i < s.n_sonar; i++) {
-        int k = s.sonar_num[i];
-        if (k >= P2OS_N_SONAR) {
-            continue; /* the rear ring: not in the description */
-        }
-        double mm = (double)s.sonar_range[i] * e->pr->range_conv;
-        const hal_sensor_desc *d = &e->desc.sensor[k];
-        double m = mm / 1000.0;
-        if (mm >= P2OS_NO_ECHO_MM || m >= d->range_max) {
-            m = HAL_NO_ECHO;
-        } else if (m < d->range_min) {
-            m = d->range_min;
-        }
-        e->sonar_m[k] = m;
-        e->sonar_t[k] = now;
-    }
-    e->bumpers = (p2os_sip_front_bumpers(&s) ? 1u : 0u) | (p2os_sip_rear_bumpers(&s) ? 2u : 0u);
-    e->stats.motors_on = p2os_sip_motors_on(&s);
-    e->stats.sonars_on = p2os_sip_sonars_on(&s) != 0;
-    e->stats.battery_v = s.battery * 0.1;
-    e->stats.sips++;
-    e->sip_seq++;
-    e->last_sip_t = now;
-}
-
 void eng_running_packet(p2os_engine *e, const p2os_packet *p, double now)
 {
     if (p2os_is_sip(p->type)) {

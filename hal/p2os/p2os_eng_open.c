@@ -1,6 +1,8 @@
-/* p2os_engine.c: the P2OS connection as a state machine (p2os_engine.h):
- * the open (rates, handshake, reopening), queues and the ops' shared
- * helpers. The running link is p2os_eng_run.c. */
+/* p2os_eng_open.c: the P2OS connection as a state machine (p2os_engine.h):
+ * the open (rates, handshake, reopening), queues, the ops' shared helpers
+ * and SIPs. The running link is p2os_eng_run.c, which calls down into
+ * this file; p2os_eng_input.c passes input, time and failures to the
+ * handler of the state the engine is in, in either file. */
 #include "hal/p2os/p2os_engine.h"
 
 #include <ctype.h>
@@ -160,7 +162,7 @@ void eng_ask(p2os_engine *e, p2os_op_kind kind, long baud)
 
 /* Ask for the link to be opened (P2OS_OP_OPEN) or set up (P2OS_OP_RATE)
  * while opening. */
-static void ask_link(p2os_engine *e, p2os_op_kind kind, long baud)
+void eng_ask_link(p2os_engine *e, p2os_op_kind kind, long baud)
 {
     eng_ask(e, kind, baud);
     e->st = P2OS_ST_LINKING;
@@ -212,7 +214,7 @@ int p2os_eng_connected(const p2os_engine *e)
 
 /* ---- opening ---- */
 
-static void open_failed(p2os_engine *e, int rc)
+void eng_open_failed(p2os_engine *e, int rc)
 {
     eng_close_link(e);
     e->result = rc;
@@ -233,7 +235,7 @@ void p2os_eng_open(p2os_engine *e, double now)
     e->n_tried = 0;
     e->result = HAL_OK;
     e->err[0] = '\0';
-    ask_link(e, P2OS_OP_OPEN, e->o.baud);
+    eng_ask_link(e, P2OS_OP_OPEN, e->o.baud);
 }
 
 /* SYNC<step> and its deadline. */
@@ -266,14 +268,14 @@ static void next_rate(p2os_engine *e, double now);
  * hangs up) are retried the way an unanswered SYNC is: after sync_timeout,
  * sync_tries failures in all for the whole open.
  */
-static void link_failed_opening(p2os_engine *e, double now, const char *why)
+void eng_link_failed_opening(p2os_engine *e, double now, const char *why)
 {
     eng_close_link(e);
     if (++e->open_failures >= e->o.sync_tries) {
         char w[P2OS_ENG_ERR];
         snprintf(w, sizeof w, "%s", why);
         eng_fail(e, "%.400s (the link failed %d times while connecting)", w, e->open_failures);
-        open_failed(e, HAL_ERR_IO);
+        eng_open_failed(e, HAL_ERR_IO);
         return;
     }
     e->stats.open_retries++;
@@ -284,28 +286,19 @@ static void link_failed_opening(p2os_engine *e, double now, const char *why)
     e->deadline = now + e->o.sync_timeout;
 }
 
-void p2os_eng_linked(p2os_engine *e, double now, int ok, p2os_link_kind kind, int transient,
-                     const char *why)
+void eng_open_linked(p2os_engine *e, double now, int was, int ok, p2os_link_kind kind,
+                     int transient, const char *why)
 {
-    int was = e->pending;
-    e->pending = 0;
-    if (was == 0) {
-        return;
-    }
-    if (e->st == P2OS_ST_LOST) {
-        eng_lost_linked(e, now, ok, why);
-        return;
-    }
     if (!ok) {
         if (was == P2OS_OP_OPEN && transient) {
-            link_failed_opening(e, now, why);
+            eng_link_failed_opening(e, now, why);
         } else {
             eng_fail(e, "%s", why);
             if (was == P2OS_OP_RATE) {
                 eng_close_link(e);
             }
             e->link_open = 0;
-            open_failed(e, HAL_ERR_IO);
+            eng_open_failed(e, HAL_ERR_IO);
         }
         return;
     }
@@ -322,7 +315,7 @@ void p2os_eng_linked(p2os_engine *e, double now, int ok, p2os_link_kind kind, in
             return;
         }
         /* Reopened during a rate's handshake: start it again. */
-        ask_link(e, P2OS_OP_RATE, 0);
+        eng_ask_link(e, P2OS_OP_RATE, 0);
         return;
     }
     /* P2OS_OP_RATE done: the handshake at this rate. */
@@ -340,7 +333,7 @@ static void next_rate(p2os_engine *e, double now)
     }
     long baud = e->order[e->rate_k++];
     e->n_tried++;
-    ask_link(e, P2OS_OP_RATE, e->info.link == P2OS_LINK_TCP ? 0 : baud);
+    eng_ask_link(e, P2OS_OP_RATE, e->info.link == P2OS_LINK_TCP ? 0 : baud);
 }
 
 /* Every rate tried: say what was seen. */
@@ -373,7 +366,7 @@ static void give_up(p2os_engine *e)
                  "SYNC2 handshake; switch it off and on, or check that no other program uses it",
                  e->device, (unsigned long long)good);
     }
-    open_failed(e, HAL_ERR_IO);
+    eng_open_failed(e, HAL_ERR_IO);
 }
 
 /* The SYNC2 answer: name, class, subclass, each NUL-terminated. */
@@ -459,7 +452,7 @@ static void synced(p2os_engine *e, const p2os_packet *p, double now)
     e->info.baud = e->info.link == P2OS_LINK_TCP ? 0 : e->order[e->rate_k - 1];
     snprintf(e->info.device, sizeof e->info.device, "%s", e->device);
     if (choose_params(e) != 0) {
-        open_failed(e, HAL_ERR_UNSUPPORTED);
+        eng_open_failed(e, HAL_ERR_UNSUPPORTED);
         return;
     }
     (void)eng_start_server(e, now);
@@ -470,7 +463,7 @@ static void synced(p2os_engine *e, const p2os_packet *p, double now)
 }
 
 /* A packet during the handshake. */
-static void sync_packet(p2os_engine *e, const p2os_packet *p, double now)
+void eng_sync_packet(p2os_engine *e, const p2os_packet *p, double now)
 {
     if (e->step >= 0 && p->type == e->step) {
         if (e->step == 2) {
@@ -494,7 +487,7 @@ static void sync_packet(p2os_engine *e, const p2os_packet *p, double now)
 }
 
 /* A SYNC's time ran out. */
-static void sync_deadline(p2os_engine *e, double now)
+void eng_sync_deadline(p2os_engine *e, double now)
 {
     if (e->step < 0) {
         e->step = 0;
@@ -510,7 +503,7 @@ static void sync_deadline(p2os_engine *e, double now)
 }
 
 /* A packet while waiting for the first SIP. */
-static void wait_sip_packet(p2os_engine *e, const p2os_packet *p, double now)
+void eng_wait_sip_packet(p2os_engine *e, const p2os_packet *p, double now)
 {
     if (!p2os_is_sip(p->type)) {
         return;
@@ -525,7 +518,7 @@ static void wait_sip_packet(p2os_engine *e, const p2os_packet *p, double now)
     }
 }
 
-static void wait_sip_poll(p2os_engine *e, double now)
+void eng_wait_sip_poll(p2os_engine *e, double now)
 {
     if (!e->reopened && now >= e->t_open + e->o.open_timeout / 2) {
         e->reopened = 1;
@@ -537,102 +530,41 @@ static void wait_sip_poll(p2os_engine *e, double now)
                  "%s: robot '%s' (%s %s) completed the handshake but sent no information "
                  "packet within %.1f s of OPEN",
                  e->device, e->info.name, e->info.cls, e->info.subclass, e->o.open_timeout);
-        open_failed(e, HAL_ERR_IO);
+        eng_open_failed(e, HAL_ERR_IO);
     }
 }
 
-/* ---- input, time, failures ---- */
+/* ---- a SIP, in any state that takes one ---- */
 
-static void dispatch(p2os_engine *e, const p2os_packet *p, double now)
+void eng_take_sip(p2os_engine *e, const p2os_packet *p, double now)
 {
-    switch (e->st) {
-    case P2OS_ST_SYNC: sync_packet(e, p, now); break;
-    case P2OS_ST_WAIT_SIP: wait_sip_packet(e, p, now); break;
-    case P2OS_ST_RUNNING: eng_running_packet(e, p, now); break;
-    case P2OS_ST_LOST: eng_lost_packet(e, p, now); break;
-    default: break;
-    }
-}
-
-void p2os_eng_rx(p2os_engine *e, const uint8_t *b, size_t n, double now)
-{
-    if (!e->link_open) {
+    p2os_sip s;
+    if (p2os_sip_parse(p, &s) != 0) {
+        e->stats.bad_sips++;
         return;
     }
-    e->stats.bytes_in += (uint64_t)n;
-    size_t off = 0;
-    p2os_packet p;
-    for (;;) {
-        while (p2os_parser_next(&e->ps, &p)) {
-            dispatch(e, &p, now);
-            if (!e->link_open) {
-                return; /* the packet ended the link (a refused subclass) */
-            }
+    p2os_odom_update(&e->odom, e->pr, &s);
+    for (int i = 0; i < s.n_sonar; i++) {
+        int k = s.sonar_num[i];
+        if (k >= P2OS_N_SONAR) {
+            continue; /* the rear ring: not in the description */
         }
-        if (off >= n) {
-            break;
+        double mm = (double)s.sonar_range[i] * e->pr->range_conv;
+        const hal_sensor_desc *d = &e->desc.sensor[k];
+        double m = mm / 1000.0;
+        if (mm >= P2OS_NO_ECHO_MM || m >= d->range_max) {
+            m = HAL_NO_ECHO;
+        } else if (m < d->range_min) {
+            m = d->range_min;
         }
-        off += p2os_parser_feed(&e->ps, b + off, n - off);
+        e->sonar_m[k] = m;
+        e->sonar_t[k] = now;
     }
-    e->stats.bad_packets = e->ps.bad_checksum + e->ps.bad_count;
-    e->stats.skipped_bytes = e->ps.skipped;
-}
-
-void p2os_eng_link_failed(p2os_engine *e, double now, const char *why)
-{
-    /* The driver has closed it; what was queued for it is void (a STOP
-     * after a failed OPEN is never sent). */
-    e->link_open = 0;
-    e->opn = 0;
-    p2os_parser_clear(&e->ps);
-    switch (e->st) {
-    case P2OS_ST_SYNC:
-    case P2OS_ST_LINKING:
-        if (e->pending == 0 && !e->reopen) {
-            link_failed_opening(e, now, why);
-        }
-        break;
-    case P2OS_ST_WAIT_SIP:
-        eng_fail(e, "%s", why);
-        open_failed(e, HAL_ERR_IO);
-        break;
-    case P2OS_ST_RUNNING:
-    case P2OS_ST_LOST: eng_link_down(e, now, why); break;
-    default: break;
-    }
-}
-
-void p2os_eng_poll(p2os_engine *e, double now)
-{
-    switch (e->st) {
-    case P2OS_ST_LINKING:
-        if (e->reopen && now >= e->deadline) {
-            e->reopen = 0;
-            ask_link(e, P2OS_OP_OPEN, e->n_order > 0 ? e->order[e->rate_k > 0 ? e->rate_k - 1 : 0]
-                                                      : e->o.baud);
-        }
-        break;
-    case P2OS_ST_SYNC:
-        if (now >= e->deadline) {
-            sync_deadline(e, now);
-        }
-        break;
-    case P2OS_ST_WAIT_SIP: wait_sip_poll(e, now); break;
-    case P2OS_ST_RUNNING:
-    case P2OS_ST_LOST: eng_service(e, now); break;
-    default: break;
-    }
-}
-
-double p2os_eng_wake(const p2os_engine *e)
-{
-    switch (e->st) {
-    case P2OS_ST_LINKING: return e->reopen ? e->deadline : 1e300;
-    case P2OS_ST_SYNC: return e->deadline;
-    case P2OS_ST_WAIT_SIP:
-        return e->reopened ? e->t_open + e->o.open_timeout : e->t_open + e->o.open_timeout / 2;
-    case P2OS_ST_RUNNING:
-    case P2OS_ST_LOST: return eng_service_wake(e);
-    default: return 1e300;
-    }
+    e->bumpers = (p2os_sip_front_bumpers(&s) ? 1u : 0u) | (p2os_sip_rear_bumpers(&s) ? 2u : 0u);
+    e->stats.motors_on = p2os_sip_motors_on(&s);
+    e->stats.sonars_on = p2os_sip_sonars_on(&s) != 0;
+    e->stats.battery_v = s.battery * 0.1;
+    e->stats.sips++;
+    e->sip_seq++;
+    e->last_sip_t = now;
 }
