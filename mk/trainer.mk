@@ -35,7 +35,7 @@ BINS += trainer
 
 TESTS += tests/e2e/trainer_cli.sh tests/e2e/learned_rules.sh tests/e2e/suite_eval.sh \
          tests/e2e/guard.sh tests/e2e/revise_rules.sh tests/e2e/leave.sh
-# The style's structure rules (tools/code-structure) where they hold: no
+# The style's structure rules (tools/code-structure) in every folder of host C code: no
 # function over 120 lines, no include or call cycle within a folder.
 TESTS += tests/e2e/code_structure.sh
 
