@@ -12,6 +12,8 @@
 #include <unistd.h>
 
 #include "host/io/hio_signal.h"
+#include "host/io/num.h"
+#include "host/simulator/sim_cmds.h"
 #include "host/view/vw.h"
 #include "host/view/vw_http.h"
 #include "host/view/vw_log.h"
@@ -88,18 +90,6 @@ static void usage(FILE *f)
             VW_DEFAULT_PORT, VW_DEFAULT_PORT, VW_DEFAULT_PORT, VW_DEFAULT_PORT, VW_DEFAULT_PORT);
 }
 
-static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
-{
-    char *end;
-    double v = strtod(s, &end);
-    if (end == s || *end != '\0' || !(v >= lo && v <= hi)) {
-        fprintf(stderr, "sim view: --%s '%s': expected a number from %g to %g\n", opt, s, lo, hi);
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
 static int parse_args(int argc, char **argv, vw_opts *o)
 {
     enum { O_LCM = 256, O_LOG, O_PORT, O_BIND, O_SESSION, O_CHANNEL, O_HZ, O_SPEED, O_QUIET };
@@ -116,10 +106,11 @@ static int parse_args(int argc, char **argv, vw_opts *o)
     o->port = VW_DEFAULT_PORT;
     o->hz = 20;
     o->speed = 1;
+    static const char *prog = "sim view";
     optind = 1;
+    opterr = 0;
     int c;
-    double v;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
         switch (c) {
         case O_LCM: o->lcm_url = optarg; break;
         case O_LOG: o->log_path = optarg; break;
@@ -127,18 +118,18 @@ static int parse_args(int argc, char **argv, vw_opts *o)
         case O_SESSION: o->session = optarg; break;
         case O_QUIET: o->quiet = 1; break;
         case O_PORT:
-            if (parse_num("port", optarg, 1, 65535, &v) != 0 || v != floor(v)) {
+            if (num_opt_int(prog, "--port", optarg, 1, 65535, "a port, 1..65535", &o->port) != 0) {
                 return -1;
             }
-            o->port = (int)v;
             break;
         case O_HZ:
-            if (parse_num("hz", optarg, 1, 100, &o->hz) != 0) {
+            if (num_opt_double(prog, "--hz", optarg, 1, 100, "1..100 Hz", &o->hz) != 0) {
                 return -1;
             }
             break;
         case O_SPEED:
-            if (parse_num("speed", optarg, 0.01, 1000, &o->speed) != 0) {
+            if (num_opt_double(prog, "--speed", optarg, 0.01, 1000, "0.01..1000 times real time",
+                               &o->speed) != 0) {
                 return -1;
             }
             break;
@@ -157,7 +148,7 @@ static int parse_args(int argc, char **argv, vw_opts *o)
             o->channel[o->n_channels++] = optarg;
             break;
         case 'h': usage(stdout); exit(VW_EXIT_OK);
-        default: return -1;
+        default: (void)sim_opt_bad(prog, c, argv, ""); return -1;
         }
     }
     if (optind != argc) {
