@@ -20,6 +20,19 @@ check "sim --labmate without a world exits 2" "$([ $? -eq 2 ]; echo $?)"
 check "a bad --seed exits 2" "$([ $? -eq 2 ]; echo $?)"
 "$SIM" --world "$WORLD" --labmate r1 --bogus 1 >/dev/null 2>"$tmp/e"
 check "an unknown option exits 2" "$([ $? -eq 2 ]; echo $?)"
+check "... named, then the usage" "$(head -n 1 "$tmp/e" | grep -qx "sim: labmate: unknown option '--bogus'" &&
+  sed -n 2p "$tmp/e" | grep -q '^usage: sim --world FILE|NAME --labmate ROBOT'; echo $?)"
+timeout 20 "$SIM" --world "$WORLD" --labmate r1 --seed 0x10 --time-limit 0.1 >/dev/null 2>"$tmp/e"
+check "a seed is decimal digits: 0x10 exits 2" "$([ $? -eq 2 ]; echo $?)"
+"$SIM" --world "$WORLD" --labmate r1 --goal-tol 0 >/dev/null 2>"$tmp/e"
+check "a --goal-tol out of range exits 2, the number parser's message" "$([ $? -eq 2 ] &&
+  grep -qx "sim: labmate: --goal-tol '0' is out of range; expected metres in 0.01..100" "$tmp/e"; echo $?)"
+"$SIM" --world "$WORLD" --labmate r1 --time-limit >/dev/null 2>"$tmp/e"
+check "an option without its value exits 2, said so" "$([ $? -eq 2 ] &&
+  grep -qx 'sim: labmate: --time-limit needs a value' "$tmp/e"; echo $?)"
+timeout 20 "$SIM" labmate r1 --world="$WORLD" --time-limit=0.3 --quiet >"$tmp/o" 2>"$tmp/e"
+check "sim labmate ROBOT --world=W --time-limit=S: a run" "$([ $? -eq 0 ] &&
+  grep -q '^labmate: r1 collisions 0 at goal no$' "$tmp/o"; echo $?)"
 "$SIM" --world open --labmate r1 >/dev/null 2>"$tmp/e"
 check "a Pioneer is not a Labmate: exit 1" "$([ $? -eq 1 ]; echo $?)"
 check "... and says so" "$(grep -q 'is not a labmate' "$tmp/e"; echo $?)"

@@ -148,6 +148,14 @@ check "a busy port: exit 3 and why (rc $rc: $(head -c 200 "$tmp/busy.err"))" $r
 rc=$?
 [ $rc -eq 2 ] && grep -q "unknown channel" "$tmp/chan.err"
 check "an unknown channel: exit 2 (rc $rc)" $?
+./sim view --port x 2>"$tmp/port.err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "^sim view: --port 'x' is not a number; expected a port, 1..65535$" "$tmp/port.err"
+check "a port that is not a number: exit 2, the number parser's message (rc $rc)" $?
+./sim view --bogus 2>"$tmp/opt.err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "^sim view: unknown option '--bogus'$" "$tmp/opt.err"
+check "an unknown option: exit 2, named by sim view (rc $rc)" $?
 head -c 3000 /dev/urandom >"$tmp/junk.lcmlog"
 ./sim view --log "$tmp/junk.lcmlog" --port 7669 2>"$tmp/junk.err"
 rc=$?
