@@ -38,22 +38,51 @@ static ctl_result_t ctl_finish(hal_t *hal, ctl_report_t *rep, ctl_result_t r, do
     return r;
 }
 
+/* One progress line, over the last one (\r). */
+static void ctl_progress(const ctl_opts_t *opts, const hal_frame *frame, const nav_command_t *cmd,
+                         double v, double elapsed)
+{
+    /* From the pose, not cmd->goal_dist: a step that a bumper cut
+     * short never measured the goal (it would read 0 at start). */
+    double goal_m = hypot(opts->goal_x - frame->x, opts->goal_y - frame->y);
+    char status[64];
+    fprintf(opts->progress,
+            "\rt %6.1f s  pose (%6.2f, %6.2f, %4.0f deg)  goal %5.2f m  base %s  v %4.2f  w %5.1f  %-40s",
+            elapsed, frame->x, frame->y, frame->theta * 180.0 / M_PI,
+            goal_m, cmd->base == NAV_BG ? "BG" : cmd->base == NAV_BL ? "BL" : "BR",
+            v, (double)cmd->w_deg / 65536.0, ctl_status_str(cmd, status, sizeof status));
+    fflush(opts->progress);
+}
+
+/* The robot's description and a controller aimed at the goal; 0 (the
+ * robot stopped, rep filled in) when either cannot be had. */
+static int ctl_start(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, nav_ctrl_t *ctrl,
+                     hal_robot_desc *robot, ctl_report_t *rep)
+{
+    if (hal_describe(hal, robot) != HAL_OK) {
+        snprintf(rep->error, sizeof rep->error, "describe: %s", hal_error(hal));
+        (void)ctl_finish(hal, rep, CTL_LINK_LOST, hal_now(hal));
+        return 0;
+    }
+    nav_status_code_t ns = nav_init(ctrl, def);
+    if (ns != NAV_OK) {
+        snprintf(rep->error, sizeof rep->error, "controller: %s", nav_status_code_str(ns));
+        (void)ctl_finish(hal, rep, CTL_BAD_ROBOT, hal_now(hal));
+        return 0;
+    }
+    nav_set_goal(ctrl, hal_to_q16(opts->goal_x), hal_to_q16(opts->goal_y));
+    return 1;
+}
+
 ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, ctl_report_t *rep)
 {
     memset(rep, 0, sizeof *rep);
     nav_ctrl_t ctrl_storage;
     nav_ctrl_t *ctrl = &ctrl_storage;
     hal_robot_desc robot;
-    if (hal_describe(hal, &robot) != HAL_OK) {
-        snprintf(rep->error, sizeof rep->error, "describe: %s", hal_error(hal));
-        return ctl_finish(hal, rep, CTL_LINK_LOST, hal_now(hal));
+    if (!ctl_start(hal, def, opts, ctrl, &robot, rep)) {
+        return rep->result;
     }
-    nav_status_code_t ns = nav_init(ctrl, def);
-    if (ns != NAV_OK) {
-        snprintf(rep->error, sizeof rep->error, "controller: %s", nav_status_code_str(ns));
-        return ctl_finish(hal, rep, CTL_BAD_ROBOT, hal_now(hal));
-    }
-    nav_set_goal(ctrl, hal_to_q16(opts->goal_x), hal_to_q16(opts->goal_y));
 
     const double period = 1.0 / (opts->rate_hz > 0 ? opts->rate_hz : 10.0);
     const double t0 = hal_now(hal);
@@ -139,16 +168,7 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
         }
         if (!opts->quiet && opts->progress != NULL && now - last_progress >= 1.0) {
             last_progress = now;
-            /* From the pose, not cmd.goal_dist: a step that a bumper cut
-             * short never measured the goal (it would read 0 at start). */
-            double goal_m = hypot(opts->goal_x - frame.x, opts->goal_y - frame.y);
-            char status[64];
-            fprintf(opts->progress,
-                    "\rt %6.1f s  pose (%6.2f, %6.2f, %4.0f deg)  goal %5.2f m  base %s  v %4.2f  w %5.1f  %-40s",
-                    now - t0, frame.x, frame.y, frame.theta * 180.0 / M_PI,
-                    goal_m, cmd.base == NAV_BG ? "BG" : cmd.base == NAV_BL ? "BL" : "BR",
-                    out.v, (double)cmd.w_deg / 65536.0, ctl_status_str(&cmd, status, sizeof status));
-            fflush(opts->progress);
+            ctl_progress(opts, &frame, &cmd, out.v, now - t0);
         }
         if (opts->time_limit > 0 && now - t0 >= opts->time_limit) {
             return ctl_finish(hal, rep, CTL_TIMED_OUT, t0);
