@@ -30,12 +30,16 @@ learn_def_t learn_default_def(nav_base_t base)
     memset(&d, 0, sizeof d);
     d.base = base;
     d.lcs = lcs_default_def();
+    /* The paper's GA breeds from the whole population; from the step's
+     * match sets it learns better and steadier (docs/trainer.md, "Why the
+     * paper's learner stalls"). */
+    d.lcs.ga_scope = LCS_GA_FIRED;
     d.episodes = base == NAV_BG ? 3000u : 1000u;
     d.time_limit = base == NAV_BG ? 120.0 : 90.0;
     d.control_dt = 0.1;
     d.jitter_m = 0.5;
     d.jitter_deg = base == NAV_BG ? 90.0 : 20.0;
-    d.shaping = LEARN_SHAPING_SHAPED;
+    d.shaping = LEARN_SHAPING_VMG;
     d.danger_m = FX_Q16_RATIO(8, 10);
     d.reward = lcs_reward_default_def();
     d.check_every = base == NAV_BG ? 100u : 50u;
