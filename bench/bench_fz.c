@@ -259,7 +259,8 @@ static double bench_nav(int n_sonar, const uint32_t masks[3], nav_selector_t sel
         fprintf(stderr, "bench_fz: out of memory\n");
         exit(1);
     }
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.base[NAV_BG] = &nav_default_BG;
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;

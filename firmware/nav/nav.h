@@ -250,7 +250,9 @@ typedef enum {
     NAV_ERR_PARAM,    /* a limit that must be positive is not */
 } nav_status_code_t;
 
-nav_def_t nav_default_def(void);
+/* Fill *d with the defaults (in place: a 200-byte struct returned by value
+ * would need memcpy, 308 bytes of flash on the M4). */
+void nav_default_def(nav_def_t *d);
 nav_status_code_t nav_init(nav_ctrl_t *c, const nav_def_t *def);
 void nav_set_goal(nav_ctrl_t *c, fx_q16_t x, fx_q16_t y);
 /* Back to the state of a fresh start (selector, range, drive), same goal. */

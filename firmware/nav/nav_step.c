@@ -42,37 +42,36 @@ static void nav_guard_default_def(nav_guard_def_t *g)
     }
 }
 
-nav_def_t nav_default_def(void)
+void nav_default_def(nav_def_t *d)
 {
-    nav_def_t d;
-    d.base[NAV_BG] = 0;
-    d.base[NAV_BL] = 0;
-    d.base[NAV_BR] = 0;
-    d.groups.n_groups = 3; /* left, front, right; the masks are the robot's */
+    FW_REQUIRE(d != 0);
+    d->base[NAV_BG] = 0;
+    d->base[NAV_BL] = 0;
+    d->base[NAV_BR] = 0;
+    d->groups.n_groups = 3; /* left, front, right; the masks are the robot's */
     for (uint8_t g = 0; g < NAV_MAX_GROUPS; g++) {
-        d.groups.sonar_mask[g] = 0;
-        d.groups.ir_mask[g] = 0;
+        d->groups.sonar_mask[g] = 0;
+        d->groups.ir_mask[g] = 0;
     }
-    d.selector = NAV_SEL_DISTANCE;
-    d.fixed_base = NAV_BG;
-    d.bearing_enter_deg = FX_Q16_INT(145);
-    d.bearing_exit_deg = FX_Q16_INT(45);
-    d.memory_margin_m = FX_Q16_RATIO(5, 100);
-    d.wall_timeout_steps = NAV_WALL_TIMEOUT_STEPS;
-    d.leave_step_m = NAV_LEAVE_STEP_M;
-    d.range_max_m = FX_Q16_INT(3);
-    d.adapt_range = 1;
-    d.left_group = 0;
-    d.right_group = 2;
-    d.narrow_ms = 2000;
-    d.goal_tolerance_m = FX_Q16_RATIO(2, 10);
-    d.wheel_base_m = FX_Q16_RATIO(33, 100);
-    d.v_max = FX_Q16_RATIO(5, 10);
-    d.w_max_deg = FX_Q16_INT(90);
-    d.wheel_max = FX_Q16_RATIO(6, 10);
-    d.accel_max = FX_Q16_RATIO(5, 10);
-    nav_guard_default_def(&d.guard);
-    return d;
+    d->selector = NAV_SEL_DISTANCE;
+    d->fixed_base = NAV_BG;
+    d->bearing_enter_deg = FX_Q16_INT(145);
+    d->bearing_exit_deg = FX_Q16_INT(45);
+    d->memory_margin_m = FX_Q16_RATIO(5, 100);
+    d->wall_timeout_steps = NAV_WALL_TIMEOUT_STEPS;
+    d->leave_step_m = NAV_LEAVE_STEP_M;
+    d->range_max_m = FX_Q16_INT(3);
+    d->adapt_range = 1;
+    d->left_group = 0;
+    d->right_group = 2;
+    d->narrow_ms = 2000;
+    d->goal_tolerance_m = FX_Q16_RATIO(2, 10);
+    d->wheel_base_m = FX_Q16_RATIO(33, 100);
+    d->v_max = FX_Q16_RATIO(5, 10);
+    d->w_max_deg = FX_Q16_INT(90);
+    d->wheel_max = FX_Q16_RATIO(6, 10);
+    d->accel_max = FX_Q16_RATIO(5, 10);
+    nav_guard_default_def(&d->guard);
 }
 
 static nav_status_code_t nav_check(const nav_def_t *d)

@@ -113,7 +113,9 @@ static int candidates(const hal_robot_desc *r, candidate *c, double *min_range)
 
 nav_guard_def_t ctl_guard_def(const hal_robot_desc *r)
 {
-    nav_guard_def_t g = nav_default_def().guard;
+    nav_def_t def;
+    nav_default_def(&def);
+    nav_guard_def_t g = def.guard;
     candidate c[HAL_MAX_SENSORS];
     double min_range, half_width, front, half_beam = 0.0;
     int n = candidates(r, c, &min_range);

@@ -79,7 +79,8 @@ const hal_sector ctl_sectors[HAL_N_DEFAULT_GROUPS] = {
 int ctl_nav_def(const hal_robot_desc *robot, const ctl_rules_t *rules, nav_def_t *out, char *err,
                 size_t errlen)
 {
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     for (int k = 0; k < NAV_N_BASES; k++) {
         d.base[k] = rules->base[k];
     }

@@ -36,7 +36,8 @@ static nav_command_t g_cmd;
 
 static int setup(void)
 {
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.base[NAV_BG] = &nav_default_BG;
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;

@@ -707,7 +707,8 @@ static nav_ctrl_t g_ctrl;
 
 static void nav_seq(uint32_t seq, uint32_t steps)
 {
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.base[NAV_BG] = &nav_default_BG;
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;
@@ -1212,7 +1213,8 @@ static void gl_nav_run(uint32_t run, const lcs_def_t *ld, uint32_t steps, uint32
                lcs_table_init(&g_lcs, &g_learned, g_lin, g_lout, (uint16_t)G_LCS_ANTE))) {
         return;
     }
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.base[NAV_BG] = &g_tab.engine;
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;

@@ -343,7 +343,8 @@ static void test_auction_winners(void **state)
 
 static nav_def_t pioneer_def(const fz_engine_t *bg)
 {
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.base[NAV_BG] = bg;
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;

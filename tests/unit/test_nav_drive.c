@@ -5,7 +5,8 @@
 
 static nav_def_t def(void)
 {
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.wheel_base_m = q16(0.4);
     d.v_max = q16(1);
     d.w_max_deg = q16(180);

@@ -12,7 +12,8 @@
  * IR 0 straight ahead at (0.18, 0). */
 static nav_def_t guarded(void)
 {
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.base[NAV_BG] = &nav_default_BG;
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;
@@ -550,8 +551,9 @@ static void test_init_refuses(void **state)
     d = guarded();
     d.leave_step_m = -1;
     assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
-    assert_int_equal(nav_default_def().guard.enabled, 1);
-    assert_int_equal(nav_default_def().guard.n_beams, 0);
+    nav_default_def(&d);
+    assert_int_equal(d.guard.enabled, 1);
+    assert_int_equal(d.guard.n_beams, 0);
 }
 
 int main(void)

@@ -6,7 +6,8 @@
 static void test_halves_after_narrow_time(void **state)
 {
     (void)state;
-    nav_def_t d = nav_default_def(); /* l_max 3 m, 2000 ms */
+    nav_def_t d; /* l_max 3 m, 2000 ms */
+    nav_default_def(&d);
     nav_range_t r = {0};
     fx_q16_t near = q16(1.2);
     for (int i = 0; i < 19; i++) {
@@ -24,7 +25,8 @@ static void test_halves_after_narrow_time(void **state)
 static void test_exactly_half_is_not_narrow(void **state)
 {
     (void)state;
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     nav_range_t r = {0};
     assert_int_equal(nav_range_update(&r, &d, q16(1.5), q16(0.1), 5000), q16(3));
     assert_int_equal(nav_range_update(&r, &d, NAV_NO_ECHO, q16(0.1), 5000), q16(3));
@@ -33,7 +35,8 @@ static void test_exactly_half_is_not_narrow(void **state)
 static void test_disabled_and_timer_saturates(void **state)
 {
     (void)state;
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     nav_range_t r = {0};
     d.adapt_range = 0;
     assert_int_equal(nav_range_update(&r, &d, 0, 0, 100000), q16(3));

@@ -10,7 +10,8 @@ typedef struct {
 
 static void run(nav_selector_t kind, const step_t *steps, int n)
 {
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.selector = kind;
     nav_select_t s = {0};
     for (int i = 0; i < n; i++) {
@@ -41,7 +42,8 @@ static void test_distance_memory_paper(void **state)
 {
     (void)state;
     /* wall_timeout_steps 0: the paper's selector follows the wall for ever. */
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.selector = NAV_SEL_DISTANCE;
     d.wall_timeout_steps = 0;
     nav_select_t s = {0};
@@ -55,7 +57,8 @@ static void test_distance_memory_paper(void **state)
 static void test_wall_timeout(void **state)
 {
     (void)state;
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     assert_int_equal(d.wall_timeout_steps, NAV_WALL_TIMEOUT_STEPS);
     d.selector = NAV_SEL_DISTANCE;
     d.wall_timeout_steps = 5;
@@ -120,7 +123,8 @@ static void test_wall_timeout(void **state)
 static void test_held_by_the_guard(void **state)
 {
     (void)state;
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     nav_select_t s = {0};
     assert_int_equal(nav_select_update(&s, &d, q16(5.0), q16(20)), NAV_BG);
     for (uint32_t k = 0; k + 1u < NAV_HELD_STEPS; k++) {
@@ -159,7 +163,8 @@ static void test_held_by_the_guard(void **state)
 static void test_distbug_leave(void **state)
 {
     (void)state;
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     assert_int_equal(d.leave_step_m, NAV_LEAVE_STEP_M);
     nav_select_t s = {0};
     assert_int_equal(nav_select_update(&s, &d, q16(5.0), q16(60)), NAV_BG);
@@ -202,7 +207,8 @@ static void test_bearing(void **state)
 static void test_fixed(void **state)
 {
     (void)state;
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.selector = NAV_SEL_FIXED;
     d.fixed_base = NAV_BR;
     nav_select_t s = {0};

@@ -7,7 +7,8 @@
 /* A Pioneer 2DX: sonars 0,1 left, 2..5 front, 6,7 right. */
 static nav_def_t pioneer_def(void)
 {
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.base[NAV_BG] = &nav_default_BG;
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;
