@@ -87,19 +87,31 @@ FW_ROOT_FLAGS = $$(sed 's/^/-Wl,--require-defined=/' $(FW_ARM)/roots.txt)
 FW_RULES_ROOT_FLAGS = $$($(FW_ARM_NM) -g --defined-only $(FW_RULES_O) | \
 	awk '$$2 ~ /^[DRBG]$$/ { print "-Wl,--require-defined=" $$3 }')
 
+# The controller images (a), (b) and the bootable one defuzzify chains only:
+# firmware/fuzzy/fz_defuzzify.c built with -DFZ_CHAIN_ONLY, linked as an
+# object ahead of the archive, so that the archive's general fz_defuzzify
+# (and with it the sweep, fz_defuzz.c) is never pulled in; nav_init refuses
+# a rule base with another output (NAV_ERR_DEFUZZ). The classifier-system
+# image (c), the golden and contract runners take the archive's general one.
+FW_CHAIN_SRC := firmware/fuzzy/fz_defuzzify.c
+FW_CHAIN_O := $(FW_ARM)/chain-only/fz_defuzzify.o
+$(FW_CHAIN_O): $(FW_CHAIN_SRC)
+	@mkdir -p $(@D)
+	$(FW_ARM_CC) $(FW_ARM_CFLAGS) -DFZ_CHAIN_ONLY -MMD -MP -c $< -o $@
+
 # (a) the core alone: no start-up code, the entry points as roots.
-$(FW_ARM)/fgfw-core.elf: $(FW_ARM_LIB) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
+$(FW_ARM)/fgfw-core.elf: $(FW_CHAIN_O) $(FW_ARM_LIB) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
 	$(FW_ARM_CC) $(FW_LDFLAGS) -nostdlib -Wl,-e,$$(head -n 1 $(FW_ARM)/roots.txt) $(FW_ROOT_FLAGS) \
-		-Wl,-Map=$@.map -o $@ -Wl,--start-group $(FW_ARM_LIB) -lc -lgcc -Wl,--end-group
+		-Wl,-Map=$@.map -o $@ $(FW_CHAIN_O) -Wl,--start-group $(FW_ARM_LIB) -lc -lgcc -Wl,--end-group
 # (b) the core and the default rule tables.
-$(FW_ARM)/fgfw-rules.elf: $(FW_ARM_LIB) $(FW_RULES_O) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
+$(FW_ARM)/fgfw-rules.elf: $(FW_CHAIN_O) $(FW_ARM_LIB) $(FW_RULES_O) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
 	$(FW_ARM_CC) $(FW_LDFLAGS) -nostdlib -Wl,-e,$$(head -n 1 $(FW_ARM)/roots.txt) $(FW_ROOT_FLAGS) \
 		$(FW_RULES_ROOT_FLAGS) -Wl,-Map=$@.map -o $@ \
-		$(FW_RULES_O) -Wl,--start-group $(FW_ARM_LIB) -lc -lgcc -Wl,--end-group
+		$(FW_RULES_O) $(FW_CHAIN_O) -Wl,--start-group $(FW_ARM_LIB) -lc -lgcc -Wl,--end-group
 # The same as a bootable image: vector table at 0 and the reset handler.
-$(FW_ARM)/fgfw.elf: $(FW_STARTUP_O) $(FW_ARM_LIB) $(FW_RULES_O) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
+$(FW_ARM)/fgfw.elf: $(FW_STARTUP_O) $(FW_CHAIN_O) $(FW_ARM_LIB) $(FW_RULES_O) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
 	$(FW_ARM_CC) $(FW_LDFLAGS) -nostdlib $(FW_ROOT_FLAGS) $(FW_RULES_ROOT_FLAGS) -Wl,-Map=$@.map -o $@ \
-		$(FW_STARTUP_O) $(FW_RULES_O) -Wl,--start-group $(FW_ARM_LIB) -lc -lgcc -Wl,--end-group
+		$(FW_STARTUP_O) $(FW_RULES_O) $(FW_CHAIN_O) -Wl,--start-group $(FW_ARM_LIB) -lc -lgcc -Wl,--end-group
 
 # (c) the controller and the classifier system, for learning on board.
 $(FW_ARM)/fgfw-lcs.elf: $(FW_ARM_LIB) $(FW_ARM)/lcs-roots.txt $(FW_LD_SCRIPT)
@@ -129,9 +141,15 @@ $(FW_ARMC_LIB): $(FW_ARMC_OBJS)
 	@mkdir -p $(@D)
 	rm -f $@ && $(FW_ARM_AR) rcs $@ $^
 
-$(FW_ARMC)/fgfw-core.elf: $(FW_ARMC_LIB) $(FW_ARMC_STOP_O) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
+FW_ARMC_CHAIN_O := $(FW_ARMC)/chain-only/fz_defuzzify.o
+$(FW_ARMC_CHAIN_O): $(FW_CHAIN_SRC)
+	@mkdir -p $(@D)
+	$(FW_ARM_CC) $(FW_ARM_CFLAGS) $(FW_CHECKED) -DFZ_CHAIN_ONLY -MMD -MP -c $< -o $@
+
+$(FW_ARMC)/fgfw-core.elf: $(FW_ARMC_CHAIN_O) $(FW_ARMC_LIB) $(FW_ARMC_STOP_O) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
 	$(FW_ARM_CC) $(FW_LDFLAGS) -nostdlib -Wl,-e,$$(head -n 1 $(FW_ARM)/roots.txt) $(FW_ROOT_FLAGS) \
-		-Wl,-Map=$@.map -o $@ $(FW_ARMC_STOP_O) -Wl,--start-group $(FW_ARMC_LIB) -lc -lgcc -Wl,--end-group
+		-Wl,-Map=$@.map -o $@ $(FW_ARMC_STOP_O) $(FW_ARMC_CHAIN_O) \
+		-Wl,--start-group $(FW_ARMC_LIB) -lc -lgcc -Wl,--end-group
 $(FW_ARMC)/fgfw-lcs.elf: $(FW_ARMC_LIB) $(FW_ARMC_STOP_O) $(FW_ARM)/lcs-roots.txt $(FW_LD_SCRIPT)
 	$(FW_ARM_CC) $(FW_LDFLAGS) -nostdlib -Wl,-e,$$(head -n 1 $(FW_ARM)/roots.txt) \
 		$$(sed 's/^/-Wl,--require-defined=/' $(FW_ARM)/lcs-roots.txt) \
@@ -227,10 +245,33 @@ $(GOLDEN_CHECKED_ELF): $(GOLDEN_ARM_O) $(HARNESS_ARM_O) $(FW_STARTUP_O) $(GOLDEN
 
 tests/target/run-contract.sh: $(GOLDEN_HOST_BIN) $(GOLDEN_CHECKED_ELF) $(CONTRACT_ARM_ELF)
 
-target-test: $(GOLDEN_HOST_BIN) $(GOLDEN_ARM_ELF) $(GOLDEN_CHECKED_ELF) $(CONTRACT_ARM_ELF)
+# The golden runner on the chain-only defuzzifier of the controller images
+# (tests/target/run-chain.sh: the nav vectors must not change).
+GOLDEN_CHAIN_ELF := $(GOLDEN_DIR)/golden-chain.elf
+$(GOLDEN_CHAIN_ELF): $(GOLDEN_ARM_O) $(FW_STARTUP_O) $(GOLDEN_ARM_RULES) $(FW_CHAIN_O) $(FW_ARM_LIB) $(FW_LD_SCRIPT)
+	$(FW_ARM_CC) $(FW_LDFLAGS) --specs=rdimon.specs -Wl,-Map=$@.map -o $@ \
+		$(GOLDEN_ARM_O) $(FW_STARTUP_O) $(GOLDEN_ARM_RULES) $(FW_CHAIN_O) $(FW_ARM_LIB)
+tests/target/run-chain.sh: $(GOLDEN_HOST_BIN) $(GOLDEN_CHAIN_ELF)
+
+target-test: $(GOLDEN_HOST_BIN) $(GOLDEN_ARM_ELF) $(GOLDEN_CHECKED_ELF) $(CONTRACT_ARM_ELF) $(GOLDEN_CHAIN_ELF)
 	@BUILD=$(BUILD) QEMU_SYSTEM_ARM=$(QEMU_SYSTEM_ARM) GOLDEN_TIMEOUT=$(GOLDEN_TIMEOUT) \
 		tests/target/run-golden.sh
 	@BUILD=$(BUILD) QEMU_SYSTEM_ARM=$(QEMU_SYSTEM_ARM) GOLDEN_TIMEOUT=$(GOLDEN_TIMEOUT) \
 		ADDR2LINE=$(FW_ARM_PREFIX)addr2line tests/target/run-contract.sh
+	@BUILD=$(BUILD) QEMU_SYSTEM_ARM=$(QEMU_SYSTEM_ARM) GOLDEN_TIMEOUT=$(GOLDEN_TIMEOUT) \
+		tests/target/run-chain.sh
 
-TESTS += tests/target/run-golden.sh tests/target/run-contract.sh tests/target/run-cppcheck.sh
+TESTS += tests/target/run-golden.sh tests/target/run-contract.sh tests/target/run-chain.sh \
+         tests/target/run-cppcheck.sh
+
+# The chain-only defuzzifier on the host (sanitized, contracts on), linked
+# ahead of the sanitized core: tests/unit/test_fz_chain_only.c.
+FW_SAN_CHAIN_O := $(BUILD)/san/chain-only/fz_defuzzify.o
+$(FW_SAN_CHAIN_O): $(FW_CHAIN_SRC)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_COMMON) $(FW_WARN) $(FW_CHECKED) $(SAN) -DFZ_CHAIN_ONLY -MMD -MP -c $< -o $@
+$(BUILD)/tests/test_fz_chain_only: $(BUILD)/san/tests/unit/test_fz_chain_only.o $(FW_SAN_CHAIN_O) \
+                                   $(DEFAULT_RULES_SAN_O) $(FW_SAN_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) -o $@ $^ -lcmocka -lm
+TESTS += $(BUILD)/tests/test_fz_chain_only

@@ -145,6 +145,10 @@ void fz_infer(const fz_engine_t *e, fz_work_t *w);
 /* Centre of gravity of output o's aggregated set in w->act[o]; returns 0
  * and writes the default when the set is empty. */
 int fz_defuzzify(const fz_engine_t *e, fz_work_t *w, uint8_t o, fx_q16_t *out);
+/* 1 when this build can defuzzify every output of e: always, except in a
+ * build with FZ_CHAIN_ONLY (the 8 KiB controller image), which takes only
+ * outputs marked in chain_outputs (fz_defuzzify.c). */
+int fz_defuzz_supported(const fz_engine_t *e);
 
 const char *fz_status_str(fz_status_t s);
 

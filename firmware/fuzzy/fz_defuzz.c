@@ -12,12 +12,11 @@
  * set there is the upper envelope of those lines, walked crossing by
  * crossing. Each straight piece of the envelope is integrated exactly.
  *
- * fz_defuzzify takes the closed forms of fz_defuzz_chain.c when the
- * output's terms allow it and this sweep otherwise; both integrate as
- * fz_cog.h says.
+ * fz_defuzzify (fz_defuzzify.c) takes the closed forms of
+ * fz_defuzz_chain.c when the output's terms allow it and this sweep
+ * otherwise; both integrate as fz_cog.h says.
  */
 #include "fz_cog.h"
-#include "../fw_assert.h"
 
 /* One edge of a term as a straight line: the degree at distance dx from
  * the edge's foot, with reciprocal slope r, not clipped except below 0. */
@@ -220,16 +219,4 @@ int fz_cog_sweep(const fz_var_t *v, const fx_q15_t *act, fz_work_t *w, fx_q16_t 
         }
     }
     return fz_cog_end(&g, v, out);
-}
-
-int fz_defuzzify(const fz_engine_t *e, fz_work_t *w, uint8_t o, fx_q16_t *out)
-{
-    FW_REQUIRE(e != NULL && w != NULL && out != NULL);
-    FW_REQUIRE(o < e->n_outputs && e->n_outputs <= FZ_MAX_OUTPUTS);
-    const fz_var_t *v = &e->outputs[o];
-    FW_REQUIRE(v->n_terms <= FZ_MAX_TERMS && (v->terms != NULL || v->n_terms == 0u));
-    if ((e->chain_outputs & (1u << o)) != 0u) {
-        return fz_cog_chain(v, w->act[o], out);
-    }
-    return fz_cog_sweep(v, w->act[o], w, out);
 }

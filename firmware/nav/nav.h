@@ -248,6 +248,8 @@ typedef enum {
     NAV_ERR_SHAPE,    /* a rule base's inputs/outputs do not match the groups */
     NAV_ERR_GROUPS,   /* no groups, too many, or left/right group out of range */
     NAV_ERR_PARAM,    /* a limit that must be positive is not */
+    NAV_ERR_DEFUZZ,   /* a rule base has an output this build cannot defuzzify
+                       * (FZ_CHAIN_ONLY: terms that are no chain) */
 } nav_status_code_t;
 
 /* Fill *d with the defaults (in place: a 200-byte struct returned by value

@@ -105,6 +105,9 @@ static nav_status_code_t nav_check(const nav_def_t *d)
         if (e->n_inputs != (uint8_t)(1u + d->groups.n_groups) || e->n_outputs != 2u) {
             return NAV_ERR_SHAPE;
         }
+        if (!fz_defuzz_supported(e)) {
+            return NAV_ERR_DEFUZZ;
+        }
     }
     return NAV_OK;
 }
@@ -302,6 +305,7 @@ const char *nav_status_code_str(nav_status_code_t s)
     case NAV_ERR_SHAPE: return "a rule base does not have Heading plus one input per sensor group, and LinVel and RotVel";
     case NAV_ERR_GROUPS: return "bad sensor groups (count, or the left/right group index)";
     case NAV_ERR_PARAM: return "a limit that must be positive is not";
+    case NAV_ERR_DEFUZZ: return "a rule base has an output whose terms are no chain, which this chain-only build cannot defuzzify";
     }
     return "unknown error";
 }

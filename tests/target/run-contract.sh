@@ -92,7 +92,7 @@ done <<'CASES'
 step nav_step firmware/nav/nav_step.c FW_REQUIRE(c != 0 && s != 0 && cmd != 0);
 select nav_select_update firmware/nav/nav_select.c FW_REQUIRE(d->selector <= NAV_SEL_FIXED);
 drive nav_drive_update firmware/nav/nav_drive.c FW_REQUIRE(dt_ms <= NAV_MAX_DT_MS);
-engine fz_defuzzify firmware/fuzzy/fz_defuzz.c FW_REQUIRE(o < e->n_outputs
+engine fz_defuzzify firmware/fuzzy/fz_defuzzify.c FW_REQUIRE(o < e->n_outputs
 CASES
 
 echo "contract: $pass passed, $failed failed"

@@ -193,7 +193,7 @@ static void test_drive(void **state)
 static void test_engine(void **state)
 {
     (void)state;
-    expect_contract(broken_engine_output, "fz_defuzz.c");
+    expect_contract(broken_engine_output, "fz_defuzzify.c");
     expect_contract(broken_engine_null, "fz_engine.c");
     expect_contract(broken_engine_rule, "fz_infer.c");
 }

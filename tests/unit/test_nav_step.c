@@ -58,6 +58,14 @@ static void test_init_checks(void **state)
     bad.wheel_base_m = 0;
     assert_int_equal(nav_init(&c, &bad), NAV_ERR_PARAM);
     assert_int_equal(nav_init(NULL, &d), NAV_ERR_NULL);
+    /* The host defuzzifies any output (the sweep), a chain or not; only a
+     * chain-only build refuses it (test_fz_chain_only). */
+    fz_engine_t unchained = nav_default_BL;
+    unchained.chain_outputs = 0;
+    bad = d;
+    bad.base[NAV_BL] = &unchained;
+    assert_int_equal(fz_defuzz_supported(&unchained), 1);
+    assert_int_equal(nav_init(&c, &bad), NAV_OK);
 }
 
 static void test_goal_ahead_left_right(void **state)

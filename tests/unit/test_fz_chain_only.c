@@ -1,0 +1,86 @@
+/* test_fz_chain_only.c: the chain-only defuzzifier of the 8 KiB controller
+ * image (firmware/fuzzy/fz_defuzzify.c built with -DFZ_CHAIN_ONLY, linked
+ * ahead of the sanitized core): nav_init takes the default rules, whose
+ * outputs are chains, and refuses a rule base with any other output with
+ * NAV_ERR_DEFUZZ; defuzzifying such an output breaks a contract. */
+#include "test_util.h"
+
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "firmware/nav/nav.h"
+#include "firmware/nav/nav_rules.h"
+
+static nav_def_t default_def(void)
+{
+    nav_def_t d;
+    nav_default_def(&d);
+    d.base[NAV_BG] = &nav_default_BG;
+    d.base[NAV_BL] = &nav_default_BL;
+    d.base[NAV_BR] = &nav_default_BR;
+    d.groups.sonar_mask[0] = 0x03u;
+    d.groups.sonar_mask[1] = 0x3Cu;
+    d.groups.sonar_mask[2] = 0xC0u;
+    return d;
+}
+
+static void test_default_rules_accepted(void **state)
+{
+    (void)state;
+    nav_ctrl_t c;
+    nav_def_t d = default_def();
+    assert_int_equal(fz_defuzz_supported(&nav_default_BG), 1);
+    assert_int_equal(fz_defuzz_supported(&nav_default_BL), 1);
+    assert_int_equal(fz_defuzz_supported(&nav_default_BR), 1);
+    assert_int_equal(nav_init(&c, &d), NAV_OK);
+}
+
+static void test_unchained_output_refused(void **state)
+{
+    (void)state;
+    nav_ctrl_t c;
+    nav_def_t d = default_def();
+    for (uint8_t o = 0; o < nav_default_BR.n_outputs; o++) {
+        fz_engine_t e = nav_default_BR;
+        e.chain_outputs = (uint8_t)(e.chain_outputs & ~(1u << o));
+        assert_int_equal(fz_engine_check(&e), FZ_OK); /* a valid engine */
+        assert_int_equal(fz_defuzz_supported(&e), 0);
+        d.base[NAV_BR] = &e;
+        assert_int_equal(nav_init(&c, &d), NAV_ERR_DEFUZZ);
+    }
+    assert_non_null(strstr(nav_status_code_str(NAV_ERR_DEFUZZ), "chain"));
+}
+
+/* fz_defuzzify of an output that is no chain: the checked core aborts. */
+static void test_unchained_defuzzify_breaks_contract(void **state)
+{
+    (void)state;
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        static fz_work_t w;
+        fz_engine_t e = nav_default_BG;
+        e.chain_outputs = 0;
+        fx_q16_t out;
+        (void)!freopen("/dev/null", "w", stderr);
+        (void)fz_defuzzify(&e, &w, 0, &out);
+        _exit(0);
+    }
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFSIGNALED(st));
+    assert_int_equal(WTERMSIG(st), SIGABRT);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_default_rules_accepted),
+        cmocka_unit_test(test_unchained_output_refused),
+        cmocka_unit_test(test_unchained_defuzzify_breaks_contract),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
