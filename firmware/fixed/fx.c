@@ -38,8 +38,8 @@ fx_q16_t fx_wrap_deg(fx_q16_t deg)
     if (deg > -half && deg <= half) {
         return deg; /* nearly always: skip the 64-bit remainder */
     }
-    int64_t d = deg;
-    d %= full;
+    /* deg and 360 * 65536 fit 32 bits: the M4's own divider, not libgcc. */
+    int64_t d = deg % (int32_t)full;
     if (d > half) {
         d -= full;
     } else if (d <= -half) {

@@ -108,4 +108,19 @@ void fx_polar(fx_q16_t x, fx_q16_t y, fx_q16_t *length, fx_q16_t *deg);
 /* Wrap an angle in degrees (Q15.16) into (-180, 180]. */
 fx_q16_t fx_wrap_deg(fx_q16_t deg);
 
+/* n / d of 64-bit integers, truncated toward zero exactly as C's `/`
+ * (d != 0; not INT64_MIN / -1). The M4 divides only 32 bits: gcc calls
+ * libgcc's __aeabi_ldivmod and __udivmoddi4 (872 bytes of flash) for every
+ * 64-bit `/`, so the core divides through fx_sdiv64. Built for size (-Os,
+ * the M4 image) that is fx_sdiv64_soft (fx_div.c: the 32-bit divider when
+ * both fit, else a shift-and-subtract loop of at most 64 steps); on the
+ * host, where speed is measured, it is the `/` itself. */
+uint64_t fx_udiv64_soft(uint64_t n, uint64_t d);
+int64_t fx_sdiv64_soft(int64_t n, int64_t d);
+#if defined(__OPTIMIZE_SIZE__)
+#define fx_sdiv64 fx_sdiv64_soft
+#else
+static inline int64_t fx_sdiv64(int64_t n, int64_t d) { return n / d; }
+#endif
+
 #endif /* FX_H */

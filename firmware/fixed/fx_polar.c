@@ -54,9 +54,8 @@ static void fx_octant(fx_q16_t x, fx_q16_t y, fx_octant_t *o)
     o->big = o->steep ? ay : ax;
     uint64_t small = o->steep ? ax : ay;
     /* small <= big <= 2^31: small << 30 fits, and the ratio is <= 2^30. */
-    /* A signed division: the core links __aeabi_ldivmod anyway, and the
-     * operands fit (small << 30 < 2^61). */
-    o->t = o->big == 0u ? 0 : (int64_t)(small << 30) / (int64_t)o->big;
+    /* The operands fit a signed division (small << 30 < 2^61). */
+    o->t = o->big == 0u ? 0 : fx_sdiv64((int64_t)(small << 30), (int64_t)o->big);
     o->s = (int64_t)(((uint64_t)o->t * (uint64_t)o->t) >> 30);
 }
 

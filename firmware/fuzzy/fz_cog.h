@@ -95,7 +95,7 @@ FZ_COG_FN int fz_cog_end(const fz_cog_t *g, const fz_var_t *v, fx_q16_t *out)
         return 0;
     }
     int64_t den = 3 * g->area2;
-    int64_t uc = (g->moment6 + den / 2) / den;
+    int64_t uc = fx_sdiv64(g->moment6 + den / 2, den);
     int64_t xr = (int64_t)v->min + (uc << g->shift) + (int64_t)((1u << g->shift) >> 1);
     *out = fx_q16_clamp(fx_q16_sat(xr), v->min, v->max);
     return 1;

@@ -64,7 +64,7 @@ static void fz_sub_overlap(fz_cog_t *g, const fz_quad_t *l, const fz_quad_t *r, 
      * spans are positive since p > q rules out two vertical edges. */
     int64_t den = ((int64_t)r->b - (int64_t)r->a) + ((int64_t)l->d - (int64_t)l->c);
     int64_t num = ((int64_t)l->d - (int64_t)r->a) * FX_Q15_ONE;
-    fx_q15_t y = (fx_q15_t)((num + den / 2) / den);
+    fx_q15_t y = (fx_q15_t)fx_sdiv64(num + den / 2, den);
     fx_q16_t x = fz_edge_at(r->a, r->b, y);
     x = x < r->a ? r->a : (x > l->d ? l->d : x);
     fz_add_trapezoid(g, r->a, x, x, l->d, -(int32_t)y);

@@ -22,10 +22,10 @@ static void nav_limit_pair(int64_t *a, int64_t *b, int64_t lim)
     int64_t ma = nav_mag(*a);
     int64_t mb = nav_mag(*b);
     if (ma >= mb && ma > lim) {
-        *b = *b * lim / ma;
+        *b = fx_sdiv64(*b * lim, ma);
         *a = *a < 0 ? -lim : lim;
     } else if (mb > ma && mb > lim) {
-        *a = *a * lim / mb;
+        *a = fx_sdiv64(*a * lim, mb);
         *b = *b < 0 ? -lim : lim;
     }
 }
@@ -44,7 +44,7 @@ void nav_drive_update(nav_drive_t *dr, const nav_def_t *d, fx_q16_t v, fx_q16_t 
     /* Half the wheel-speed difference: w[rad/s] * base / 2
      * = w_deg * base * pi / 360. Q16 * Q16 >> 16 = Q16, then * pi / 360. */
     int64_t half = ((int64_t)w_deg * (int64_t)d->wheel_base_m) / 65536;
-    half = (half * NAV_PI_Q16) / (360 * 65536);
+    half = fx_sdiv64(half * NAV_PI_Q16, 360 * 65536);
     int64_t left = (int64_t)v - half;
     int64_t right = (int64_t)v + half;
 
@@ -52,7 +52,7 @@ void nav_drive_update(nav_drive_t *dr, const nav_def_t *d, fx_q16_t v, fx_q16_t 
 
     /* Acceleration: the larger wheel change is cut to accel_max * dt, the
      * other by the same factor. */
-    int64_t step = ((int64_t)d->accel_max * (int64_t)dt_ms + 500) / 1000;
+    int64_t step = fx_sdiv64((int64_t)d->accel_max * (int64_t)dt_ms + 500, 1000);
     int64_t dl = left - dr->left;
     int64_t dright = right - dr->right;
     nav_limit_pair(&dl, &dright, step);
@@ -65,5 +65,5 @@ void nav_drive_update(nav_drive_t *dr, const nav_def_t *d, fx_q16_t v, fx_q16_t 
     /* w_deg = (right - left) / base * 180 / pi, in one division:
      * |right - left| < 2^32 times 180/pi in Q16 (< 2^22) stays below 2^54. */
     int64_t dw = (int64_t)dr->right - (int64_t)dr->left;
-    cmd->w_deg = d->wheel_base_m > 0 ? fx_q16_sat((dw * NAV_DEG_PER_RAD_Q16) / d->wheel_base_m) : 0;
+    cmd->w_deg = d->wheel_base_m > 0 ? fx_q16_sat(fx_sdiv64(dw * NAV_DEG_PER_RAD_Q16, d->wheel_base_m)) : 0;
 }

@@ -111,7 +111,7 @@ static int nav_guard_in_way(const nav_guard_def_t *g, const nav_guard_beam_t *b,
 /* sqrt((a T)^2 + 2 a d) - a T for d >= 0, in m/s. */
 static fx_q16_t nav_guard_bound(fx_q16_t a, uint32_t t_ms, fx_q16_t d)
 {
-    int64_t at = ((int64_t)a * (int64_t)t_ms) / 1000; /* Q15.16 m/s */
+    int64_t at = fx_sdiv64((int64_t)a * (int64_t)t_ms, 1000); /* Q15.16 m/s */
     int64_t sq = at * at + 2 * (int64_t)a * (int64_t)d; /* Q31.32 */
     return fx_q16_sat((int64_t)fx_isqrt64((uint64_t)sq) - at);
 }

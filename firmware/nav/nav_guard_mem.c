@@ -23,8 +23,8 @@ void nav_small_rot(fx_q16_t a, int32_t *c, int32_t *s)
     int64_t a2 = ((int64_t)a * a) / 65536; /* Q15.16 */
     int64_t a3 = (a2 * a) / 65536;
     int64_t a4 = (a2 * a2) / 65536;
-    *c = (int32_t)((65536 - a2 / 2 + a4 / 24) / 4);
-    *s = (int32_t)(((int64_t)a - a3 / 6) / 4);
+    *c = (int32_t)((65536 - a2 / 2 + fx_sdiv64(a4, 24)) / 4);
+    *s = (int32_t)(((int64_t)a - fx_sdiv64(a3, 6)) / 4);
 }
 
 static void nav_mem_drop(nav_guard_mem_t *m, uint8_t i)
@@ -37,9 +37,9 @@ static void nav_mem_drop(nav_guard_mem_t *m, uint8_t i)
 void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *moved, uint32_t dt_ms)
 {
     /* the wheels' travel: ds along the mean heading, turned by dth */
-    int64_t ds = (((int64_t)moved->left + moved->right) / 2 * (int64_t)dt_ms) / 1000;
-    int64_t dl = (((int64_t)moved->right - moved->left) * (int64_t)dt_ms) / 1000;
-    int64_t dth = d->wheel_base_m > 0 ? (dl * 65536) / d->wheel_base_m : 0;
+    int64_t ds = fx_sdiv64(((int64_t)moved->left + moved->right) / 2 * (int64_t)dt_ms, 1000);
+    int64_t dl = fx_sdiv64(((int64_t)moved->right - moved->left) * (int64_t)dt_ms, 1000);
+    int64_t dth = d->wheel_base_m > 0 ? fx_sdiv64(dl * 65536, d->wheel_base_m) : 0;
     if (dth > NAV_MEM_MAX_TURN || dth < -NAV_MEM_MAX_TURN) {
         m->n = 0; /* turned too far in one step to follow */
         return;

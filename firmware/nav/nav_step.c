@@ -179,7 +179,7 @@ static fx_q16_t nav_distance_input(fx_q16_t r, fx_q16_t lmax, fx_q16_t full)
     }
     /* lmax < full (nav_range_update halves it): r = full scales past full
      * and is clamped back to it. */
-    int64_t scaled = ((int64_t)r * (int64_t)full) / (int64_t)lmax;
+    int64_t scaled = fx_sdiv64((int64_t)r * (int64_t)full, (int64_t)lmax);
     return fx_q16_clamp(fx_q16_sat(scaled), 0, full);
 }
 
