@@ -1,4 +1,7 @@
 /* fx.c: the out-of-line fixed-point helpers (see fx.h for the formats). */
+#if defined(__OPTIMIZE_SIZE__)
+#define FX_DEFINE
+#endif
 #include "fx.h"
 
 fx_q16_t fx_q16_div(fx_q16_t a, fx_q16_t b)

@@ -29,8 +29,23 @@ typedef int16_t fx_q15_t;
 /* A rational constant num/den in Q15.16, rounded toward zero (compile time). */
 #define FX_Q16_RATIO(num, den) ((fx_q16_t)(((int64_t)(num) * 65536) / (den)))
 
+/* The saturating helpers below are inline on the host, where speed is
+ * measured; built for size (-Os, the M4 image), where flash is counted,
+ * they are called, and fx.c (FX_DEFINE) holds the one copy: inline, every
+ * 64-bit add-and-saturate is some 20 bytes, and the core has a hundred. */
+#if defined(__OPTIMIZE_SIZE__)
+fx_q16_t fx_q16_sat(int64_t v);
+fx_q16_t fx_q16_add(fx_q16_t a, fx_q16_t b);
+fx_q16_t fx_q16_sub(fx_q16_t a, fx_q16_t b);
+#endif
+#if !defined(__OPTIMIZE_SIZE__) || defined(FX_DEFINE)
+#if defined(FX_DEFINE)
+#define FX_FN
+#else
+#define FX_FN static inline
+#endif
 /* Clamp a 64-bit intermediate into the Q15.16 range. */
-static inline fx_q16_t fx_q16_sat(int64_t v)
+FX_FN fx_q16_t fx_q16_sat(int64_t v)
 {
     if (v > (int64_t)FX_Q16_MAX) {
         return FX_Q16_MAX;
@@ -41,15 +56,17 @@ static inline fx_q16_t fx_q16_sat(int64_t v)
     return (fx_q16_t)v;
 }
 
-static inline fx_q16_t fx_q16_add(fx_q16_t a, fx_q16_t b)
+FX_FN fx_q16_t fx_q16_add(fx_q16_t a, fx_q16_t b)
 {
     return fx_q16_sat((int64_t)a + (int64_t)b);
 }
 
-static inline fx_q16_t fx_q16_sub(fx_q16_t a, fx_q16_t b)
+FX_FN fx_q16_t fx_q16_sub(fx_q16_t a, fx_q16_t b)
 {
     return fx_q16_sat((int64_t)a - (int64_t)b);
 }
+
+#endif
 
 /* a*b in Q15.16, rounded to nearest (ties away from zero), saturated. */
 static inline fx_q16_t fx_q16_mul(fx_q16_t a, fx_q16_t b)
