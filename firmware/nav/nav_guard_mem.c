@@ -1,6 +1,7 @@
 /* nav_guard_mem.c: the clearance guard's short memory (nav.h,
  * nav_guard_mem_t): points in the robot's frame, carried by its motion,
  * cleared by beams that see past them. */
+#include "../fw_assert.h"
 #include "nav_guard_mem.h"
 
 #define NAV_MEM_KEEP_BESIDE_M FX_Q16_RATIO(3, 10) /* beyond the corridor's side */
@@ -20,11 +21,15 @@ static int16_t nav_q16_mm(fx_q16_t m)
 
 void nav_small_rot(fx_q16_t a, int32_t *c, int32_t *s)
 {
-    int64_t a2 = ((int64_t)a * a) / 65536; /* Q15.16 */
-    int64_t a3 = (a2 * a) / 65536;
-    int64_t a4 = (a2 * a2) / 65536;
-    *c = (int32_t)((65536 - a2 / 2 + fx_sdiv64(a4, 24)) / 4);
-    *s = (int32_t)(((int64_t)a - fx_sdiv64(a3, 6)) / 4);
+    /* |a| <= 2^15: a^2 <= 2^30, a2 <= 2^14, a2 a <= 2^29, a2^2 <= 2^28, so
+     * every product and quotient is the 64-bit one's, in 32 bits (and the
+     * M4 divides 32 bits itself). */
+    FW_REQUIRE(a >= -NAV_MEM_MAX_TURN && a <= NAV_MEM_MAX_TURN);
+    int32_t a2 = (a * a) / 65536; /* Q15.16 */
+    int32_t a3 = (a2 * a) / 65536;
+    int32_t a4 = (a2 * a2) / 65536;
+    *c = (65536 - a2 / 2 + a4 / 24) / 4;
+    *s = (a - a3 / 6) / 4;
 }
 
 static void nav_mem_drop(nav_guard_mem_t *m, uint8_t i)
@@ -46,7 +51,8 @@ void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *mo
     }
     int32_t hc, hs;
     nav_small_rot((fx_q16_t)(dth / 2), &hc, &hs);
-    int64_t c = ((int64_t)hc * hc - (int64_t)hs * hs) / 16384, s = (2 * (int64_t)hc * hs) / 16384;
+    /* |hc|, |hs| <= 2^14 (nav_small_rot): the products fit 32 bits. */
+    int64_t c = (hc * hc - hs * hs) / 16384, s = (2 * hc * hs) / 16384;
     int64_t tx = (ds * hc) / 16384, ty = (ds * hs) / 16384;
     for (uint8_t i = 0; i < m->n && i < NAV_GUARD_MEMORY; i++) {
         int64_t x = (int64_t)nav_mm_q16(m->x_mm[i]) - tx, y = (int64_t)nav_mm_q16(m->y_mm[i]) - ty;

@@ -556,6 +556,31 @@ static void test_init_refuses(void **state)
     assert_int_equal(d.guard.n_beams, 0);
 }
 
+/* nav_small_rot in 32 bits against the 64-bit series it replaced, for
+ * every angle it takes (|a| <= 0.5 rad, 65537 of them), and the rotation
+ * nav_mem_carry builds from it. */
+static void test_small_rot_exact(void **state)
+{
+    (void)state;
+    for (int32_t a = -32768; a <= 32768; a++) {
+        int64_t a2 = ((int64_t)a * a) / 65536;
+        int64_t a3 = (a2 * a) / 65536;
+        int64_t a4 = (a2 * a2) / 65536;
+        int32_t want_c = (int32_t)((65536 - a2 / 2 + a4 / 24) / 4);
+        int32_t want_s = (int32_t)(((int64_t)a - a3 / 6) / 4);
+        int32_t c, s;
+        nav_small_rot(a, &c, &s);
+        if (c != want_c || s != want_s) {
+            fail_msg("nav_small_rot(%d) = (%d, %d), expected (%d, %d)", (int)a, (int)c, (int)s,
+                     (int)want_c, (int)want_s);
+        }
+        int64_t want_cc = ((int64_t)c * c - (int64_t)s * s) / 16384;
+        int64_t want_ss = (2 * (int64_t)c * s) / 16384;
+        assert_int_equal((c * c - s * s) / 16384, want_cc);
+        assert_int_equal((2 * c * s) / 16384, want_ss);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -566,7 +591,7 @@ int main(void)
         cmocka_unit_test(test_stuck_says_so),
         cmocka_unit_test(test_held_escapes),
         cmocka_unit_test(test_free_towards),       cmocka_unit_test(test_leaves_where_free),
-        cmocka_unit_test(test_init_refuses),
+        cmocka_unit_test(test_init_refuses),       cmocka_unit_test(test_small_rot_exact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
