@@ -21,11 +21,6 @@ typedef struct {
     int64_t moment6; /* six times the first moment, in du * u * degree */
 } fz_cog_t;
 
-static inline int64_t fz_cog_u(const fz_cog_t *g, fx_q16_t x)
-{
-    return (int64_t)(((uint64_t)((int64_t)x - (int64_t)g->min)) >> g->shift);
-}
-
 /* A term's corners with an open side at the range's end (both
  * defuzzifiers start from these). */
 typedef struct {
@@ -44,11 +39,12 @@ static inline fz_quad_t fz_quad(const fz_term_t *t, const fz_var_t *v)
     return q;
 }
 
-/* Three small functions each defuzzification calls: inline on the host,
+/* Four small functions each defuzzification calls: inline on the host,
  * where speed is measured, and one out-of-line copy when built for size
  * (-Os, the M4 image), where flash is counted. fz_cog.c defines
  * FZ_COG_DEFINE and includes this file to make that copy. */
 #if defined(__OPTIMIZE_SIZE__)
+int64_t fz_cog_u(const fz_cog_t *g, fx_q16_t x);
 void fz_cog_begin(fz_cog_t *g, const fz_var_t *v);
 fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h);
 int fz_cog_end(const fz_cog_t *g, const fz_var_t *v, fx_q16_t *out);
@@ -60,6 +56,12 @@ int fz_cog_end(const fz_cog_t *g, const fz_var_t *v, fx_q16_t *out);
 #endif
 
 #if defined(FZ_COG_FN)
+/* x in the integration variable u. */
+FZ_COG_FN int64_t fz_cog_u(const fz_cog_t *g, fx_q16_t x)
+{
+    return (int64_t)(((uint64_t)((int64_t)x - (int64_t)g->min)) >> g->shift);
+}
+
 /* Start integrating over v's range. */
 FZ_COG_FN void fz_cog_begin(fz_cog_t *g, const fz_var_t *v)
 {

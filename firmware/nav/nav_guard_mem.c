@@ -8,7 +8,8 @@
 #define NAV_MEM_SEE_PAST_M FX_Q16_RATIO(5, 100)   /* a reading this much farther clears */
 #define NAV_MEM_MAX_TURN FX_Q16_RATIO(1, 2)       /* rad per step the series hold for */
 
-static fx_q16_t nav_mm_q16(int16_t mm)
+/* Out of line: inlined, its division came seven times (16 bytes of flash). */
+__attribute__((noinline)) static fx_q16_t nav_mm_q16(int16_t mm)
 {
     return (fx_q16_t)(((int32_t)mm * 65536) / 1000);
 }
