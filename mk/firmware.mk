@@ -29,8 +29,12 @@ GOLDEN_TIMEOUT ?= 120
 
 FW_ARM := $(BUILD)/arm
 FW_ARM_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=soft
+# -fno-inline-functions-called-once, -fno-move-loop-invariants and
+# -fno-ipa-modref: 72 bytes less text, measured (docs/firmware.md); -flto
+# was larger (it inlines fx.c's saturating helpers back).
+FW_ARM_SIZE_FLAGS := -fno-inline-functions-called-once -fno-move-loop-invariants -fno-ipa-modref
 FW_ARM_CFLAGS := $(FW_ARM_ARCH) -std=c11 -Os -g -ffreestanding -ffunction-sections -fdata-sections \
-	-fstack-usage -fcallgraph-info=su $(WARN) $(FW_WARN) -I. -I$(BUILD)/gen
+	$(FW_ARM_SIZE_FLAGS) -fstack-usage -fcallgraph-info=su $(WARN) $(FW_WARN) -I. -I$(BUILD)/gen
 FW_LD_SCRIPT := firmware/target/mps2-an386.ld
 FW_LDFLAGS := $(FW_ARM_ARCH) -nostartfiles -T $(FW_LD_SCRIPT) -Wl,--gc-sections \
 	-Wl,--no-warn-rwx-segments
@@ -166,6 +170,10 @@ firmware: $(FW_IMAGES) $(FW_PROBE_O) $(FW_ARMC_IMAGES)
 	@echo "firmware: (c) core + classifier system: $$($(FW_ARM_SIZE) -B $(FW_ARM)/fgfw-lcs.elf | awk 'NR == 2 { print "text " $$1 ", data " $$2 ", bss " $$3 }')  $(FW_ARM)/fgfw-lcs.elf"
 	@tools/stack-depth --elf $(FW_ARM)/fgfw-lcs.elf --objdump $(FW_ARM_OBJDUMP) --limit 512 \
 		--graph $(FW_ARM)/callgraph.txt $$(sed 's/^/--root /' $(FW_ARM)/lcs-roots.txt) $(FW_ARM_CI)
+	@tools/stack-depth --elf $(FW_ARM)/fgfw-core.elf --objdump $(FW_ARM_OBJDUMP) --limit 512 --quiet-graph \
+		--graph $(FW_ARM)/callgraph-core.txt $$(sed 's/^/--root /' $(FW_ARM)/roots.txt) \
+		$(filter-out $(FW_ARM)/firmware/fuzzy/fz_defuzzify.ci,$(FW_ARM_CI)) $(FW_CHAIN_O:.o=.ci) | \
+		sed -n 's/^stack: worst case/stack (a) chain-only core: worst case/p'; test $${PIPESTATUS[0]} -eq 0
 	@firmware/target/check-symbols --nm $(FW_ARM_NM) --objdump $(FW_ARM_OBJDUMP) $(FW_ARMC_IMAGES) | \
 		sed 's/^check-symbols:/check-symbols (checked):/'; test $${PIPESTATUS[0]} -eq 0
 	@rel=$$($(FW_ARM_SIZE) -B $(FW_ARM)/fgfw-core.elf | awk 'NR == 2 { print $$1 }'); \

@@ -12,7 +12,7 @@ fx_q16_t fx_q16_div(fx_q16_t a, fx_q16_t b)
         }
         return a > 0 ? FX_Q16_MAX : FX_Q16_MIN;
     }
-    return fx_q16_sat(((int64_t)a * 65536) / (int64_t)b);
+    return fx_q16_sat(fx_sdiv64((int64_t)a * 65536, (int64_t)b));
 }
 
 uint32_t fx_isqrt64(uint64_t v)

@@ -146,9 +146,9 @@ static void fz_envelope(fz_cog_t *g, const fz_var_t *v, const fx_q15_t *act,
         if (best < 0) {
             break;
         }
-        fx_q16_t xc = (fx_q16_t)((int64_t)x0 + (span * best_num) / best_den);
+        fx_q16_t xc = (fx_q16_t)((int64_t)x0 + fx_sdiv64(span * best_num, best_den));
         fx_q15_t yc = (fx_q15_t)((int64_t)ya[cur] +
-                                 (((int64_t)yb[cur] - (int64_t)ya[cur]) * best_num) / best_den);
+                                 fx_sdiv64(((int64_t)yb[cur] - (int64_t)ya[cur]) * best_num, best_den));
         fz_integrate(g, xa, y_at_xa, xc, yc);
         cur = best;
         xa = xc;
