@@ -17,42 +17,21 @@ static void nav_copy(void *dst, const void *src, uint32_t n)
     }
 }
 
-/* The guard on, without beams: a robot description gives them. */
-static void nav_guard_default_def(nav_guard_def_t *g)
-{
-    g->enabled = 1;
-    g->n_beams = 0;
-    for (uint8_t k = 0; k < NAV_GUARD_MAX_BEAMS; k++) {
-        g->beam[k].sensor = 0;
-        g->beam[k].x_cm = 0;
-        g->beam[k].y_cm = 0;
-        g->beam[k].cos_q7 = 0;
-        g->beam[k].sin_q7 = 0;
-        g->beam[k].range_dm = 0;
-    }
-    g->cos_step_q14 = 16287; /* 6.25 degrees: a quarter of a 25-degree sonar */
-    g->sin_step_q14 = 1784;
-    g->half_width_m = FX_Q16_RATIO(24, 100);
-    g->front_m = FX_Q16_RATIO(2, 10);
-    g->stop_gap_m = FX_Q16_RATIO(2, 10);
-    g->backoff_m = FX_Q16_RATIO(12, 100);
-    g->backoff_speed = FX_Q16_RATIO(1, 10);
-    for (uint8_t k = 0; k < NAV_GUARD_SECTORS; k++) {
-        g->body_cm[k] = 0;
-    }
-}
-
+/* The defaults: everything zero (no masks, no beams, no body outline, the
+ * distance selector, base BG fixed, left group 0) but what is set here;
+ * zeroing the whole definition first is a loop, where setting each zero
+ * field was a store each (text, docs/firmware.md). */
 void nav_default_def(nav_def_t *d)
 {
     FW_REQUIRE(d != 0);
-    d->base[NAV_BG] = 0;
+    unsigned char *z = (unsigned char *)d;
+    for (uint32_t i = 0; i < sizeof *d; i++) {
+        z[i] = 0;
+    }
+    d->base[NAV_BG] = 0; /* null pointers, whatever their bits */
     d->base[NAV_BL] = 0;
     d->base[NAV_BR] = 0;
     d->groups.n_groups = 3; /* left, front, right; the masks are the robot's */
-    for (uint8_t g = 0; g < NAV_MAX_GROUPS; g++) {
-        d->groups.sonar_mask[g] = 0;
-        d->groups.ir_mask[g] = 0;
-    }
     d->selector = NAV_SEL_DISTANCE;
     d->fixed_base = NAV_BG;
     d->bearing_enter_deg = FX_Q16_INT(145);
@@ -62,7 +41,6 @@ void nav_default_def(nav_def_t *d)
     d->leave_step_m = NAV_LEAVE_STEP_M;
     d->range_max_m = FX_Q16_INT(3);
     d->adapt_range = 1;
-    d->left_group = 0;
     d->right_group = 2;
     d->narrow_ms = 2000;
     d->goal_tolerance_m = FX_Q16_RATIO(2, 10);
@@ -71,7 +49,16 @@ void nav_default_def(nav_def_t *d)
     d->w_max_deg = FX_Q16_INT(90);
     d->wheel_max = FX_Q16_RATIO(6, 10);
     d->accel_max = FX_Q16_RATIO(5, 10);
-    nav_guard_default_def(&d->guard);
+    /* The guard on, without beams: a robot description gives them. */
+    nav_guard_def_t *g = &d->guard;
+    g->enabled = 1;
+    g->cos_step_q14 = 16287; /* 6.25 degrees: a quarter of a 25-degree sonar */
+    g->sin_step_q14 = 1784;
+    g->half_width_m = FX_Q16_RATIO(24, 100);
+    g->front_m = FX_Q16_RATIO(2, 10);
+    g->stop_gap_m = FX_Q16_RATIO(2, 10);
+    g->backoff_m = FX_Q16_RATIO(12, 100);
+    g->backoff_speed = FX_Q16_RATIO(1, 10);
 }
 
 static nav_status_code_t nav_check(const nav_def_t *d)

@@ -1,6 +1,8 @@
 /* test_nav_step.c: the whole control step on the default (expert) rules. */
 #include "test_util.h"
 
+#include <string.h>
+
 #include "firmware/nav/nav.h"
 #include "firmware/nav/nav_rules.h"
 
@@ -66,6 +68,24 @@ static void test_init_checks(void **state)
     bad.base[NAV_BL] = &unchained;
     assert_int_equal(fz_defuzz_supported(&unchained), 1);
     assert_int_equal(nav_init(&c, &bad), NAV_OK);
+}
+
+/* nav_default_def writes every byte, whatever was there before. */
+static void test_default_def_fills_all(void **state)
+{
+    (void)state;
+    nav_def_t a, b;
+    memset(&a, 0xA5, sizeof a);
+    memset(&b, 0x00, sizeof b);
+    nav_default_def(&a);
+    nav_default_def(&b);
+    assert_memory_equal(&a, &b, sizeof a);
+    assert_int_equal(a.guard.enabled, 1);
+    assert_int_equal(a.guard.n_beams, 0);
+    assert_int_equal(a.groups.n_groups, 3);
+    assert_int_equal(a.right_group, 2);
+    assert_int_equal(a.wheel_base_m, FX_Q16_RATIO(33, 100));
+    assert_null(a.base[NAV_BG]);
 }
 
 static void test_goal_ahead_left_right(void **state)
@@ -257,6 +277,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_checks),
+        cmocka_unit_test(test_default_def_fills_all),
         cmocka_unit_test(test_goal_ahead_left_right),
         cmocka_unit_test(test_wall_ahead_slows_and_turns),
         cmocka_unit_test(test_bumper_stops_first),
