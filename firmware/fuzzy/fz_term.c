@@ -41,6 +41,8 @@ fz_status_t fz_term_init(fz_term_t *t, fx_q16_t a, fx_q16_t b, fx_q16_t c, fx_q1
 
 fx_q15_t fz_term_degree(const fz_term_t *t, fx_q16_t x)
 {
+    uint32_t dx; /* from the edge's foot, below the edge's span < 2^32 */
+    uint64_t r;
     if (x < t->b) {
         if ((t->flags & FZ_OPEN_LEFT) != 0u) {
             return FX_Q15_ONE;
@@ -48,21 +50,21 @@ fx_q15_t fz_term_degree(const fz_term_t *t, fx_q16_t x)
         if (x < t->a) {
             return 0;
         }
-        /* (x - a) < (b - a), so the product stays below ONE * 2^32. */
-        uint64_t dx = (uint64_t)((int64_t)x - (int64_t)t->a);
-        return (fx_q15_t)((dx * t->rise_r + 0x80000000u) >> 32);
+        dx = (uint32_t)((int64_t)x - (int64_t)t->a);
+        r = t->rise_r;
+    } else {
+        if (x <= t->c || (t->flags & FZ_OPEN_RIGHT) != 0u) {
+            return FX_Q15_ONE;
+        }
+        if (x >= t->d) {
+            return 0;
+        }
+        dx = (uint32_t)((int64_t)t->d - (int64_t)x);
+        r = t->fall_r;
     }
-    if (x <= t->c) {
-        return FX_Q15_ONE;
-    }
-    if ((t->flags & FZ_OPEN_RIGHT) != 0u) {
-        return FX_Q15_ONE;
-    }
-    if (x >= t->d) {
-        return 0;
-    }
-    uint64_t dx = (uint64_t)((int64_t)t->d - (int64_t)x);
-    return (fx_q15_t)((dx * t->fall_r + 0x80000000u) >> 32);
+    /* dx < span, so the product stays below ONE * 2^32: one multiply for
+     * both edges. */
+    return (fx_q15_t)(((uint64_t)dx * r + 0x80000000u) >> 32);
 }
 
 /* Here rather than in fz_engine.c so that fz_term_degree inlines. */

@@ -128,6 +128,68 @@ static void test_monotone_edges(void **state)
     }
 }
 
+/* The degree as it was computed before one multiply served both edges
+ * (64 x 64-bit products on each edge): the same bits for random terms,
+ * at every x near their corners and at random x. */
+static fx_q15_t degree_ref(const fz_term_t *t, fx_q16_t x)
+{
+    if (x < t->b) {
+        if ((t->flags & FZ_OPEN_LEFT) != 0u) {
+            return FX_Q15_ONE;
+        }
+        if (x < t->a) {
+            return 0;
+        }
+        uint64_t dx = (uint64_t)((int64_t)x - (int64_t)t->a);
+        return (fx_q15_t)((dx * t->rise_r + 0x80000000u) >> 32);
+    }
+    if (x <= t->c || (t->flags & FZ_OPEN_RIGHT) != 0u) {
+        return FX_Q15_ONE;
+    }
+    if (x >= t->d) {
+        return 0;
+    }
+    uint64_t dx = (uint64_t)((int64_t)t->d - (int64_t)x);
+    return (fx_q15_t)((dx * t->fall_r + 0x80000000u) >> 32);
+}
+
+static void test_degree_as_before(void **state)
+{
+    (void)state;
+    test_rng_t r = {12345};
+    for (int n = 0; n < 20000; n++) {
+        int32_t p[4];
+        for (int k = 0; k < 4; k++) {
+            p[k] = (int32_t)(uint32_t)test_rng_next(&r) >> (test_rng_next(&r) % 24u);
+        }
+        for (int i = 1; i < 4; i++) { /* sort */
+            for (int j = i; j > 0 && p[j - 1] > p[j]; j--) {
+                int32_t tmp = p[j];
+                p[j] = p[j - 1];
+                p[j - 1] = tmp;
+            }
+        }
+        fz_term_t t;
+        uint8_t flags = (uint8_t)(test_rng_next(&r) % 4u);
+        assert_int_equal(fz_term_init(&t, p[0], p[1], p[2], p[3], flags), FZ_OK);
+        for (int k = 0; k < 4; k++) {
+            for (int64_t dx = -3; dx <= 3; dx++) {
+                int64_t x = (int64_t)p[k] + dx;
+                if (x >= INT32_MIN && x <= INT32_MAX) {
+                    assert_int_equal(fz_term_degree(&t, (fx_q16_t)x), degree_ref(&t, (fx_q16_t)x));
+                }
+            }
+        }
+        for (int k = 0; k < 50; k++) {
+            fx_q16_t x = (fx_q16_t)(uint32_t)test_rng_next(&r);
+            assert_int_equal(fz_term_degree(&t, x), degree_ref(&t, x));
+            uint64_t span = (uint64_t)((int64_t)p[3] - p[0]) + 1u;
+            x = (fx_q16_t)((int64_t)p[0] + (int64_t)(test_rng_next(&r) % span));
+            assert_int_equal(fz_term_degree(&t, x), degree_ref(&t, x));
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -135,6 +197,7 @@ int main(void)
         cmocka_unit_test(test_gamma_rising_ramp), cmocka_unit_test(test_l_falling_ramp),
         cmocka_unit_test(test_vertical_edges),    cmocka_unit_test(test_extreme_spans),
         cmocka_unit_test(test_bad_order),         cmocka_unit_test(test_monotone_edges),
+        cmocka_unit_test(test_degree_as_before),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
