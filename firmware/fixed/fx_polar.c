@@ -56,13 +56,15 @@ static void fx_octant(fx_q16_t x, fx_q16_t y, fx_octant_t *o)
     /* small <= big <= 2^31: small << 30 fits, and the ratio is <= 2^30. */
     /* The operands fit a signed division (small << 30 < 2^61). */
     o->t = o->big == 0u ? 0 : fx_sdiv64((int64_t)(small << 30), (int64_t)o->big);
-    o->s = (int64_t)(((uint64_t)o->t * (uint64_t)o->t) >> 30);
+    /* 0 <= t <= 2^30: a 32 x 32-bit product. */
+    o->s = (int64_t)(((uint64_t)(uint32_t)o->t * (uint32_t)o->t) >> 30);
 }
 
 static fx_q16_t fx_octant_hypot(const fx_octant_t *o)
 {
     uint64_t h = (uint64_t)fx_poly(fx_hypot_poly, 10, o->s); /* 1 .. 1.42, Q2.30 */
-    uint64_t r = (o->big * h + (1u << 29)) >> 30;
+    /* big <= 2^31 and h < 2^31: a 32 x 32-bit product. */
+    uint64_t r = ((uint64_t)(uint32_t)o->big * (uint32_t)h + (1u << 29)) >> 30;
     return r > (uint64_t)FX_Q16_MAX ? FX_Q16_MAX : (fx_q16_t)r;
 }
 
@@ -70,7 +72,8 @@ static fx_q16_t fx_octant_atan2(const fx_octant_t *o, fx_q16_t x, fx_q16_t y)
 {
     /* t, G >= 0: the products are non-negative, so shifts are exact. */
     uint64_t g = (uint64_t)fx_poly(fx_atan_poly, 9, o->s);          /* Q8.24, 45..57.3 */
-    int32_t a = (int32_t)((((uint64_t)o->t * g) >> 30) + 128u) >> 8; /* Q15.16, 0..45 */
+    /* t <= 2^30, g < 2^30: a 32 x 32-bit product. */
+    int32_t a = (int32_t)((((uint64_t)(uint32_t)o->t * (uint32_t)g) >> 30) + 128u) >> 8; /* Q15.16, 0..45 */
     const int32_t d90 = 90 * 65536;
     a = o->steep ? d90 - a : a;
     a = x < 0 ? 2 * d90 - a : a;

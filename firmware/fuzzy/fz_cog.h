@@ -84,7 +84,8 @@ FZ_COG_FN fx_q16_t fz_edge_at(fx_q16_t lo, fx_q16_t hi, fx_q15_t h)
     uint64_t f = ((uint64_t)(uint32_t)h * 65538u + 16384u) >> 15;
     int64_t span = (int64_t)hi - (int64_t)lo;
     uint64_t mag = (uint64_t)(span < 0 ? -span : span);
-    int64_t step = (int64_t)((mag * f + 32768u) >> 16);
+    /* mag < 2^32 and f <= 2^16 + 1: a 32 x 32-bit product. */
+    int64_t step = (int64_t)(((uint64_t)(uint32_t)mag * (uint32_t)f + 32768u) >> 16);
     return (fx_q16_t)((int64_t)lo + (span < 0 ? -step : step));
 }
 

@@ -19,6 +19,7 @@
  * corridor, was measured too, on the suite's validation split: it cut the
  * speed more often beside obstacles, and the robots met more of them while
  * turning on the spot; docs/guard.md.) */
+#include "../fw_assert.h"
 #include "nav_guard_mem.h"
 
 #define NAV_GUARD_DEFAULT_T_MS 100u
@@ -111,8 +112,10 @@ static int nav_guard_in_way(const nav_guard_def_t *g, const nav_guard_beam_t *b,
 /* sqrt((a T)^2 + 2 a d) - a T for d >= 0, in m/s. */
 static fx_q16_t nav_guard_bound(fx_q16_t a, uint32_t t_ms, fx_q16_t d)
 {
-    int64_t at = fx_sdiv64((int64_t)a * (int64_t)t_ms, 1000); /* Q15.16 m/s */
-    int64_t sq = at * at + 2 * (int64_t)a * (int64_t)d; /* Q31.32 */
+    FW_REQUIRE(a >= 0 && t_ms <= NAV_MAX_DT_MS);
+    /* 0 <= a T <= a < 2^31: its square is a 32 x 32-bit product. */
+    int32_t at = (int32_t)fx_sdiv64((int64_t)a * (int64_t)t_ms, 1000); /* Q15.16 m/s */
+    int64_t sq = (int64_t)at * at + 2 * (int64_t)a * (int64_t)d; /* Q31.32 */
     return fx_q16_sat((int64_t)fx_isqrt64((uint64_t)sq) - at);
 }
 
