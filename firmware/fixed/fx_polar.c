@@ -73,7 +73,8 @@ static fx_q16_t fx_octant_atan2(const fx_octant_t *o, fx_q16_t x, fx_q16_t y)
     /* t, G >= 0: the products are non-negative, so shifts are exact. */
     uint64_t g = (uint64_t)fx_poly(fx_atan_poly, 9, o->s);          /* Q8.24, 45..57.3 */
     /* t <= 2^30, g < 2^30: a 32 x 32-bit product. */
-    int32_t a = (int32_t)((((uint64_t)(uint32_t)o->t * (uint32_t)g) >> 30) + 128u) >> 8; /* Q15.16, 0..45 */
+    uint64_t tg = (uint64_t)(uint32_t)o->t * (uint32_t)g;
+    int32_t a = (int32_t)((tg >> 30) + 128u) >> 8; /* Q15.16, 0..45 */
     const int32_t d90 = 90 * 65536;
     a = o->steep ? d90 - a : a;
     a = x < 0 ? 2 * d90 - a : a;

@@ -147,8 +147,8 @@ static void fz_envelope(fz_cog_t *g, const fz_var_t *v, const fx_q15_t *act,
             break;
         }
         fx_q16_t xc = (fx_q16_t)((int64_t)x0 + fx_sdiv64(span * best_num, best_den));
-        fx_q15_t yc = (fx_q15_t)((int64_t)ya[cur] +
-                                 fx_sdiv64(((int64_t)yb[cur] - (int64_t)ya[cur]) * best_num, best_den));
+        int64_t rise = (int64_t)yb[cur] - (int64_t)ya[cur];
+        fx_q15_t yc = (fx_q15_t)((int64_t)ya[cur] + fx_sdiv64(rise * best_num, best_den));
         fz_integrate(g, xa, y_at_xa, xc, yc);
         cur = best;
         xa = xc;

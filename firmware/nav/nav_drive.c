@@ -65,5 +65,7 @@ void nav_drive_update(nav_drive_t *dr, const nav_def_t *d, fx_q16_t v, fx_q16_t 
     /* w_deg = (right - left) / base * 180 / pi, in one division:
      * |right - left| < 2^32 times 180/pi in Q16 (< 2^22) stays below 2^54. */
     int64_t dw = (int64_t)dr->right - (int64_t)dr->left;
-    cmd->w_deg = d->wheel_base_m > 0 ? fx_q16_sat(fx_sdiv64(dw * NAV_DEG_PER_RAD_Q16, d->wheel_base_m)) : 0;
+    cmd->w_deg = d->wheel_base_m > 0
+                     ? fx_q16_sat(fx_sdiv64(dw * NAV_DEG_PER_RAD_Q16, d->wheel_base_m))
+                     : 0;
 }

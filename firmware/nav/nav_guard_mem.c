@@ -73,15 +73,19 @@ void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *mo
     }
 }
 
-/* Whether beam b, reading r, sees past the point (x, y); cos_half (Q1.14)
- * is the cosine of half the beam. */
-static int nav_mem_seen_past(const nav_guard_beam_t *b, int64_t cos_half, fx_q16_t r, fx_q16_t x,
+/* Whether beam b, reading r, sees past the remembered point (x, y);
+ * cos_half (Q1.14) is the cosine of half the beam. A remembered point is
+ * within 2^21.1 of the axle (int16 millimetres), a beam's origin within
+ * 2^16.4 (int8 centimetres), so |vx|, |vy| < 2^22 and with the Q0.7 cosine
+ * and sine `along` is a 32-bit sum, as the 64-bit one it was. */
+static int nav_mem_seen_past(const nav_guard_beam_t *b, int32_t cos_half, fx_q16_t r, fx_q16_t x,
                              fx_q16_t y)
 {
     fx_q16_t vx = fx_q16_sub(x, nav_cm(b->x_cm)), vy = fx_q16_sub(y, nav_cm(b->y_cm));
-    int64_t along = ((int64_t)vx * b->cos_q7 + (int64_t)vy * b->sin_q7) / 128; /* Q15.16 */
+    FW_ASSERT(vx > -(1 << 22) && vx < (1 << 22) && vy > -(1 << 22) && vy < (1 << 22));
+    int32_t along = (vx * b->cos_q7 + vy * b->sin_q7) / 128; /* Q15.16 */
     fx_q16_t dist = fx_q16_hypot(vx, vy);
-    if (along <= 0 || along * 16384 < (int64_t)dist * cos_half) {
+    if (along <= 0 || (int64_t)along * 16384 < (int64_t)dist * cos_half) {
         return 0;
     }
     if (r == NAV_NO_ECHO) { /* nothing within its range */
@@ -94,8 +98,9 @@ void nav_mem_clear_seen(nav_guard_mem_t *m, const nav_guard_def_t *g, const fx_q
                         uint32_t present)
 {
     /* cos of the half beam: the quarter beam's angle, doubled */
-    int64_t cos_half = ((int64_t)g->cos_step_q14 * g->cos_step_q14 -
-                        (int64_t)g->sin_step_q14 * g->sin_step_q14) / 16384;
+    /* int16 squares: their difference fits 32 bits */
+    int32_t cos_half =
+        (g->cos_step_q14 * g->cos_step_q14 - g->sin_step_q14 * g->sin_step_q14) / 16384;
     for (uint8_t i = m->n; i > 0u; i--) {
         fx_q16_t x = nav_mm_q16(m->x_mm[i - 1u]), y = nav_mm_q16(m->y_mm[i - 1u]);
         for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {

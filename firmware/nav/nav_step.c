@@ -292,7 +292,8 @@ const char *nav_status_code_str(nav_status_code_t s)
     case NAV_ERR_SHAPE: return "a rule base does not have Heading plus one input per sensor group, and LinVel and RotVel";
     case NAV_ERR_GROUPS: return "bad sensor groups (count, or the left/right group index)";
     case NAV_ERR_PARAM: return "a limit that must be positive is not";
-    case NAV_ERR_DEFUZZ: return "a rule base has an output whose terms are no chain, which this chain-only build cannot defuzzify";
+    case NAV_ERR_DEFUZZ:
+        return "a rule base has an output whose terms are no chain (this build defuzzifies chains only)";
     }
     return "unknown error";
 }
