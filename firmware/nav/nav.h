@@ -229,7 +229,7 @@ typedef struct {
 typedef struct {
     nav_def_t def;
     fx_q16_t goal_x, goal_y;
-    nav_select_t sel;
+    nav_select_t sel; /* sel .. in: in a row, nav_reset zeroes them at once */
     nav_range_t range;
     nav_drive_t drive;
     uint32_t last_t_ms;

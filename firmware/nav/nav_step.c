@@ -17,6 +17,15 @@ static void nav_copy(void *dst, const void *src, uint32_t n)
     }
 }
 
+/* Zero n bytes, a loop for the same reason. */
+static void nav_zero(void *dst, uint32_t n)
+{
+    unsigned char *d = dst;
+    for (uint32_t i = 0; i < n; i++) {
+        d[i] = 0;
+    }
+}
+
 /* The defaults: everything zero (no masks, no beams, no body outline, the
  * distance selector, base BG fixed, left group 0) but what is set here;
  * zeroing the whole definition first is a loop, where setting each zero
@@ -24,10 +33,7 @@ static void nav_copy(void *dst, const void *src, uint32_t n)
 void nav_default_def(nav_def_t *d)
 {
     FW_REQUIRE(d != 0);
-    unsigned char *z = (unsigned char *)d;
-    for (uint32_t i = 0; i < sizeof *d; i++) {
-        z[i] = 0;
-    }
+    nav_zero(d, sizeof *d);
     d->base[NAV_BG] = 0; /* null pointers, whatever their bits */
     d->base[NAV_BL] = 0;
     d->base[NAV_BR] = 0;
@@ -125,29 +131,23 @@ void nav_set_goal(nav_ctrl_t *c, fx_q16_t x, fx_q16_t y)
     c->sel.active = NAV_BG;
 }
 
+/* nav_reset clears sel .. in[] as one run of bytes. */
+_Static_assert(offsetof(nav_ctrl_t, sel) < offsetof(nav_ctrl_t, range) &&
+                   offsetof(nav_ctrl_t, range) < offsetof(nav_ctrl_t, drive) &&
+                   offsetof(nav_ctrl_t, drive) < offsetof(nav_ctrl_t, last_t_ms) &&
+                   offsetof(nav_ctrl_t, last_t_ms) < offsetof(nav_ctrl_t, goal_dist) &&
+                   offsetof(nav_ctrl_t, goal_dist) < offsetof(nav_ctrl_t, in) &&
+                   offsetof(nav_ctrl_t, in) < offsetof(nav_ctrl_t, guard_mem),
+               "nav_ctrl_t: sel, range, drive, last_t_ms, goal_dist, in in a row");
+
 void nav_reset(nav_ctrl_t *c)
 {
     FW_REQUIRE(c != 0);
-    c->sel.active = NAV_BG;
-    c->sel.primed = 0;
-    c->sel.escaping = 0;
-    c->sel.held_steps = 0;
-    c->sel.mem_dist = 0;
-    c->sel.wall_steps = 0;
-    c->sel.best_dist = 0;
-    c->sel.flip = 0;
-    c->sel.tries = 0;
-    c->range.narrow_for_ms = 0;
-    c->range.halved = 0;
-    c->drive.left = 0;
-    c->drive.right = 0;
-    c->guard_mem.n = 0;
-    c->last_t_ms = 0;
+    /* sel (active NAV_BG), range, drive, last_t_ms, goal_dist and in[]: all
+     * zero, and they lie in a row (nav.h), so one loop clears them. */
+    nav_zero(&c->sel, (uint32_t)(offsetof(nav_ctrl_t, guard_mem) - offsetof(nav_ctrl_t, sel)));
+    c->guard_mem.n = 0; /* the points need not be cleared */
     c->have_t = 0;
-    c->goal_dist = 0;
-    for (uint8_t i = 0; i < FZ_MAX_INPUTS; i++) {
-        c->in[i] = 0;
-    }
 }
 
 /* A group reading as a Distance input: no echo is "as far as the range",

@@ -88,6 +88,38 @@ static void test_default_def_fills_all(void **state)
     assert_null(a.base[NAV_BG]);
 }
 
+/* nav_reset after a run leaves the state of a fresh nav_init, goal kept. */
+static void test_reset_as_fresh(void **state)
+{
+    (void)state;
+    nav_def_t d = pioneer_def();
+    nav_ctrl_t run, fresh;
+    memset(&run, 0x5A, sizeof run);
+    memset(&fresh, 0xC3, sizeof fresh);
+    assert_int_equal(nav_init(&run, &d), NAV_OK);
+    assert_int_equal(nav_init(&fresh, &d), NAV_OK);
+    nav_set_goal(&run, q16(3), q16(1));
+    nav_set_goal(&fresh, q16(3), q16(1));
+    nav_command_t cmd;
+    for (uint32_t t = 1000; t < 3000; t += 100) {
+        nav_sensors_t s = open_space(t);
+        s.sonar[3] = q16(0.4); /* something ahead: the guard and the selector work */
+        step_at(&run, &s, &cmd);
+    }
+    nav_reset(&run);
+    assert_memory_equal(&run.sel, &fresh.sel, sizeof run.sel);
+    assert_int_equal(run.range.narrow_for_ms, 0);
+    assert_int_equal(run.range.halved, 0);
+    assert_memory_equal(&run.drive, &fresh.drive, sizeof run.drive);
+    assert_int_equal(run.last_t_ms, 0);
+    assert_int_equal(run.goal_dist, 0);
+    assert_memory_equal(run.in, fresh.in, sizeof run.in);
+    assert_int_equal(run.guard_mem.n, 0);
+    assert_int_equal(run.have_t, 0);
+    assert_int_equal(run.goal_x, q16(3));
+    assert_memory_equal(&run.def, &fresh.def, sizeof run.def);
+}
+
 static void test_goal_ahead_left_right(void **state)
 {
     (void)state;
@@ -278,6 +310,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_checks),
         cmocka_unit_test(test_default_def_fills_all),
+        cmocka_unit_test(test_reset_as_fresh),
         cmocka_unit_test(test_goal_ahead_left_right),
         cmocka_unit_test(test_wall_ahead_slows_and_turns),
         cmocka_unit_test(test_bumper_stops_first),
