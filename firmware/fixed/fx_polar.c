@@ -31,7 +31,7 @@ static const int32_t fx_hypot_poly[10] = {461383,    -2900604,  8669980,    -172
  * is the arithmetic shift that gcc and clang define, as
  * fixed-point code such as CMSIS-DSP assumes; it is the same on the host
  * and on the M4 (the golden vectors check it). */
-static int64_t fx_poly(const int32_t *c, uint32_t n, int64_t s)
+static int64_t fx_poly(const int32_t *c, uint32_t n, int32_t s)
 {
     int64_t acc = c[0];
     for (uint32_t k = 1; k < n; k++) {
@@ -41,30 +41,31 @@ static int64_t fx_poly(const int32_t *c, uint32_t n, int64_t s)
 }
 
 typedef struct {
-    uint64_t big;   /* max(|x|, |y|) */
-    int64_t t, s;   /* min(|x|, |y|) / big and its square, Q2.30 */
+    uint32_t big;   /* max(|x|, |y|) */
+    int32_t t, s;   /* min(|x|, |y|) / big and its square, Q2.30 */
     uint32_t steep; /* |y| > |x|: the angle is 90 - atan(t) */
 } fx_octant_t;
 
 static void fx_octant(fx_q16_t x, fx_q16_t y, fx_octant_t *o)
 {
-    uint64_t ax = (uint64_t)(x < 0 ? -(int64_t)x : (int64_t)x);
-    uint64_t ay = (uint64_t)(y < 0 ? -(int64_t)y : (int64_t)y);
+    /* |x|, |y| <= 2^31 fit uint32_t (INT32_MIN's too, as 2^31). */
+    uint32_t ax = x < 0 ? 0u - (uint32_t)x : (uint32_t)x;
+    uint32_t ay = y < 0 ? 0u - (uint32_t)y : (uint32_t)y;
     o->steep = ay > ax;
     o->big = o->steep ? ay : ax;
     uint64_t small = o->steep ? ax : ay;
     /* small <= big <= 2^31: small << 30 fits, and the ratio is <= 2^30. */
     /* The operands fit a signed division (small << 30 < 2^61). */
-    o->t = o->big == 0u ? 0 : fx_sdiv64((int64_t)(small << 30), (int64_t)o->big);
+    o->t = o->big == 0u ? 0 : (int32_t)fx_sdiv64((int64_t)(small << 30), (int64_t)o->big);
     /* 0 <= t <= 2^30: a 32 x 32-bit product. */
-    o->s = (int64_t)(((uint64_t)(uint32_t)o->t * (uint32_t)o->t) >> 30);
+    o->s = (int32_t)(((uint64_t)(uint32_t)o->t * (uint32_t)o->t) >> 30);
 }
 
 static fx_q16_t fx_octant_hypot(const fx_octant_t *o)
 {
     uint64_t h = (uint64_t)fx_poly(fx_hypot_poly, 10, o->s); /* 1 .. 1.42, Q2.30 */
     /* big <= 2^31 and h < 2^31: a 32 x 32-bit product. */
-    uint64_t r = ((uint64_t)(uint32_t)o->big * (uint32_t)h + (1u << 29)) >> 30;
+    uint64_t r = ((uint64_t)o->big * (uint32_t)h + (1u << 29)) >> 30;
     return r > (uint64_t)FX_Q16_MAX ? FX_Q16_MAX : (fx_q16_t)r;
 }
 
