@@ -29,10 +29,12 @@ GOLDEN_TIMEOUT ?= 120
 
 FW_ARM := $(BUILD)/arm
 FW_ARM_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=soft
-# -fno-inline-functions-called-once, -fno-move-loop-invariants and
-# -fno-ipa-modref: 72 bytes less text, measured (docs/firmware.md); -flto
-# was larger (it inlines fx.c's saturating helpers back).
-FW_ARM_SIZE_FLAGS := -fno-inline-functions-called-once -fno-move-loop-invariants -fno-ipa-modref
+# Passes that cost flash at -Os here, each measured on the core image
+# (docs/firmware.md: 8576 -> 8476 bytes of text together); -flto was
+# larger (it inlines fx.c's saturating helpers back).
+FW_ARM_SIZE_FLAGS := -fno-inline-functions-called-once -fno-move-loop-invariants -fno-ipa-modref \
+	-fno-schedule-insns2 -fno-tree-loop-ivcanon -fno-if-conversion -fno-optimize-sibling-calls \
+	-fno-caller-saves
 FW_ARM_CFLAGS := $(FW_ARM_ARCH) -std=c11 -Os -g -ffreestanding -ffunction-sections -fdata-sections \
 	$(FW_ARM_SIZE_FLAGS) -fstack-usage -fcallgraph-info=su $(WARN) $(FW_WARN) -I. -I$(BUILD)/gen
 FW_LD_SCRIPT := firmware/target/mps2-an386.ld
