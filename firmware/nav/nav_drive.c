@@ -21,12 +21,12 @@ static void nav_limit_pair(int64_t *a, int64_t *b, int64_t lim)
 {
     int64_t ma = nav_mag(*a);
     int64_t mb = nav_mag(*b);
-    if (ma >= mb && ma > lim) {
-        *b = fx_sdiv64(*b * lim, ma);
-        *a = *a < 0 ? -lim : lim;
-    } else if (mb > ma && mb > lim) {
-        *a = fx_sdiv64(*a * lim, mb);
-        *b = *b < 0 ? -lim : lim;
+    int a_larger = ma >= mb; /* a on a tie */
+    int64_t *larger = a_larger ? a : b, *other = a_larger ? b : a;
+    int64_t m = a_larger ? ma : mb;
+    if (m > lim) {
+        *other = fx_sdiv64(*other * lim, m);
+        *larger = *larger < 0 ? -lim : lim;
     }
 }
 
