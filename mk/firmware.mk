@@ -99,11 +99,14 @@ FW_RULES_ROOT_FLAGS = $$($(FW_ARM_NM) -g --defined-only $(FW_RULES_O) | \
 # (and with it the sweep, fz_defuzz.c) is never pulled in; nav_init refuses
 # a rule base with another output (NAV_ERR_DEFUZZ). The classifier-system
 # image (c), the golden and contract runners take the archive's general one.
-FW_CHAIN_SRC := firmware/fuzzy/fz_defuzzify.c
-FW_CHAIN_O := $(FW_ARM)/chain-only/fz_defuzzify.o
-$(FW_CHAIN_O): $(FW_CHAIN_SRC)
+# fz_infer.c likewise with -DFZ_GRID_ONLY: no rule scan, and nav_init
+# refuses a rule base without a grid (NAV_ERR_GRID).
+FW_CHAIN_SRC := firmware/fuzzy/fz_defuzzify.c firmware/fuzzy/fz_infer.c
+FW_CHAIN_DEFS := -DFZ_CHAIN_ONLY -DFZ_GRID_ONLY
+FW_CHAIN_O := $(patsubst firmware/fuzzy/%.c,$(FW_ARM)/chain-only/%.o,$(FW_CHAIN_SRC))
+$(FW_ARM)/chain-only/%.o: firmware/fuzzy/%.c
 	@mkdir -p $(@D)
-	$(FW_ARM_CC) $(FW_ARM_CFLAGS) -DFZ_CHAIN_ONLY -MMD -MP -c $< -o $@
+	$(FW_ARM_CC) $(FW_ARM_CFLAGS) $(FW_CHAIN_DEFS) -MMD -MP -c $< -o $@
 
 # (a) the core alone: no start-up code, the entry points as roots.
 $(FW_ARM)/fgfw-core.elf: $(FW_CHAIN_O) $(FW_ARM_LIB) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
@@ -147,10 +150,10 @@ $(FW_ARMC_LIB): $(FW_ARMC_OBJS)
 	@mkdir -p $(@D)
 	rm -f $@ && $(FW_ARM_AR) rcs $@ $^
 
-FW_ARMC_CHAIN_O := $(FW_ARMC)/chain-only/fz_defuzzify.o
-$(FW_ARMC_CHAIN_O): $(FW_CHAIN_SRC)
+FW_ARMC_CHAIN_O := $(patsubst firmware/fuzzy/%.c,$(FW_ARMC)/chain-only/%.o,$(FW_CHAIN_SRC))
+$(FW_ARMC)/chain-only/%.o: firmware/fuzzy/%.c
 	@mkdir -p $(@D)
-	$(FW_ARM_CC) $(FW_ARM_CFLAGS) $(FW_CHECKED) -DFZ_CHAIN_ONLY -MMD -MP -c $< -o $@
+	$(FW_ARM_CC) $(FW_ARM_CFLAGS) $(FW_CHECKED) $(FW_CHAIN_DEFS) -MMD -MP -c $< -o $@
 
 $(FW_ARMC)/fgfw-core.elf: $(FW_ARMC_CHAIN_O) $(FW_ARMC_LIB) $(FW_ARMC_STOP_O) $(FW_ARM)/roots.txt $(FW_LD_SCRIPT)
 	$(FW_ARM_CC) $(FW_LDFLAGS) -nostdlib -Wl,-e,$$(head -n 1 $(FW_ARM)/roots.txt) $(FW_ROOT_FLAGS) \
@@ -174,7 +177,7 @@ firmware: $(FW_IMAGES) $(FW_PROBE_O) $(FW_ARMC_IMAGES)
 		--graph $(FW_ARM)/callgraph.txt $$(sed 's/^/--root /' $(FW_ARM)/lcs-roots.txt) $(FW_ARM_CI)
 	@tools/stack-depth --elf $(FW_ARM)/fgfw-core.elf --objdump $(FW_ARM_OBJDUMP) --limit 512 --quiet-graph \
 		--graph $(FW_ARM)/callgraph-core.txt $$(sed 's/^/--root /' $(FW_ARM)/roots.txt) \
-		$(filter-out $(FW_ARM)/firmware/fuzzy/fz_defuzzify.ci,$(FW_ARM_CI)) $(FW_CHAIN_O:.o=.ci) | \
+		$(filter-out $(patsubst %.c,$(FW_ARM)/%.ci,$(FW_CHAIN_SRC)),$(FW_ARM_CI)) $(FW_CHAIN_O:.o=.ci) | \
 		sed -n 's/^stack: worst case/stack (a) chain-only core: worst case/p'; test $${PIPESTATUS[0]} -eq 0
 	@firmware/target/check-symbols --nm $(FW_ARM_NM) --objdump $(FW_ARM_OBJDUMP) $(FW_ARMC_IMAGES) | \
 		sed 's/^check-symbols:/check-symbols (checked):/'; test $${PIPESTATUS[0]} -eq 0
@@ -276,10 +279,10 @@ TESTS += tests/target/run-golden.sh tests/target/run-contract.sh tests/target/ru
 
 # The chain-only defuzzifier on the host (sanitized, contracts on), linked
 # ahead of the sanitized core: tests/unit/test_fz_chain_only.c.
-FW_SAN_CHAIN_O := $(BUILD)/san/chain-only/fz_defuzzify.o
-$(FW_SAN_CHAIN_O): $(FW_CHAIN_SRC)
+FW_SAN_CHAIN_O := $(patsubst firmware/fuzzy/%.c,$(BUILD)/san/chain-only/%.o,$(FW_CHAIN_SRC))
+$(BUILD)/san/chain-only/%.o: firmware/fuzzy/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_COMMON) $(FW_WARN) $(FW_CHECKED) $(SAN) -DFZ_CHAIN_ONLY -MMD -MP -c $< -o $@
+	$(CC) $(CFLAGS_COMMON) $(FW_WARN) $(FW_CHECKED) $(SAN) $(FW_CHAIN_DEFS) -MMD -MP -c $< -o $@
 $(BUILD)/tests/test_fz_chain_only: $(BUILD)/san/tests/unit/test_fz_chain_only.o $(FW_SAN_CHAIN_O) \
                                    $(DEFAULT_RULES_SAN_O) $(FW_SAN_LIB)
 	@mkdir -p $(@D)

@@ -149,6 +149,10 @@ int fz_defuzzify(const fz_engine_t *e, fz_work_t *w, uint8_t o, fx_q16_t *out);
  * build with FZ_CHAIN_ONLY (the 8 KiB controller image), which takes only
  * outputs marked in chain_outputs (fz_defuzzify.c). */
 int fz_defuzz_supported(const fz_engine_t *e);
+/* 1 when this build can infer with e: always, except in a build with
+ * FZ_GRID_ONLY (the 8 KiB controller image), which takes only engines with
+ * a rule grid (fz_infer.c). */
+int fz_infer_supported(const fz_engine_t *e);
 
 const char *fz_status_str(fz_status_t s);
 

@@ -9,6 +9,11 @@
  * base's 81 rules at most 16, typically 2 or 3, are looked at. Without one,
  * every rule is tested. The activations are the same maxima either way,
  * so the results are bit for bit the same.
+ *
+ * Built with FZ_GRID_ONLY (the controller images of make firmware, with
+ * FZ_CHAIN_ONLY: docs/firmware.md, "The images") the scan is left out:
+ * fz_infer_supported refuses an engine without a grid, which nav_init
+ * reports as NAV_ERR_GRID.
  */
 #include "fz.h"
 #include "../fw_assert.h"
@@ -30,6 +35,7 @@ static inline void fz_conclude(const fz_engine_t *e, fz_work_t *w, uint32_t r, f
     }
 }
 
+#if !defined(FZ_GRID_ONLY)
 static void fz_infer_scan(const fz_engine_t *e, fz_work_t *w)
 {
     const uint32_t n_in = e->n_inputs;
@@ -51,6 +57,7 @@ static void fz_infer_scan(const fz_engine_t *e, fz_work_t *w)
         }
     }
 }
+#endif
 
 static void fz_infer_grid(const fz_engine_t *e, fz_work_t *w)
 {
@@ -123,6 +130,22 @@ void fz_infer(const fz_engine_t *e, fz_work_t *w)
     if (e->rule_grid != NULL) {
         fz_infer_grid(e, w);
     } else {
+#if defined(FZ_GRID_ONLY)
+        /* An engine fz_infer_supported refuses: its caller broke the
+         * contract. The release build answers as if no rule fired. */
+        FW_REQUIRE(0);
+#else
         fz_infer_scan(e, w);
+#endif
     }
+}
+
+int fz_infer_supported(const fz_engine_t *e)
+{
+#if defined(FZ_GRID_ONLY)
+    return e->rule_grid != NULL;
+#else
+    (void)e;
+    return 1;
+#endif
 }

@@ -250,6 +250,8 @@ typedef enum {
     NAV_ERR_PARAM,    /* a limit that must be positive is not */
     NAV_ERR_DEFUZZ,   /* a rule base has an output this build cannot defuzzify
                        * (FZ_CHAIN_ONLY: terms that are no chain) */
+    NAV_ERR_GRID,     /* a rule base has no rule grid, which this build needs
+                       * (FZ_GRID_ONLY) */
 } nav_status_code_t;
 
 /* Fill *d with the defaults (in place: a 200-byte struct returned by value

@@ -101,6 +101,9 @@ static nav_status_code_t nav_check(const nav_def_t *d)
         if (!fz_defuzz_supported(e)) {
             return NAV_ERR_DEFUZZ;
         }
+        if (!fz_infer_supported(e)) {
+            return NAV_ERR_GRID;
+        }
     }
     return NAV_OK;
 }
@@ -294,6 +297,8 @@ const char *nav_status_code_str(nav_status_code_t s)
     case NAV_ERR_PARAM: return "a limit that must be positive is not";
     case NAV_ERR_DEFUZZ:
         return "a rule base has an output whose terms are no chain (this build defuzzifies chains only)";
+    case NAV_ERR_GRID:
+        return "a rule base has no rule grid (an incomplete rule base; this build infers by grid only)";
     }
     return "unknown error";
 }

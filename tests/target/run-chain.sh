@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # tests/target/run-chain.sh: the 8 KiB controller image defuzzifies chains
-# only (FZ_CHAIN_ONLY, firmware/fuzzy/fz_defuzzify.c; docs/firmware.md,
-# "The images"). Its controller must step exactly as the general one:
-# the golden runner linked with the chain-only fz_defuzzify
-# (golden-chain.elf) runs on qemu mps2-an386, and every nav vector (the
-# default controller's steps) must be bit-identical to the host runner's,
-# which defuzzifies every output. The other sections are not compared:
-# their engines have outputs that are no chain, which this image answers
-# with the default (a broken contract, see fz_defuzzify).
+# only and infers by rule grid only (FZ_CHAIN_ONLY, FZ_GRID_ONLY:
+# firmware/fuzzy/fz_defuzzify.c, fz_infer.c; docs/firmware.md, "The
+# images"). Its controller must step exactly as the general one: the
+# golden runner linked with those two objects (golden-chain.elf) runs on
+# qemu mps2-an386, and every nav vector (the default controller's steps)
+# must be bit-identical to the host runner's, which takes any engine. The
+# other sections are not compared: their engines have outputs that are no
+# chain or no grid, which this image answers as if nothing fired (a broken
+# contract, see fz_defuzzify and fz_infer), and the classifier system's
+# auction table, which has no grid, is refused by nav_init (NAV_ERR_GRID):
+# that part of the learning runs in the classifier-system image.
 #
 # Environment: BUILD (build), QEMU_SYSTEM_ARM (qemu-system-arm),
 # GOLDEN_TIMEOUT (seconds for qemu, 120).
@@ -35,7 +38,15 @@ fail() {
 timeout "$secs" "$qemu" -M mps2-an386 -nographic -monitor none -semihosting \
   -kernel "$image" </dev/null >"$outdir/qemu.txt" 2>"$outdir/qemu.err"
 qrc=$?
-[ "$qrc" -eq 0 ] || fail "qemu exited $qrc: $(tail -n 3 "$outdir/qemu.err")"
+# The classifier system's section ends in an error here (its auction table
+# has no rule grid, which nav_init in this image refuses): exit 1 with a
+# complete output is expected; a fault, a timeout or a cut output is not.
+if [ "$qrc" -ne 0 ] && [ "$qrc" -ne 1 ]; then
+  fail "qemu exited $qrc: $(tail -n 3 "$outdir/qemu.err")"
+fi
+if grep -q '^golden: fault' "$outdir/qemu.txt" || ! tail -n 1 "$outdir/qemu.txt" | grep -q '^# end:'; then
+  fail "the chain-only image faulted or stopped early: $(tail -n 2 "$outdir/qemu.txt")"
+fi
 grep '^nav ' "$outdir/host.txt" >"$outdir/host-nav.txt"
 grep '^nav ' "$outdir/qemu.txt" >"$outdir/qemu-nav.txt"
 n=$(wc -l <"$outdir/host-nav.txt")

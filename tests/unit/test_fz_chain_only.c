@@ -1,8 +1,10 @@
-/* test_fz_chain_only.c: the chain-only defuzzifier of the 8 KiB controller
- * image (firmware/fuzzy/fz_defuzzify.c built with -DFZ_CHAIN_ONLY, linked
- * ahead of the sanitized core): nav_init takes the default rules, whose
- * outputs are chains, and refuses a rule base with any other output with
- * NAV_ERR_DEFUZZ; defuzzifying such an output breaks a contract. */
+/* test_fz_chain_only.c: the engine of the 8 KiB controller image
+ * (firmware/fuzzy/fz_defuzzify.c and fz_infer.c built with -DFZ_CHAIN_ONLY
+ * -DFZ_GRID_ONLY, linked ahead of the sanitized core): nav_init takes the
+ * default rules, whose outputs are chains and which have rule grids, and
+ * refuses a rule base with any other output (NAV_ERR_DEFUZZ) or without a
+ * grid (NAV_ERR_GRID); defuzzifying such an output, or inferring without
+ * a grid, breaks a contract. */
 #include "test_util.h"
 
 #include <signal.h>
@@ -54,6 +56,42 @@ static void test_unchained_output_refused(void **state)
     assert_non_null(strstr(nav_status_code_str(NAV_ERR_DEFUZZ), "chain"));
 }
 
+static void test_gridless_refused(void **state)
+{
+    (void)state;
+    nav_ctrl_t c;
+    nav_def_t d = default_def();
+    fz_engine_t e = nav_default_BG;
+    e.rule_grid = NULL; /* valid: the scan's engine */
+    e.grid_inputs = 0;
+    assert_int_equal(fz_engine_check(&e), FZ_OK);
+    assert_int_equal(fz_infer_supported(&e), 0);
+    assert_int_equal(fz_infer_supported(&nav_default_BG), 1);
+    d.base[NAV_BG] = &e;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_GRID);
+    assert_non_null(strstr(nav_status_code_str(NAV_ERR_GRID), "grid"));
+}
+
+/* fz_infer without a grid: the checked core aborts. */
+static void test_gridless_infer_breaks_contract(void **state)
+{
+    (void)state;
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        static fz_work_t w;
+        fz_engine_t e = nav_default_BG;
+        e.rule_grid = NULL;
+        (void)!freopen("/dev/null", "w", stderr);
+        fz_infer(&e, &w);
+        _exit(0);
+    }
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFSIGNALED(st));
+    assert_int_equal(WTERMSIG(st), SIGABRT);
+}
+
 /* fz_defuzzify of an output that is no chain: the checked core aborts. */
 static void test_unchained_defuzzify_breaks_contract(void **state)
 {
@@ -81,6 +119,8 @@ int main(void)
         cmocka_unit_test(test_default_rules_accepted),
         cmocka_unit_test(test_unchained_output_refused),
         cmocka_unit_test(test_unchained_defuzzify_breaks_contract),
+        cmocka_unit_test(test_gridless_refused),
+        cmocka_unit_test(test_gridless_infer_breaks_contract),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

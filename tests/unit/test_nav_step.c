@@ -68,6 +68,13 @@ static void test_init_checks(void **state)
     bad.base[NAV_BL] = &unchained;
     assert_int_equal(fz_defuzz_supported(&unchained), 1);
     assert_int_equal(nav_init(&c, &bad), NAV_OK);
+    fz_engine_t gridless = nav_default_BG; /* and infers without a grid */
+    gridless.rule_grid = NULL;
+    gridless.grid_inputs = 0;
+    bad = d;
+    bad.base[NAV_BG] = &gridless;
+    assert_int_equal(fz_infer_supported(&gridless), 1);
+    assert_int_equal(nav_init(&c, &bad), NAV_OK);
 }
 
 /* nav_default_def writes every byte, whatever was there before. */
