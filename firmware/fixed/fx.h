@@ -32,7 +32,8 @@ typedef int16_t fx_q15_t;
 /* The saturating helpers below are inline on the host, where speed is
  * measured; built for size (-Os, the M4 image), where flash is counted,
  * they are called, and fx.c (FX_DEFINE) holds the one copy: inline, every
- * 64-bit add-and-saturate is some 20 bytes, and the core has a hundred. */
+ * 64-bit add-and-saturate is some 20 bytes, and the core has a hundred.
+ * There add and sub call sat rather than each holding a copy. */
 #if defined(__OPTIMIZE_SIZE__)
 fx_q16_t fx_q16_sat(int64_t v);
 fx_q16_t fx_q16_add(fx_q16_t a, fx_q16_t b);
@@ -40,7 +41,7 @@ fx_q16_t fx_q16_sub(fx_q16_t a, fx_q16_t b);
 #endif
 #if !defined(__OPTIMIZE_SIZE__) || defined(FX_DEFINE)
 #if defined(FX_DEFINE)
-#define FX_FN
+#define FX_FN __attribute__((noinline))
 #else
 #define FX_FN static inline
 #endif
