@@ -196,8 +196,11 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
     }
 }
 
-static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
+/* Out of line: both stops share it. */
+__attribute__((noinline)) static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
 {
+    cmd->goal_dist = c->goal_dist;
+    cmd->goal_bearing_deg = c->in[0];
     cmd->escaping = c->sel.escaping;
     cmd->searching = c->sel.tries;
     cmd->turn_held = 0;
@@ -253,8 +256,6 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     /* A contact stops the robot before anything else runs. */
     if (s->bumpers != 0u) {
         nav_halt(c, cmd, NAV_BUMPED);
-        cmd->goal_dist = c->goal_dist;
-        cmd->goal_bearing_deg = c->in[0];
         return;
     }
 
