@@ -33,7 +33,8 @@ void nav_small_rot(fx_q16_t a, int32_t *c, int32_t *s)
     *s = (a - a3 / 6) / 4;
 }
 
-static void nav_mem_drop(nav_guard_mem_t *m, uint8_t i)
+/* Out of line: the two loops that drop points share it. */
+__attribute__((noinline)) static void nav_mem_drop(nav_guard_mem_t *m, uint8_t i)
 {
     m->n--;
     m->x_mm[i] = m->x_mm[m->n];
