@@ -33,6 +33,12 @@ void nav_small_rot(fx_q16_t a, int32_t *c, int32_t *s)
     *s = (a - a3 / 6) / 4;
 }
 
+/* v / 2^14, truncated as `/` does, out of line: four uses in one step. */
+__attribute__((noinline)) static int64_t nav_q14(int64_t v)
+{
+    return v / 16384;
+}
+
 /* Out of line: the two loops that drop points share it. */
 __attribute__((noinline)) static void nav_mem_drop(nav_guard_mem_t *m, uint8_t i)
 {
@@ -55,11 +61,11 @@ void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *mo
     nav_small_rot((fx_q16_t)(dth / 2), &hc, &hs);
     /* |hc|, |hs| <= 2^14 (nav_small_rot): the products fit 32 bits. */
     int64_t c = (hc * hc - hs * hs) / 16384, s = (2 * hc * hs) / 16384;
-    int64_t tx = (ds * hc) / 16384, ty = (ds * hs) / 16384;
+    int64_t tx = nav_q14(ds * hc), ty = nav_q14(ds * hs);
     for (uint8_t i = 0; i < m->n && i < NAV_GUARD_MEMORY; i++) {
         int64_t x = (int64_t)nav_mm_q16(m->x_mm[i]) - tx, y = (int64_t)nav_mm_q16(m->y_mm[i]) - ty;
-        m->x_mm[i] = nav_q16_mm(fx_q16_sat((x * c + y * s) / 16384));
-        m->y_mm[i] = nav_q16_mm(fx_q16_sat((y * c - x * s) / 16384));
+        m->x_mm[i] = nav_q16_mm(fx_q16_sat(nav_q14(x * c + y * s)));
+        m->y_mm[i] = nav_q16_mm(fx_q16_sat(nav_q14(y * c - x * s)));
     }
     /* Behind the front, or well beside. A point the front has reached would
      * be a contact (the bumpers' business): it was a spurious echo, or came
