@@ -130,9 +130,9 @@ fx_q16_t fx_wrap_deg(fx_q16_t deg);
  * (d != 0; not INT64_MIN / -1). The M4 divides only 32 bits: gcc calls
  * libgcc's __aeabi_ldivmod and __udivmoddi4 (872 bytes of flash) for every
  * 64-bit `/`, so the core divides through fx_sdiv64. Built for size (-Os,
- * the M4 image) that is fx_sdiv64_soft (fx_div.c: the 32-bit divider when
- * both fit, else a shift-and-subtract loop of at most 64 steps); on the
- * host, where speed is measured, it is the `/` itself. */
+ * the M4 image) that is fx_sdiv64_soft (fx_div.c: a shift-and-subtract
+ * loop of at most 64 steps); on the host, where speed is measured, it is
+ * the `/` itself. */
 uint64_t fx_udiv64_soft(uint64_t n, uint64_t d);
 int64_t fx_sdiv64_soft(int64_t n, int64_t d);
 #if defined(__OPTIMIZE_SIZE__)

@@ -7,14 +7,12 @@
 uint64_t fx_udiv64_soft(uint64_t n, uint64_t d)
 {
     FW_REQUIRE(d != 0u);
-    if ((n >> 32) == 0u && (d >> 32) == 0u) {
-        return (uint32_t)n / (uint32_t)d; /* one udiv instruction */
-    }
     if (d > n) {
         return 0;
     }
-    /* n >= d > 0 and n >= 2^32: align d's top bit with n's, then one
-     * quotient bit per step, at most 64 steps. */
+    /* n >= d > 0: align d's top bit with n's, then one quotient bit per
+     * step, at most 64 steps (no 32-bit shortcut: flash, not time, is
+     * what the M4 image counts; 12 bytes). */
     uint32_t shift = (uint32_t)(__builtin_clzll(d) - __builtin_clzll(n));
     d <<= shift;
     uint64_t q = 0;

@@ -1,7 +1,7 @@
 /* test_fx_div.c: fx_udiv64_soft and fx_sdiv64_soft (firmware/fixed/fx_div.c,
  * the M4 image's 64-bit division) give C's `/` exactly: every pair of edge
  * values, contiguous sweeps of numerators for each constant divisor the
- * core uses, numerators around 2^32 (where the 32-bit path ends), and
+ * core uses, numerators around 2^32 (where 32 bits end), and
  * random pairs of every bit length. A mismatch names the pair. */
 #include "test_util.h"
 
@@ -83,7 +83,7 @@ static void test_constant_divisors_sweep(void **state)
     }
 }
 
-/* Where the 32-bit path ends: n and d on both sides of 2^32. */
+/* Where 32 bits end: n and d on both sides of 2^32. */
 static void test_around_2_32(void **state)
 {
     (void)state;
