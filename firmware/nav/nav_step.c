@@ -76,15 +76,15 @@ static nav_status_code_t nav_check(const nav_def_t *d)
         d->left_group >= d->groups.n_groups || d->right_group >= d->groups.n_groups) {
         return NAV_ERR_GROUPS;
     }
-    if (d->wheel_base_m <= 0 || d->v_max < 0 || d->w_max_deg < 0 || d->wheel_max < 0 ||
-        d->accel_max < 0 || d->range_max_m <= 0 || d->goal_tolerance_m < 0 || d->leave_step_m < 0 ||
-        d->fixed_base >= NAV_N_BASES) {
-        return NAV_ERR_PARAM;
-    }
+    /* The limits that must not be negative: one is when their bitwise OR
+     * is (two's complement; one test instead of ten). */
     const nav_guard_def_t *g = &d->guard;
-    if (g->n_beams > NAV_GUARD_MAX_BEAMS || g->cos_step_q14 <= 0 || g->sin_step_q14 < 0 ||
-        g->half_width_m < 0 || g->stop_gap_m < 0 || g->backoff_m < 0 ||
-        g->backoff_speed < 0) {
+    int32_t any_negative = d->v_max | d->w_max_deg | d->wheel_max | d->accel_max |
+                           d->goal_tolerance_m | d->leave_step_m | g->sin_step_q14 |
+                           g->half_width_m | g->stop_gap_m | g->backoff_m | g->backoff_speed;
+    if (any_negative < 0 || d->wheel_base_m <= 0 || d->range_max_m <= 0 ||
+        d->fixed_base >= NAV_N_BASES || g->n_beams > NAV_GUARD_MAX_BEAMS ||
+        g->cos_step_q14 <= 0) {
         return NAV_ERR_PARAM;
     }
     for (uint8_t b = 0; b < NAV_N_BASES; b++) {

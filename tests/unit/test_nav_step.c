@@ -77,6 +77,50 @@ static void test_init_checks(void **state)
     assert_int_equal(nav_init(&c, &bad), NAV_OK);
 }
 
+/* Every limit that must not be negative is refused when it is, alone
+ * (nav_check tests them in one OR), at -1 and at the most negative value. */
+static void test_init_refuses_each_negative(void **state)
+{
+    (void)state;
+    nav_ctrl_t c;
+    const int32_t bad_values[2] = {-1, INT32_MIN};
+    for (int v = 0; v < 2; v++) {
+        for (int f = 0; f < 13; f++) {
+            nav_def_t d = pioneer_def();
+            int32_t x = bad_values[v];
+            switch (f) {
+            case 0: d.v_max = x; break;
+            case 1: d.w_max_deg = x; break;
+            case 2: d.wheel_max = x; break;
+            case 3: d.accel_max = x; break;
+            case 4: d.goal_tolerance_m = x; break;
+            case 5: d.leave_step_m = x; break;
+            case 6: d.guard.sin_step_q14 = (int16_t)(v == 0 ? -1 : INT16_MIN); break;
+            case 7: d.guard.half_width_m = x; break;
+            case 8: d.guard.stop_gap_m = x; break;
+            case 9: d.guard.backoff_m = x; break;
+            case 10: d.guard.backoff_speed = x; break;
+            case 11: d.wheel_base_m = v == 0 ? 0 : x; break;
+            default: d.range_max_m = v == 0 ? 0 : x; break;
+            }
+            if (nav_init(&c, &d) != NAV_ERR_PARAM) {
+                fail_msg("field %d at %d accepted", f, (int)x);
+            }
+        }
+    }
+    nav_def_t d = pioneer_def();
+    d.guard.cos_step_q14 = 0;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    d = pioneer_def();
+    d.guard.n_beams = NAV_GUARD_MAX_BEAMS + 1;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    d = pioneer_def();
+    d.fixed_base = NAV_N_BASES;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    d = pioneer_def();
+    assert_int_equal(nav_init(&c, &d), NAV_OK);
+}
+
 /* nav_default_def writes every byte, whatever was there before. */
 static void test_default_def_fills_all(void **state)
 {
@@ -316,6 +360,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_checks),
+        cmocka_unit_test(test_init_refuses_each_negative),
         cmocka_unit_test(test_default_def_fills_all),
         cmocka_unit_test(test_reset_as_fresh),
         cmocka_unit_test(test_goal_ahead_left_right),
