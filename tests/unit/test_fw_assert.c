@@ -5,76 +5,9 @@
  * aborts. Each broken contract runs in a child process; the parent checks
  * that the child died of SIGABRT and names the file of the check. */
 #include "test_util.h"
-
-#include <signal.h>
-#include <stdio.h>
-#include <string.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "test_contract.h"
 
 #include "firmware/fuzzy/fz.h"
-#include "firmware/nav/nav.h"
-#include "firmware/nav/nav_rules.h"
-
-static nav_def_t pioneer_def(void)
-{
-    nav_def_t d;
-    nav_default_def(&d);
-    d.base[NAV_BG] = &nav_default_BG;
-    d.base[NAV_BL] = &nav_default_BL;
-    d.base[NAV_BR] = &nav_default_BR;
-    d.groups.sonar_mask[0] = 0x03u;
-    d.groups.sonar_mask[1] = 0x3Cu;
-    d.groups.sonar_mask[2] = 0xC0u;
-    return d;
-}
-
-static nav_sensors_t open_space(uint32_t t_ms)
-{
-    nav_sensors_t s = {0};
-    s.t_ms = t_ms;
-    s.n_sonar = 8;
-    for (int i = 0; i < 8; i++) {
-        s.sonar[i] = NAV_NO_ECHO;
-    }
-    return s;
-}
-
-/* Run fn in a child with stderr captured; expect it to abort and to name
- * `file` in its message. */
-static void expect_contract(void (*fn)(void), const char *file)
-{
-    int fd[2];
-    assert_int_equal(pipe(fd), 0);
-    fflush(NULL);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        close(fd[0]);
-        dup2(fd[1], 2);
-        fn();
-        _exit(0); /* the contract was not checked */
-    }
-    close(fd[1]);
-    char msg[4096];
-    size_t n = 0;
-    ssize_t k;
-    while (n < sizeof msg - 1u && (k = read(fd[0], msg + n, sizeof msg - 1u - n)) > 0) {
-        n += (size_t)k;
-    }
-    msg[n] = '\0';
-    close(fd[0]);
-    int status = 0;
-    assert_int_equal(waitpid(pid, &status, 0), pid);
-    if (!WIFSIGNALED(status) || WTERMSIG(status) != SIGABRT) {
-        fail_msg("the child was not stopped by the contract (status 0x%x): %s", (unsigned)status, msg);
-    }
-    char want[256];
-    snprintf(want, sizeof want, "%s:", file);
-    if (strstr(msg, want) == NULL || strstr(msg, "firmware contract violated") == NULL) {
-        fail_msg("expected \"%s<line>: firmware contract violated\", got: %s", want, msg);
-    }
-}
 
 static nav_ctrl_t g_c;
 

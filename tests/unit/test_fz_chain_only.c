@@ -6,34 +6,13 @@
  * grid (NAV_ERR_GRID); defuzzifying such an output, or inferring without
  * a grid, breaks a contract. */
 #include "test_util.h"
-
-#include <signal.h>
-#include <stdio.h>
-#include <string.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include "firmware/nav/nav.h"
-#include "firmware/nav/nav_rules.h"
-
-static nav_def_t default_def(void)
-{
-    nav_def_t d;
-    nav_default_def(&d);
-    d.base[NAV_BG] = &nav_default_BG;
-    d.base[NAV_BL] = &nav_default_BL;
-    d.base[NAV_BR] = &nav_default_BR;
-    d.groups.sonar_mask[0] = 0x03u;
-    d.groups.sonar_mask[1] = 0x3Cu;
-    d.groups.sonar_mask[2] = 0xC0u;
-    return d;
-}
+#include "test_contract.h"
 
 static void test_default_rules_accepted(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = default_def();
+    nav_def_t d = pioneer_def();
     assert_int_equal(fz_defuzz_supported(&nav_default_BG), 1);
     assert_int_equal(fz_defuzz_supported(&nav_default_BL), 1);
     assert_int_equal(fz_defuzz_supported(&nav_default_BR), 1);
@@ -44,7 +23,7 @@ static void test_unchained_output_refused(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = default_def();
+    nav_def_t d = pioneer_def();
     for (uint8_t o = 0; o < nav_default_BR.n_outputs; o++) {
         fz_engine_t e = nav_default_BR;
         e.chain_outputs = (uint8_t)(e.chain_outputs & ~(1u << o));
@@ -60,7 +39,7 @@ static void test_gridless_refused(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = default_def();
+    nav_def_t d = pioneer_def();
     fz_engine_t e = nav_default_BG;
     e.rule_grid = NULL; /* valid: the scan's engine */
     e.grid_inputs = 0;
@@ -72,45 +51,35 @@ static void test_gridless_refused(void **state)
     assert_non_null(strstr(nav_status_code_str(NAV_ERR_GRID), "grid"));
 }
 
-/* fz_infer without a grid: the checked core aborts. */
+static void infer_without_grid(void)
+{
+    static fz_work_t w;
+    fz_engine_t e = nav_default_BG;
+    e.rule_grid = NULL;
+    fz_infer(&e, &w);
+}
+
+static void defuzzify_unchained(void)
+{
+    static fz_work_t w;
+    fz_engine_t e = nav_default_BG;
+    e.chain_outputs = 0;
+    fx_q16_t out;
+    (void)fz_defuzzify(&e, &w, 0, &out);
+}
+
+/* Inferring without a grid, or defuzzifying an output that is no chain:
+ * the checked core stops. */
 static void test_gridless_infer_breaks_contract(void **state)
 {
     (void)state;
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        static fz_work_t w;
-        fz_engine_t e = nav_default_BG;
-        e.rule_grid = NULL;
-        (void)!freopen("/dev/null", "w", stderr);
-        fz_infer(&e, &w);
-        _exit(0);
-    }
-    int st = 0;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    assert_true(WIFSIGNALED(st));
-    assert_int_equal(WTERMSIG(st), SIGABRT);
+    expect_contract(infer_without_grid, "fz_infer.c");
 }
 
-/* fz_defuzzify of an output that is no chain: the checked core aborts. */
 static void test_unchained_defuzzify_breaks_contract(void **state)
 {
     (void)state;
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        static fz_work_t w;
-        fz_engine_t e = nav_default_BG;
-        e.chain_outputs = 0;
-        fx_q16_t out;
-        (void)!freopen("/dev/null", "w", stderr);
-        (void)fz_defuzzify(&e, &w, 0, &out);
-        _exit(0);
-    }
-    int st = 0;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    assert_true(WIFSIGNALED(st));
-    assert_int_equal(WTERMSIG(st), SIGABRT);
+    expect_contract(defuzzify_unchained, "fz_defuzzify.c");
 }
 
 int main(void)
