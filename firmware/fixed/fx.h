@@ -29,8 +29,24 @@ typedef int16_t fx_q15_t;
 /* A rational constant num/den in Q15.16, rounded toward zero (compile time). */
 #define FX_Q16_RATIO(num, den) ((fx_q16_t)(((int64_t)(num) * 65536) / (den)))
 
+/* The saturating helpers below are inline on the host, where speed is
+ * measured; built for size (-Os, the M4 image), where flash is counted,
+ * they are called, and fx.c (FX_DEFINE) holds the one copy: inline, every
+ * 64-bit add-and-saturate is some 20 bytes, and the core has a hundred.
+ * There add and sub call sat rather than each holding a copy. */
+#if defined(__OPTIMIZE_SIZE__)
+fx_q16_t fx_q16_sat(int64_t v);
+fx_q16_t fx_q16_add(fx_q16_t a, fx_q16_t b);
+fx_q16_t fx_q16_sub(fx_q16_t a, fx_q16_t b);
+#endif
+#if !defined(__OPTIMIZE_SIZE__) || defined(FX_DEFINE)
+#if defined(FX_DEFINE)
+#define FX_FN __attribute__((noinline))
+#else
+#define FX_FN static inline
+#endif
 /* Clamp a 64-bit intermediate into the Q15.16 range. */
-static inline fx_q16_t fx_q16_sat(int64_t v)
+FX_FN fx_q16_t fx_q16_sat(int64_t v)
 {
     if (v > (int64_t)FX_Q16_MAX) {
         return FX_Q16_MAX;
@@ -41,15 +57,17 @@ static inline fx_q16_t fx_q16_sat(int64_t v)
     return (fx_q16_t)v;
 }
 
-static inline fx_q16_t fx_q16_add(fx_q16_t a, fx_q16_t b)
+FX_FN fx_q16_t fx_q16_add(fx_q16_t a, fx_q16_t b)
 {
     return fx_q16_sat((int64_t)a + (int64_t)b);
 }
 
-static inline fx_q16_t fx_q16_sub(fx_q16_t a, fx_q16_t b)
+FX_FN fx_q16_t fx_q16_sub(fx_q16_t a, fx_q16_t b)
 {
     return fx_q16_sat((int64_t)a - (int64_t)b);
 }
+
+#endif
 
 /* a*b in Q15.16, rounded to nearest (ties away from zero), saturated. */
 static inline fx_q16_t fx_q16_mul(fx_q16_t a, fx_q16_t b)
@@ -107,5 +125,20 @@ void fx_polar(fx_q16_t x, fx_q16_t y, fx_q16_t *length, fx_q16_t *deg);
 
 /* Wrap an angle in degrees (Q15.16) into (-180, 180]. */
 fx_q16_t fx_wrap_deg(fx_q16_t deg);
+
+/* n / d of 64-bit integers, truncated toward zero exactly as C's `/`
+ * (d != 0; not INT64_MIN / -1). The M4 divides only 32 bits: gcc calls
+ * libgcc's __aeabi_ldivmod and __udivmoddi4 (872 bytes of flash) for every
+ * 64-bit `/`, so the core divides through fx_sdiv64. Built for size (-Os,
+ * the M4 image) that is fx_sdiv64_soft (fx_div.c: a shift-and-subtract
+ * loop of at most 64 steps); on the host, where speed is measured, it is
+ * the `/` itself. */
+uint64_t fx_udiv64_soft(uint64_t n, uint64_t d);
+int64_t fx_sdiv64_soft(int64_t n, int64_t d);
+#if defined(__OPTIMIZE_SIZE__)
+#define fx_sdiv64 fx_sdiv64_soft
+#else
+static inline int64_t fx_sdiv64(int64_t n, int64_t d) { return n / d; }
+#endif
 
 #endif /* FX_H */

@@ -17,19 +17,47 @@ static void nav_copy(void *dst, const void *src, uint32_t n)
     }
 }
 
-/* The guard on, without beams: a robot description gives them. */
-static void nav_guard_default_def(nav_guard_def_t *g)
+/* Zero n bytes, a loop for the same reason. */
+static void nav_zero(void *dst, uint32_t n)
 {
-    g->enabled = 1;
-    g->n_beams = 0;
-    for (uint8_t k = 0; k < NAV_GUARD_MAX_BEAMS; k++) {
-        g->beam[k].sensor = 0;
-        g->beam[k].x_cm = 0;
-        g->beam[k].y_cm = 0;
-        g->beam[k].cos_q7 = 0;
-        g->beam[k].sin_q7 = 0;
-        g->beam[k].range_dm = 0;
+    unsigned char *d = dst;
+    for (uint32_t i = 0; i < n; i++) {
+        d[i] = 0;
     }
+}
+
+/* The defaults: everything zero (no masks, no beams, no body outline, the
+ * distance selector, base BG fixed, left group 0) but what is set here;
+ * zeroing the whole definition first is a loop, where setting each zero
+ * field was a store each (text, docs/firmware.md). */
+void nav_default_def(nav_def_t *d)
+{
+    FW_REQUIRE(d != 0);
+    nav_zero(d, sizeof *d);
+    d->base[NAV_BG] = 0; /* null pointers, whatever their bits */
+    d->base[NAV_BL] = 0;
+    d->base[NAV_BR] = 0;
+    d->groups.n_groups = 3; /* left, front, right; the masks are the robot's */
+    d->selector = NAV_SEL_DISTANCE;
+    d->fixed_base = NAV_BG;
+    d->bearing_enter_deg = FX_Q16_INT(145);
+    d->bearing_exit_deg = FX_Q16_INT(45);
+    d->memory_margin_m = FX_Q16_RATIO(5, 100);
+    d->wall_timeout_steps = NAV_WALL_TIMEOUT_STEPS;
+    d->leave_step_m = NAV_LEAVE_STEP_M;
+    d->range_max_m = FX_Q16_INT(3);
+    d->adapt_range = 1;
+    d->right_group = 2;
+    d->narrow_ms = 2000;
+    d->goal_tolerance_m = FX_Q16_RATIO(2, 10);
+    d->wheel_base_m = FX_Q16_RATIO(33, 100);
+    d->v_max = FX_Q16_RATIO(5, 10);
+    d->w_max_deg = FX_Q16_INT(90);
+    d->wheel_max = FX_Q16_RATIO(6, 10);
+    d->accel_max = FX_Q16_RATIO(5, 10);
+    /* The guard on, without beams: a robot description gives them. */
+    nav_guard_def_t *g = &d->guard;
+    g->enabled = 1;
     g->cos_step_q14 = 16287; /* 6.25 degrees: a quarter of a 25-degree sonar */
     g->sin_step_q14 = 1784;
     g->half_width_m = FX_Q16_RATIO(24, 100);
@@ -37,42 +65,6 @@ static void nav_guard_default_def(nav_guard_def_t *g)
     g->stop_gap_m = FX_Q16_RATIO(2, 10);
     g->backoff_m = FX_Q16_RATIO(12, 100);
     g->backoff_speed = FX_Q16_RATIO(1, 10);
-    for (uint8_t k = 0; k < NAV_GUARD_SECTORS; k++) {
-        g->body_cm[k] = 0;
-    }
-}
-
-nav_def_t nav_default_def(void)
-{
-    nav_def_t d;
-    d.base[NAV_BG] = 0;
-    d.base[NAV_BL] = 0;
-    d.base[NAV_BR] = 0;
-    d.groups.n_groups = 3; /* left, front, right; the masks are the robot's */
-    for (uint8_t g = 0; g < NAV_MAX_GROUPS; g++) {
-        d.groups.sonar_mask[g] = 0;
-        d.groups.ir_mask[g] = 0;
-    }
-    d.selector = NAV_SEL_DISTANCE;
-    d.fixed_base = NAV_BG;
-    d.bearing_enter_deg = FX_Q16_INT(145);
-    d.bearing_exit_deg = FX_Q16_INT(45);
-    d.memory_margin_m = FX_Q16_RATIO(5, 100);
-    d.wall_timeout_steps = NAV_WALL_TIMEOUT_STEPS;
-    d.leave_step_m = NAV_LEAVE_STEP_M;
-    d.range_max_m = FX_Q16_INT(3);
-    d.adapt_range = 1;
-    d.left_group = 0;
-    d.right_group = 2;
-    d.narrow_ms = 2000;
-    d.goal_tolerance_m = FX_Q16_RATIO(2, 10);
-    d.wheel_base_m = FX_Q16_RATIO(33, 100);
-    d.v_max = FX_Q16_RATIO(5, 10);
-    d.w_max_deg = FX_Q16_INT(90);
-    d.wheel_max = FX_Q16_RATIO(6, 10);
-    d.accel_max = FX_Q16_RATIO(5, 10);
-    nav_guard_default_def(&d.guard);
-    return d;
 }
 
 static nav_status_code_t nav_check(const nav_def_t *d)
@@ -84,15 +76,15 @@ static nav_status_code_t nav_check(const nav_def_t *d)
         d->left_group >= d->groups.n_groups || d->right_group >= d->groups.n_groups) {
         return NAV_ERR_GROUPS;
     }
-    if (d->wheel_base_m <= 0 || d->v_max < 0 || d->w_max_deg < 0 || d->wheel_max < 0 ||
-        d->accel_max < 0 || d->range_max_m <= 0 || d->goal_tolerance_m < 0 || d->leave_step_m < 0 ||
-        d->fixed_base >= NAV_N_BASES) {
-        return NAV_ERR_PARAM;
-    }
+    /* The limits that must not be negative: one is when their bitwise OR
+     * is (two's complement; one test instead of ten). */
     const nav_guard_def_t *g = &d->guard;
-    if (g->n_beams > NAV_GUARD_MAX_BEAMS || g->cos_step_q14 <= 0 || g->sin_step_q14 < 0 ||
-        g->half_width_m < 0 || g->stop_gap_m < 0 || g->backoff_m < 0 ||
-        g->backoff_speed < 0) {
+    int32_t any_negative = d->v_max | d->w_max_deg | d->wheel_max | d->accel_max |
+                           d->goal_tolerance_m | d->leave_step_m | g->sin_step_q14 |
+                           g->half_width_m | g->stop_gap_m | g->backoff_m | g->backoff_speed;
+    if (any_negative < 0 || d->wheel_base_m <= 0 || d->range_max_m <= 0 ||
+        d->fixed_base >= NAV_N_BASES || g->n_beams > NAV_GUARD_MAX_BEAMS ||
+        g->cos_step_q14 <= 0) {
         return NAV_ERR_PARAM;
     }
     for (uint8_t b = 0; b < NAV_N_BASES; b++) {
@@ -105,6 +97,12 @@ static nav_status_code_t nav_check(const nav_def_t *d)
         }
         if (e->n_inputs != (uint8_t)(1u + d->groups.n_groups) || e->n_outputs != 2u) {
             return NAV_ERR_SHAPE;
+        }
+        if (!fz_defuzz_supported(e)) {
+            return NAV_ERR_DEFUZZ;
+        }
+        if (!fz_infer_supported(e)) {
+            return NAV_ERR_GRID;
         }
     }
     return NAV_OK;
@@ -136,29 +134,23 @@ void nav_set_goal(nav_ctrl_t *c, fx_q16_t x, fx_q16_t y)
     c->sel.active = NAV_BG;
 }
 
+/* nav_reset clears sel .. in[] as one run of bytes. */
+_Static_assert(offsetof(nav_ctrl_t, sel) < offsetof(nav_ctrl_t, range) &&
+                   offsetof(nav_ctrl_t, range) < offsetof(nav_ctrl_t, drive) &&
+                   offsetof(nav_ctrl_t, drive) < offsetof(nav_ctrl_t, last_t_ms) &&
+                   offsetof(nav_ctrl_t, last_t_ms) < offsetof(nav_ctrl_t, goal_dist) &&
+                   offsetof(nav_ctrl_t, goal_dist) < offsetof(nav_ctrl_t, in) &&
+                   offsetof(nav_ctrl_t, in) < offsetof(nav_ctrl_t, guard_mem),
+               "nav_ctrl_t: sel, range, drive, last_t_ms, goal_dist, in in a row");
+
 void nav_reset(nav_ctrl_t *c)
 {
     FW_REQUIRE(c != 0);
-    c->sel.active = NAV_BG;
-    c->sel.primed = 0;
-    c->sel.escaping = 0;
-    c->sel.held_steps = 0;
-    c->sel.mem_dist = 0;
-    c->sel.wall_steps = 0;
-    c->sel.best_dist = 0;
-    c->sel.flip = 0;
-    c->sel.tries = 0;
-    c->range.narrow_for_ms = 0;
-    c->range.halved = 0;
-    c->drive.left = 0;
-    c->drive.right = 0;
-    c->guard_mem.n = 0;
-    c->last_t_ms = 0;
+    /* sel (active NAV_BG), range, drive, last_t_ms, goal_dist and in[]: all
+     * zero, and they lie in a row (nav.h), so one loop clears them. */
+    nav_zero(&c->sel, (uint32_t)(offsetof(nav_ctrl_t, guard_mem) - offsetof(nav_ctrl_t, sel)));
+    c->guard_mem.n = 0; /* the points need not be cleared */
     c->have_t = 0;
-    c->goal_dist = 0;
-    for (uint8_t i = 0; i < FZ_MAX_INPUTS; i++) {
-        c->in[i] = 0;
-    }
 }
 
 /* A group reading as a Distance input: no echo is "as far as the range",
@@ -177,7 +169,7 @@ static fx_q16_t nav_distance_input(fx_q16_t r, fx_q16_t lmax, fx_q16_t full)
     }
     /* lmax < full (nav_range_update halves it): r = full scales past full
      * and is clamped back to it. */
-    int64_t scaled = ((int64_t)r * (int64_t)full) / (int64_t)lmax;
+    int64_t scaled = fx_sdiv64((int64_t)r * (int64_t)full, (int64_t)lmax);
     return fx_q16_clamp(fx_q16_sat(scaled), 0, full);
 }
 
@@ -204,8 +196,11 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
     }
 }
 
-static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
+/* Out of line: both stops share it. */
+__attribute__((noinline)) static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
 {
+    cmd->goal_dist = c->goal_dist;
+    cmd->goal_bearing_deg = c->in[0];
     cmd->escaping = c->sel.escaping;
     cmd->searching = c->sel.tries;
     cmd->turn_held = 0;
@@ -261,8 +256,6 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     /* A contact stops the robot before anything else runs. */
     if (s->bumpers != 0u) {
         nav_halt(c, cmd, NAV_BUMPED);
-        cmd->goal_dist = c->goal_dist;
-        cmd->goal_bearing_deg = c->in[0];
         return;
     }
 
@@ -303,6 +296,10 @@ const char *nav_status_code_str(nav_status_code_t s)
     case NAV_ERR_SHAPE: return "a rule base does not have Heading plus one input per sensor group, and LinVel and RotVel";
     case NAV_ERR_GROUPS: return "bad sensor groups (count, or the left/right group index)";
     case NAV_ERR_PARAM: return "a limit that must be positive is not";
+    case NAV_ERR_DEFUZZ:
+        return "a rule base has an output whose terms are no chain (this build defuzzifies chains only)";
+    case NAV_ERR_GRID:
+        return "a rule base has no rule grid (an incomplete rule base; this build infers by grid only)";
     }
     return "unknown error";
 }
