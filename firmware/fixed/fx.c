@@ -1,4 +1,7 @@
 /* fx.c: the out-of-line fixed-point helpers (see fx.h for the formats). */
+#if defined(__OPTIMIZE_SIZE__)
+#define FX_DEFINE
+#endif
 #include "fx.h"
 
 fx_q16_t fx_q16_div(fx_q16_t a, fx_q16_t b)
@@ -9,7 +12,7 @@ fx_q16_t fx_q16_div(fx_q16_t a, fx_q16_t b)
         }
         return a > 0 ? FX_Q16_MAX : FX_Q16_MIN;
     }
-    return fx_q16_sat(((int64_t)a * 65536) / (int64_t)b);
+    return fx_q16_sat(fx_sdiv64((int64_t)a * 65536, (int64_t)b));
 }
 
 uint32_t fx_isqrt64(uint64_t v)
@@ -38,8 +41,8 @@ fx_q16_t fx_wrap_deg(fx_q16_t deg)
     if (deg > -half && deg <= half) {
         return deg; /* nearly always: skip the 64-bit remainder */
     }
-    int64_t d = deg;
-    d %= full;
+    /* deg and 360 * 65536 fit 32 bits: the M4's own divider, not libgcc. */
+    int64_t d = deg % (int32_t)full;
     if (d > half) {
         d -= full;
     } else if (d <= -half) {

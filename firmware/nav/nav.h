@@ -229,7 +229,7 @@ typedef struct {
 typedef struct {
     nav_def_t def;
     fx_q16_t goal_x, goal_y;
-    nav_select_t sel;
+    nav_select_t sel; /* sel .. in: in a row, nav_reset zeroes them at once */
     nav_range_t range;
     nav_drive_t drive;
     uint32_t last_t_ms;
@@ -248,9 +248,15 @@ typedef enum {
     NAV_ERR_SHAPE,    /* a rule base's inputs/outputs do not match the groups */
     NAV_ERR_GROUPS,   /* no groups, too many, or left/right group out of range */
     NAV_ERR_PARAM,    /* a limit that must be positive is not */
+    NAV_ERR_DEFUZZ,   /* a rule base has an output this build cannot defuzzify
+                       * (FZ_CHAIN_ONLY: terms that are no chain) */
+    NAV_ERR_GRID,     /* a rule base has no rule grid, which this build needs
+                       * (FZ_GRID_ONLY) */
 } nav_status_code_t;
 
-nav_def_t nav_default_def(void);
+/* Fill *d with the defaults (in place: a 200-byte struct returned by value
+ * would need memcpy, 308 bytes of flash on the M4). */
+void nav_default_def(nav_def_t *d);
 nav_status_code_t nav_init(nav_ctrl_t *c, const nav_def_t *def);
 void nav_set_goal(nav_ctrl_t *c, fx_q16_t x, fx_q16_t y);
 /* Back to the state of a fresh start (selector, range, drive), same goal. */

@@ -1,13 +1,16 @@
 /* test_nav_step.c: the whole control step on the default (expert) rules. */
 #include "test_util.h"
 
+#include <string.h>
+
 #include "firmware/nav/nav.h"
 #include "firmware/nav/nav_rules.h"
 
 /* A Pioneer 2DX: sonars 0,1 left, 2..5 front, 6,7 right. */
 static nav_def_t pioneer_def(void)
 {
-    nav_def_t d = nav_default_def();
+    nav_def_t d;
+    nav_default_def(&d);
     d.base[NAV_BG] = &nav_default_BG;
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;
@@ -57,6 +60,115 @@ static void test_init_checks(void **state)
     bad.wheel_base_m = 0;
     assert_int_equal(nav_init(&c, &bad), NAV_ERR_PARAM);
     assert_int_equal(nav_init(NULL, &d), NAV_ERR_NULL);
+    /* The host defuzzifies any output (the sweep), a chain or not; only a
+     * chain-only build refuses it (test_fz_chain_only). */
+    fz_engine_t unchained = nav_default_BL;
+    unchained.chain_outputs = 0;
+    bad = d;
+    bad.base[NAV_BL] = &unchained;
+    assert_int_equal(fz_defuzz_supported(&unchained), 1);
+    assert_int_equal(nav_init(&c, &bad), NAV_OK);
+    fz_engine_t gridless = nav_default_BG; /* and infers without a grid */
+    gridless.rule_grid = NULL;
+    gridless.grid_inputs = 0;
+    bad = d;
+    bad.base[NAV_BG] = &gridless;
+    assert_int_equal(fz_infer_supported(&gridless), 1);
+    assert_int_equal(nav_init(&c, &bad), NAV_OK);
+}
+
+/* Every limit that must not be negative is refused when it is, alone
+ * (nav_check tests them in one OR), at -1 and at the most negative value. */
+static void test_init_refuses_each_negative(void **state)
+{
+    (void)state;
+    nav_ctrl_t c;
+    const int32_t bad_values[2] = {-1, INT32_MIN};
+    for (int v = 0; v < 2; v++) {
+        for (int f = 0; f < 13; f++) {
+            nav_def_t d = pioneer_def();
+            int32_t x = bad_values[v];
+            switch (f) {
+            case 0: d.v_max = x; break;
+            case 1: d.w_max_deg = x; break;
+            case 2: d.wheel_max = x; break;
+            case 3: d.accel_max = x; break;
+            case 4: d.goal_tolerance_m = x; break;
+            case 5: d.leave_step_m = x; break;
+            case 6: d.guard.sin_step_q14 = (int16_t)(v == 0 ? -1 : INT16_MIN); break;
+            case 7: d.guard.half_width_m = x; break;
+            case 8: d.guard.stop_gap_m = x; break;
+            case 9: d.guard.backoff_m = x; break;
+            case 10: d.guard.backoff_speed = x; break;
+            case 11: d.wheel_base_m = v == 0 ? 0 : x; break;
+            default: d.range_max_m = v == 0 ? 0 : x; break;
+            }
+            if (nav_init(&c, &d) != NAV_ERR_PARAM) {
+                fail_msg("field %d at %d accepted", f, (int)x);
+            }
+        }
+    }
+    nav_def_t d = pioneer_def();
+    d.guard.cos_step_q14 = 0;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    d = pioneer_def();
+    d.guard.n_beams = NAV_GUARD_MAX_BEAMS + 1;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    d = pioneer_def();
+    d.fixed_base = NAV_N_BASES;
+    assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
+    d = pioneer_def();
+    assert_int_equal(nav_init(&c, &d), NAV_OK);
+}
+
+/* nav_default_def writes every byte, whatever was there before. */
+static void test_default_def_fills_all(void **state)
+{
+    (void)state;
+    nav_def_t a, b;
+    memset(&a, 0xA5, sizeof a);
+    memset(&b, 0x00, sizeof b);
+    nav_default_def(&a);
+    nav_default_def(&b);
+    assert_memory_equal(&a, &b, sizeof a);
+    assert_int_equal(a.guard.enabled, 1);
+    assert_int_equal(a.guard.n_beams, 0);
+    assert_int_equal(a.groups.n_groups, 3);
+    assert_int_equal(a.right_group, 2);
+    assert_int_equal(a.wheel_base_m, FX_Q16_RATIO(33, 100));
+    assert_null(a.base[NAV_BG]);
+}
+
+/* nav_reset after a run leaves the state of a fresh nav_init, goal kept. */
+static void test_reset_as_fresh(void **state)
+{
+    (void)state;
+    nav_def_t d = pioneer_def();
+    nav_ctrl_t run, fresh;
+    memset(&run, 0x5A, sizeof run);
+    memset(&fresh, 0xC3, sizeof fresh);
+    assert_int_equal(nav_init(&run, &d), NAV_OK);
+    assert_int_equal(nav_init(&fresh, &d), NAV_OK);
+    nav_set_goal(&run, q16(3), q16(1));
+    nav_set_goal(&fresh, q16(3), q16(1));
+    nav_command_t cmd;
+    for (uint32_t t = 1000; t < 3000; t += 100) {
+        nav_sensors_t s = open_space(t);
+        s.sonar[3] = q16(0.4); /* something ahead: the guard and the selector work */
+        step_at(&run, &s, &cmd);
+    }
+    nav_reset(&run);
+    assert_memory_equal(&run.sel, &fresh.sel, sizeof run.sel);
+    assert_int_equal(run.range.narrow_for_ms, 0);
+    assert_int_equal(run.range.halved, 0);
+    assert_memory_equal(&run.drive, &fresh.drive, sizeof run.drive);
+    assert_int_equal(run.last_t_ms, 0);
+    assert_int_equal(run.goal_dist, 0);
+    assert_memory_equal(run.in, fresh.in, sizeof run.in);
+    assert_int_equal(run.guard_mem.n, 0);
+    assert_int_equal(run.have_t, 0);
+    assert_int_equal(run.goal_x, q16(3));
+    assert_memory_equal(&run.def, &fresh.def, sizeof run.def);
 }
 
 static void test_goal_ahead_left_right(void **state)
@@ -248,6 +360,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_checks),
+        cmocka_unit_test(test_init_refuses_each_negative),
+        cmocka_unit_test(test_default_def_fills_all),
+        cmocka_unit_test(test_reset_as_fresh),
         cmocka_unit_test(test_goal_ahead_left_right),
         cmocka_unit_test(test_wall_ahead_slows_and_turns),
         cmocka_unit_test(test_bumper_stops_first),
