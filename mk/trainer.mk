@@ -68,9 +68,10 @@ $(LEARN_BENCH): $(BUILD)/host/bench/bench_learn.o $(TRAINER_LINK_HOST)
 BENCHES += $(LEARN_BENCH)
 # Issue 4's figures: the pipeline's wall time per base and its success (about 4 min).
 BENCHES += bench/bench_pipeline.sh
-# Issue 4's criterion: the controller learned from scratch as rules/learned.fcl
-# was, the wall time per base and its success (about 40 min; BENCH_LEARNED=0
-# skips it). `make learned` makes it as learned.fcl.
+# Issue 18's `make learned`: the controller learned from scratch as
+# rules/learned.fcl was, the wall time per base, its figures on validation and
+# on the test split (about 8 min; BENCH_LEARNED=0 skips it). `make learned`
+# makes it as learned.fcl.
 BENCHES += bench/bench_learned.sh
 .PHONY: learned
 learned: trainer

@@ -34,7 +34,7 @@ learn_def_t learn_default_def(nav_base_t base)
      * match sets it learns better and steadier (docs/trainer.md, "Why the
      * paper's learner stalls"). */
     d.lcs.ga_scope = LCS_GA_FIRED;
-    d.episodes = base == NAV_BG ? 3000u : 1000u;
+    d.episodes = 3000u;
     d.time_limit = base == NAV_BG ? 120.0 : 90.0;
     d.control_dt = 0.1;
     d.jitter_m = 0.5;

@@ -150,7 +150,7 @@ static const optab_row_t rows[] = {
      .help = "resume a saved run exactly where it stopped (the file\n"
              "holds every setting; --init names its rule file if moved)"},
     {"episodes", 0, O_EPISODES, OPTAB_COUNT, "N", F(d.episodes), .max = LEARN_MAX_EPISODES,
-     .help = "episodes (BG 3000, BL/BR 1000); with --population the\n"
+     .help = "episodes (3000); with --population the\n"
              "new total"},
     {"seed", 0, O_SEED, OPTAB_COUNT, "S", F(seed), .max = UINT32_MAX, .flags = RUN,
      .help = "the run's seed (1)"},
