@@ -55,6 +55,8 @@ done
 tools/learn-controller --help | grep -q '^Exit codes'; check "learn-controller --help" $?
 tools/learn-controller --jobs 0 >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "expected 1 or more" "$tmp/err"; check "learn-controller --jobs 0: exit 2" $?
+tools/learn-controller --seed 1x >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "expected an unsigned integer" "$tmp/err"; check "learn-controller --seed 1x: exit 2" $?
 tools/learn-controller --bogus >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "'--bogus': unknown" "$tmp/err"; check "learn-controller --bogus: exit 2" $?
 
