@@ -209,9 +209,8 @@ static int control_log(vw_app *a, const char *op, const char *arg, char *msg, si
     } else if (strcmp(op, "step") == 0) {
         vw_player_step(p, &a->m);
     } else if (strcmp(op, "seek") == 0) {
-        char *end;
-        double t = arg ? strtod(arg, &end) : NAN;
-        if (arg == NULL || end == arg || *end != '\0' || !isfinite(t)) {
+        double t = 0;
+        if (arg == NULL || num_double(arg, -HUGE_VAL, HUGE_VAL, &t) != 0) {
             snprintf(msg, len, "seek: t=SECONDS from the log's start");
             return -1;
         }
