@@ -259,6 +259,13 @@ check "--runs prints each run's figures" "$(is "$(grep -cE '^[12] +[45] ' "$tmp/
 grep -q ' best$' "$tmp/p.out"; check "--runs marks the best" $?
 { cmp -s "$tmp/p.fcl" "$tmp/p-s4.fcl" || cmp -s "$tmp/p.fcl" "$tmp/p-s5.fcl"; }
 check "the best run is written as OUT" $?
+# make learned's claim: the same files whatever --jobs is (its suite checks
+# included)
+$T --runs 2 --jobs 1 --episodes 3 --time-limit 20 --seed 4 --eval-seeds 1 --keep-runs --quiet \
+   -o "$tmp/p1.fcl" >/dev/null 2>&1
+cmp -s "$tmp/p.fcl" "$tmp/p1.fcl" && cmp -s "$tmp/p-s5.fcl" "$tmp/p1-s5.fcl" &&
+  cmp -s "$tmp/p.pop" "$tmp/p1.pop"
+check "--runs 2: --jobs 1 writes the files --jobs 2 does, byte for byte" $?
 $T --episodes 3 --time-limit 20 --seed 5 $Q -o "$tmp/one5.fcl" >/dev/null 2>&1
 cmp -s "$tmp/one5.fcl" "$tmp/p-s5.fcl"; check "a run in --runs = the same seed alone" $?
 
