@@ -272,7 +272,7 @@ bar = re.findall(r"^- (Mean of families|Multi-robot families)[^\n]* — \*\*(met
                  sec, re.M)
 if [b[0] for b in bar] != ["Mean of families"] * 2 + ["Multi-robot families"]:
     errors.append("7b: bar lines %r" % bar)
-for s in ("--split test", "for reporting only", "not on the suite's validation split",
+for s in ("--split test", "for reporting only", "every run and snapshot chosen on its validation split",
           "<!-- section:suite -->", "<!-- /section:suite -->", "### 7d."):
     if s not in sec and s not in md:
         errors.append("7: no %r" % s)
