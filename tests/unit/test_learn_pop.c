@@ -200,9 +200,14 @@ static void test_ga_parents_line(void **state)
     learn_pop_t p;
     char err[RB_ERR_MAX];
     assert_int_equal(learn_pop_parse("x.pop", good, &p, err, sizeof err), 0);
-    assert_int_equal(p.def.lcs.ga_scope, LCS_GA_ALL);
+    assert_int_equal(p.def.lcs.ga_scope, LCS_GA_FIRED); /* the trainer's default */
     assert_int_equal(p.def.lcs.replace, LCS_REPLACE_NICHE);
     learn_pop_free(&p);
+    char *old = edit_line(good, line_of(good, "replace"), "replace niche");
+    assert_int_equal(learn_pop_parse("x.pop", old, &p, err, sizeof err), 0);
+    assert_int_equal(p.def.lcs.ga_scope, LCS_GA_ALL); /* a file from before the word */
+    learn_pop_free(&p);
+    free(old);
     char *t = edit_line(good, line_of(good, "replace"), "replace global fired");
     if (learn_pop_parse("x.pop", t, &p, err, sizeof err) != 0) {
         fail_msg("%s", err);
