@@ -1,6 +1,6 @@
 /* test_contract.h: what the contract tests share (test_fw_assert.c,
- * test_fz_chain_only.c): a Pioneer's definition on the default rules, open
- * space, and a check that a function breaks a contract in a child. */
+ * test_fz_chain_only.c): test_nav_util.h's Pioneer and open space, and a
+ * check that a function breaks a contract in a child. */
 #ifndef TEST_CONTRACT_H
 #define TEST_CONTRACT_H
 
@@ -12,30 +12,7 @@
 
 #include "firmware/nav/nav.h"
 #include "firmware/nav/nav_rules.h"
-
-static inline nav_def_t pioneer_def(void)
-{
-    nav_def_t d;
-    nav_default_def(&d);
-    d.base[NAV_BG] = &nav_default_BG;
-    d.base[NAV_BL] = &nav_default_BL;
-    d.base[NAV_BR] = &nav_default_BR;
-    d.groups.sonar_mask[0] = 0x03u;
-    d.groups.sonar_mask[1] = 0x3Cu;
-    d.groups.sonar_mask[2] = 0xC0u;
-    return d;
-}
-
-static inline nav_sensors_t open_space(uint32_t t_ms)
-{
-    nav_sensors_t s = {0};
-    s.t_ms = t_ms;
-    s.n_sonar = 8;
-    for (int i = 0; i < 8; i++) {
-        s.sonar[i] = NAV_NO_ECHO;
-    }
-    return s;
-}
+#include "test_nav_util.h"
 
 /* Run fn in a child with stderr captured; expect it to abort and to name
  * `file` in its message. */

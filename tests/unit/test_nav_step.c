@@ -5,32 +5,15 @@
 
 #include "firmware/nav/nav.h"
 #include "firmware/nav/nav_rules.h"
+#include "test_nav_util.h"
 
-/* A Pioneer 2DX: sonars 0,1 left, 2..5 front, 6,7 right. */
-static nav_def_t pioneer_def(void)
+/* The shared Pioneer with the acceleration limit raised, so that one step
+ * shows the rules' command. */
+static nav_def_t fast_pioneer_def(void)
 {
-    nav_def_t d;
-    nav_default_def(&d);
-    d.base[NAV_BG] = &nav_default_BG;
-    d.base[NAV_BL] = &nav_default_BL;
-    d.base[NAV_BR] = &nav_default_BR;
-    d.groups.n_groups = 3;
-    d.groups.sonar_mask[0] = 0x03u;
-    d.groups.sonar_mask[1] = 0x3Cu;
-    d.groups.sonar_mask[2] = 0xC0u;
-    d.accel_max = q16(100); /* so one step shows the rules' command */
+    nav_def_t d = pioneer_def();
+    d.accel_max = q16(100);
     return d;
-}
-
-static nav_sensors_t open_space(uint32_t t_ms)
-{
-    nav_sensors_t s = {0};
-    s.t_ms = t_ms;
-    s.n_sonar = 8;
-    for (int i = 0; i < 8; i++) {
-        s.sonar[i] = NAV_NO_ECHO;
-    }
-    return s;
 }
 
 static void step_at(nav_ctrl_t *c, nav_sensors_t *s, nav_command_t *cmd)
@@ -44,7 +27,7 @@ static void test_init_checks(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     assert_int_equal(nav_init(&c, &d), NAV_OK);
     nav_def_t bad = d;
     bad.base[NAV_BL] = NULL;
@@ -86,7 +69,7 @@ static void test_init_refuses_each_negative(void **state)
     const int32_t bad_values[2] = {-1, INT32_MIN};
     for (int v = 0; v < 2; v++) {
         for (int f = 0; f < 13; f++) {
-            nav_def_t d = pioneer_def();
+            nav_def_t d = fast_pioneer_def();
             int32_t x = bad_values[v];
             switch (f) {
             case 0: d.v_max = x; break;
@@ -108,16 +91,16 @@ static void test_init_refuses_each_negative(void **state)
             }
         }
     }
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     d.guard.cos_step_q14 = 0;
     assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
-    d = pioneer_def();
+    d = fast_pioneer_def();
     d.guard.n_beams = NAV_GUARD_MAX_BEAMS + 1;
     assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
-    d = pioneer_def();
+    d = fast_pioneer_def();
     d.fixed_base = NAV_N_BASES;
     assert_int_equal(nav_init(&c, &d), NAV_ERR_PARAM);
-    d = pioneer_def();
+    d = fast_pioneer_def();
     assert_int_equal(nav_init(&c, &d), NAV_OK);
 }
 
@@ -143,7 +126,7 @@ static void test_default_def_fills_all(void **state)
 static void test_reset_as_fresh(void **state)
 {
     (void)state;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     nav_ctrl_t run, fresh;
     memset(&run, 0x5A, sizeof run);
     memset(&fresh, 0xC3, sizeof fresh);
@@ -175,7 +158,7 @@ static void test_goal_ahead_left_right(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     assert_int_equal(nav_init(&c, &d), NAV_OK);
     nav_command_t cmd;
     nav_sensors_t s = open_space(1000);
@@ -208,7 +191,7 @@ static void test_wall_ahead_slows_and_turns(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     nav_init(&c, &d);
     nav_set_goal(&c, q16(5), 0);
     nav_sensors_t s = open_space(0);
@@ -226,7 +209,7 @@ static void test_bumper_stops_first(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     nav_init(&c, &d);
     nav_set_goal(&c, q16(5), 0);
     nav_sensors_t s = open_space(0);
@@ -253,7 +236,7 @@ static void test_at_goal_stops(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     nav_init(&c, &d);
     nav_set_goal(&c, q16(1), q16(1));
     nav_sensors_t s = open_space(0);
@@ -270,7 +253,7 @@ static void test_selector_switches_in_step(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     nav_init(&c, &d);
     nav_set_goal(&c, q16(10), 0);
     nav_sensors_t s = open_space(0);
@@ -293,7 +276,7 @@ static void test_narrow_corridor_halves_range(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     nav_init(&c, &d);
     nav_set_goal(&c, q16(10), 0);
     nav_sensors_t s = open_space(0);
@@ -313,7 +296,7 @@ static void test_random_inputs_stay_in_limits(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     d.accel_max = q16(0.5);
     nav_init(&c, &d);
     test_rng_t g = {42};
@@ -344,7 +327,7 @@ static void test_timestamp_wraps(void **state)
 {
     (void)state;
     nav_ctrl_t c;
-    nav_def_t d = pioneer_def();
+    nav_def_t d = fast_pioneer_def();
     d.accel_max = q16(0.5);
     nav_init(&c, &d);
     nav_set_goal(&c, q16(5), 0);

@@ -1,0 +1,37 @@
+/* test_nav_util.h: what the controller's unit tests share (test_nav_step.c,
+ * test_contract.h): a Pioneer 2DX's definition on the default rules and a
+ * frame of open space. */
+#ifndef TEST_NAV_UTIL_H
+#define TEST_NAV_UTIL_H
+
+#include "firmware/nav/nav.h"
+#include "firmware/nav/nav_rules.h"
+
+/* A Pioneer 2DX: sonars 0,1 left, 2..5 front, 6,7 right. */
+static inline nav_def_t pioneer_def(void)
+{
+    nav_def_t d;
+    nav_default_def(&d);
+    d.base[NAV_BG] = &nav_default_BG;
+    d.base[NAV_BL] = &nav_default_BL;
+    d.base[NAV_BR] = &nav_default_BR;
+    d.groups.n_groups = 3;
+    d.groups.sonar_mask[0] = 0x03u;
+    d.groups.sonar_mask[1] = 0x3Cu;
+    d.groups.sonar_mask[2] = 0xC0u;
+    return d;
+}
+
+/* Eight sonars that see nothing, at t_ms. */
+static inline nav_sensors_t open_space(uint32_t t_ms)
+{
+    nav_sensors_t s = {0};
+    s.t_ms = t_ms;
+    s.n_sonar = 8;
+    for (int i = 0; i < 8; i++) {
+        s.sonar[i] = NAV_NO_ECHO;
+    }
+    return s;
+}
+
+#endif /* TEST_NAV_UTIL_H */
