@@ -111,6 +111,8 @@ typedef enum {
     NAV_GUARD_FREE = 0,    /* the rules' speed stands */
     NAV_GUARD_LIMITED = 1, /* the forward speed was cut to v_limit */
     NAV_GUARD_BACKOFF = 2, /* something too near in front: backing off */
+    NAV_GUARD_TURNING = 3, /* held and not turning: turning on the spot to get out
+                              (nav_guard_turn_out) */
 } nav_guard_state_t;
 
 /* The configuration of a controller (Box2D style: fill with
@@ -194,9 +196,12 @@ typedef struct {
     uint8_t primed;      /* mem_dist holds a value */
     uint8_t escaping;    /* BL/BR runs because the guard held BG (nav_select_held) */
     uint8_t flip;        /* 1: follow the wall on the side away from the goal's bearing */
+    uint8_t still_steps; /* steps in a row held at a standstill by the guard without
+                            turning, any base (nav_guard_turn_out; saturates) */
     uint16_t held_steps; /* steps in a row the guard has held BG at a standstill */
     uint8_t tries;       /* timeouts since the last progress: the timeout is
                             wall_timeout_steps << tries */
+    uint8_t out_left;    /* nav_guard_turn_out turns to the left (1) or the right */
     fx_q16_t mem_dist;   /* distance-memory selector: the memorised distance */
     uint32_t wall_steps; /* steps of BL/BR since BG last ran (set to 0 when priming) */
     fx_q16_t best_dist;  /* the nearest the robot has been to the goal, m */
@@ -212,6 +217,9 @@ typedef struct {
 /* Steps in a row (2 s at 10 Hz) that the guard may hold goal seeking at a
  * standstill before the distance selector hands over to wall following. */
 #define NAV_HELD_STEPS 20u
+
+/* Below this bound the guard holds the robot at a standstill. */
+#define NAV_HELD_SPEED FX_Q16_RATIO(5, 100)
 
 /* The adaptive Distance range. */
 typedef struct {
@@ -316,6 +324,22 @@ void nav_guard_apply(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t
  * of it is stopped; the other way stays free. Writes cmd->turn_held. */
 void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t v, fx_q16_t *w_deg,
                     nav_command_t *cmd);
+
+/* Held at a standstill and not turning (nav_guard_out.c): the rule base
+ * asked to go on (the guard's bound below 5 cm/s) with a turn below
+ * NAV_OUT_STILL_DEG_S, NAV_HELD_STEPS steps in a row, with neither side beam
+ * (within 80 degrees of abeam) reading within the body's swing: the robot
+ * turns on the spot at NAV_OUT_TURN_DEG_S towards the side whose group
+ * reads farther, chosen when the count completes, until the guard lets it
+ * go on or the rules turn (cmd->guard NAV_GUARD_TURNING). Without it a
+ * rule base with no turn for where it stands holds the robot there for
+ * ever. Nothing with the guard off or without a body outline. reading and
+ * present as nav_guard_read gives them; *w_deg (deg/s) is the rules' turn
+ * before nav_guard_turn_seen. */
+#define NAV_OUT_STILL_DEG_S FX_Q16_INT(30)
+#define NAV_OUT_TURN_DEG_S FX_Q16_INT(30)
+void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *v, fx_q16_t *w_deg,
+                        nav_command_t *cmd);
 
 /* (v, w) -> wheel speeds under the speed and acceleration limits; writes
  * v, w_deg, left and right of cmd. Requires the limits nav_init checks

@@ -36,6 +36,11 @@ void nav_guard_turn_seen(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q
  * short. */
 fx_q16_t nav_guard_free_towards(const nav_guard_def_t *g, const fx_q16_t *reading,
                                 uint32_t present, fx_q16_t bearing_deg);
+/* The farthest a reading can be and still stop a turn on the spot (the
+ * body's reach with the rear's margin, nav_guard_turn.c); 0 without a body
+ * outline (turning is not watched). */
+fx_q16_t nav_guard_swing(const nav_guard_def_t *g);
+
 /* base + r * dir (dir a cosine or sine in Q1.14), saturated, Q15.16. */
 fx_q16_t nav_along(fx_q16_t base, fx_q16_t r, int32_t dir);
 

@@ -82,6 +82,16 @@ static fx_q16_t nav_body_reach(const nav_guard_def_t *g)
     return fx_q16_add(m, NAV_GUARD_TURN_MARGIN_M);
 }
 
+fx_q16_t nav_guard_swing(const nav_guard_def_t *g)
+{
+    fx_q16_t reach = nav_body_reach(g);
+    if (reach == NAV_GUARD_TURN_MARGIN_M) {
+        return 0;
+    }
+    /* beyond the rear's wider margin no reading blocks a turn */
+    return fx_q16_add(reach, NAV_GUARD_REAR_MARGIN_M - NAV_GUARD_TURN_MARGIN_M);
+}
+
 /* The forward speed below which a turn at w_deg sweeps the body round
  * like a turn on the spot: the turning circle's radius v / w is within half
  * the body's reach (w in rad/s: deg/s times pi/180, 1144/65536). Wider
@@ -105,13 +115,11 @@ void nav_guard_turn_seen(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q
                          fx_q16_t *w_deg, nav_command_t *cmd)
 {
     cmd->turn_held = 0;
-    fx_q16_t reach = nav_body_reach(g);
-    if (g->enabled == 0u || *w_deg == 0 || reach == NAV_GUARD_TURN_MARGIN_M ||
-        fx_q16_abs(v) >= nav_sweep_speed(*w_deg, reach)) {
+    fx_q16_t blocks_within = nav_guard_swing(g);
+    if (g->enabled == 0u || *w_deg == 0 || blocks_within == 0 ||
+        fx_q16_abs(v) >= nav_sweep_speed(*w_deg, nav_body_reach(g))) {
         return;
     }
-    /* beyond the rear's wider margin no reading blocks a turn */
-    fx_q16_t blocks_within = fx_q16_add(reach, NAV_GUARD_REAR_MARGIN_M - NAV_GUARD_TURN_MARGIN_M);
     uint8_t blocked = 0;
     for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
         const nav_guard_beam_t *b = &g->beam[k];

@@ -2,9 +2,6 @@
 #include "../fw_assert.h"
 #include "nav_guard_mem.h"
 
-/* Below this bound the guard holds the robot at a standstill. */
-#define NAV_HELD_SPEED FX_Q16_RATIO(5, 100)
-
 /* Copy n bytes. The core's only copies are of definitions, once, at set-up;
  * a byte loop (which -Os -ffreestanding leaves a loop) keeps libc's
  * 308-byte memcpy out of the image (docs/firmware.md, text). */
@@ -236,6 +233,7 @@ __attribute__((noinline)) static void nav_step_guard(nav_ctrl_t *c, const nav_se
     fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
     uint32_t present = nav_guard_read(&c->def.guard, s, reading);
     nav_guard_forward(&c->guard_mem, &c->def, &c->drive, reading, present, dt, &out[0], cmd);
+    nav_guard_turn_out(c, reading, &out[0], &out[1], cmd);
     nav_guard_turn_seen(&c->def.guard, reading, out[0], &out[1], cmd);
 }
 
@@ -278,7 +276,8 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     (void)fz_eval(c->def.base[b], &c->work, c->in, out);
     nav_step_guard(c, s, dt, out, cmd);
     nav_select_held(&c->sel, &c->def,
-                    cmd->guard == NAV_GUARD_LIMITED && cmd->v_limit < NAV_HELD_SPEED,
+                    (cmd->guard == NAV_GUARD_LIMITED || cmd->guard == NAV_GUARD_TURNING) &&
+                        cmd->v_limit < NAV_HELD_SPEED,
                     c->in[0]);
     cmd->escaping = c->sel.escaping;
     cmd->searching = c->sel.tries;
