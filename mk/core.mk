@@ -16,7 +16,7 @@ DEFAULT_RULES_SAN_O := $(BUILD)/san/$(BUILD)/gen/default_rules.o
 # Core unit tests: tests/unit/test_<name>.c for each name below, built with
 # the sanitizers against the firmware core and the default tables.
 CORE_TESTS := fx fx_div fz_term fz_infer fz_defuzz nav_group nav_range nav_select nav_drive nav_step \
-              nav_guard fw_assert
+              nav_guard nav_guard_out fw_assert
 CORE_TEST_BINS := $(patsubst %,$(BUILD)/tests/test_%,$(CORE_TESTS))
 TESTS += $(CORE_TEST_BINS)
 

@@ -50,7 +50,9 @@ int ctl_parse_on_off(const char *prog, const char *opt, const char *arg, int *of
  * ahead. ctl_nav_def puts it in; set .enabled = 0 for the paper's controller. */
 nav_guard_def_t ctl_guard_def(const hal_robot_desc *robot);
 
-/* What a control step did, in words, for a progress line (ctl_loop.c): "searching the
+/* What a control step did, in words, for a progress line (ctl_loop.c): "turning
+ * left/right on the spot to get out" when the guard turns the robot out of
+ * where it held it (NAV_GUARD_TURNING), "searching the
  * other side (N)" when stuck (cmd->searching), "escaping" when following a
  * wall because the guard held it, else what the guard did ("backing off",
  * "turn held", "slowed to V m/s"), else "free"; written into buf. */

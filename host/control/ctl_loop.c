@@ -189,7 +189,10 @@ ctl_result_t ctl_run(hal_t *hal, const nav_def_t *def, const ctl_opts_t *opts, c
 
 const char *ctl_status_str(const nav_command_t *cmd, char *buf, size_t len)
 {
-    if (cmd->searching > 0) {
+    if (cmd->guard == NAV_GUARD_TURNING) {
+        snprintf(buf, len, "guard: turning %s on the spot to get out",
+                 cmd->w_deg > 0 ? "left" : "right");
+    } else if (cmd->searching > 0) {
         snprintf(buf, len, "stuck: searching the other side (%u)", (unsigned)cmd->searching);
     } else if (cmd->escaping) {
         snprintf(buf, len, "escaping: held by the guard");

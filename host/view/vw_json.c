@@ -71,7 +71,7 @@ static void put_nums(vw_buf *b, const double *v, int n)
 static void put_state(vw_buf *b, const vw_robot *r)
 {
     static const char *const sel[] = {"distance", "bearing", "fixed"};
-    static const char *const guard[] = {"free", "limited", "backoff"};
+    static const char *const guard[] = {"free", "limited", "backoff", "turning"};
     static const char *const status[] = {"running", "at goal", "bumped"};
     vw_put(b, "{\"seq\":%lld,\"base\":", (long long)r->st.seq);
     vw_put_str(b, r->st.base);
@@ -87,7 +87,7 @@ static void put_state(vw_buf *b, const vw_robot *r)
     vw_put_field(b, "v_limit", r->st.v_limit);
     vw_put(b, ",\"guard\":\"%s\",\"turn_held\":%d,\"escaping\":%d,\"searching\":%d,"
               "\"range_halved\":%d,\"wall_steps\":%d,\"fired\":[",
-           guard[(unsigned)r->st.guard % 3], r->st.turn_held, r->st.escaping, r->st.searching,
+           guard[(unsigned)r->st.guard % 4], r->st.turn_held, r->st.escaping, r->st.searching,
            r->st.range_halved, r->st.wall_steps);
     for (int k = 0; k < r->st.n_fired; k++) {
         vw_put(b, "%s[%.4f,", k ? "," : "", r->st.degree[k]);

@@ -94,6 +94,13 @@ static void test_status_words(void **state)
     c.searching = 2;
     assert_string_equal(ctl_status_str(&c, buf, sizeof buf),
                         "stuck: searching the other side (2)");
+    c.guard = NAV_GUARD_TURNING;
+    c.w_deg = -hal_to_q16(30.0);
+    assert_string_equal(ctl_status_str(&c, buf, sizeof buf),
+                        "guard: turning right on the spot to get out");
+    c.w_deg = hal_to_q16(30.0);
+    assert_string_equal(ctl_status_str(&c, buf, sizeof buf),
+                        "guard: turning left on the spot to get out");
 }
 
 int main(void)
