@@ -11,33 +11,23 @@
 
 #include "firmware/nav/nav.h"
 #include "firmware/nav/nav_guard_mem.h"
-#include "firmware/nav/nav_rules.h"
+#include "test_nav_util.h"
 
-enum { LEFT_GROUP = 0, FRONT_GROUP = 1, RIGHT_GROUP = 2 };
+enum { LEFT_GROUP = 0, RIGHT_GROUP = 2 };
 
-/* Sonar 0 ahead at (0.17, 0), 1 at 90 degrees at (0.07, 0.14), 2 at -90
- * degrees at (0.07, -0.14); groups left {1}, front {0}, right {2}; a
- * Pioneer's outline (reach 0.28 m behind: the swing is 0.28 + 0.05 +
- * 0.05 = 0.38 m). */
+/* A Pioneer (test_nav_util.h: sonars 0,1 left, 2..5 front, 6,7 right)
+ * watching three beams: sonar 2 ahead at (0.17, 0), sonar 0 at 90 degrees
+ * at (0.07, 0.14), sonar 7 at -90 degrees at (0.07, -0.14); its outline
+ * reaches 0.28 m behind, so the swing is 0.28 + 0.05 + 0.05 = 0.38 m. */
 static nav_def_t boxed(void)
 {
     static const uint8_t pioneer[NAV_GUARD_SECTORS] = {20, 23, 21, 28, 28, 28, 21, 23};
-    nav_def_t d;
-    nav_default_def(&d);
-    d.base[NAV_BG] = &nav_default_BG;
-    d.base[NAV_BL] = &nav_default_BL;
-    d.base[NAV_BR] = &nav_default_BR;
-    d.groups.n_groups = 3;
-    d.groups.sonar_mask[LEFT_GROUP] = 0x2u;
-    d.groups.sonar_mask[FRONT_GROUP] = 0x1u;
-    d.groups.sonar_mask[RIGHT_GROUP] = 0x4u;
-    d.left_group = LEFT_GROUP;
-    d.right_group = RIGHT_GROUP;
+    nav_def_t d = pioneer_def();
     nav_guard_def_t *g = &d.guard;
     g->n_beams = 3;
-    g->beam[0] = (nav_guard_beam_t){0, 17, 0, 127, 0, 50};
-    g->beam[1] = (nav_guard_beam_t){1, 7, 14, 0, 127, 50};
-    g->beam[2] = (nav_guard_beam_t){2, 7, -14, 0, -127, 50};
+    g->beam[0] = (nav_guard_beam_t){2, 17, 0, 127, 0, 50};
+    g->beam[1] = (nav_guard_beam_t){0, 7, 14, 0, 127, 50};
+    g->beam[2] = (nav_guard_beam_t){7, 7, -14, 0, -127, 50};
     for (int k = 0; k < NAV_GUARD_SECTORS; k++) {
         g->body_cm[k] = pioneer[k];
     }
@@ -157,7 +147,7 @@ static void test_what_stops_it(void **state)
 }
 
 /* In nav_step: square in front of a box 0.39 m ahead of the axle that
- * only the guard sees (sonar 3, in no group: the rules see open space and
+ * only the guard sees (sonar 8, in no group: the rules see open space and
  * drive straight at the goal beyond it; BL and BR are the default BG as
  * well), the robot is held, then turns on the spot and says so; with the
  * guard off nothing turns it. */
@@ -167,16 +157,13 @@ static void test_in_nav_step(void **state)
     nav_def_t d = boxed();
     d.base[NAV_BL] = &nav_default_BG;
     d.base[NAV_BR] = &nav_default_BG;
-    d.guard.beam[0].sensor = 3;
+    d.guard.beam[0].sensor = 8;
     nav_ctrl_t c;
     assert_int_equal(nav_init(&c, &d), NAV_OK);
     nav_set_goal(&c, q16(5), 0);
-    nav_sensors_t s = {0};
-    s.n_sonar = 4;
-    s.sonar[0] = NAV_NO_ECHO;
-    s.sonar[1] = NAV_NO_ECHO;
-    s.sonar[2] = NAV_NO_ECHO;
-    s.sonar[3] = q16(0.22);
+    nav_sensors_t s = open_space(0);
+    s.n_sonar = 9;
+    s.sonar[8] = q16(0.22);
     nav_command_t cmd;
     uint32_t turning = 0, first = 0;
     for (uint32_t k = 0; k < 4u * NAV_HELD_STEPS; k++) {
