@@ -24,6 +24,33 @@ static fz_status_t fz_var_check(const fz_var_t *v)
     return FZ_OK;
 }
 
+/* The first error among the n variables at v, in order. Inputs and outputs
+ * share the loop (text, docs/firmware.md). */
+static fz_status_t fz_vars_check(const fz_var_t *v, uint8_t n)
+{
+    for (uint8_t i = 0; i < n; i++) {
+        fz_status_t s = fz_var_check(&v[i]);
+        if (s != FZ_OK) {
+            return s;
+        }
+    }
+    return FZ_OK;
+}
+
+/* Whether each of a rule's n term indices at t names a term of its
+ * variable (v[i]) or none: FZ_ANY in an antecedent and FZ_NONE in a
+ * conclusion are the same byte, so inputs and outputs share the loop. */
+_Static_assert(FZ_ANY == FZ_NONE, "one unused-term byte for rule_in and rule_out");
+static int fz_terms_ok(const uint8_t *t, const fz_var_t *v, uint8_t n)
+{
+    for (uint8_t i = 0; i < n; i++) {
+        if (t[i] != FZ_NONE && t[i] >= v[i].n_terms) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 fz_status_t fz_engine_check(const fz_engine_t *e)
 {
     if (e == NULL || e->inputs == NULL || e->outputs == NULL) {
@@ -36,30 +63,19 @@ fz_status_t fz_engine_check(const fz_engine_t *e)
     if (e->n_rules > 0u && (e->rule_in == NULL || e->rule_out == NULL)) {
         return FZ_ERR_NULL;
     }
-    for (uint8_t i = 0; i < e->n_inputs; i++) {
-        fz_status_t s = fz_var_check(&e->inputs[i]);
-        if (s != FZ_OK) {
-            return s;
-        }
+    fz_status_t s = fz_vars_check(e->inputs, e->n_inputs);
+    if (s == FZ_OK) {
+        s = fz_vars_check(e->outputs, e->n_outputs);
     }
-    for (uint8_t o = 0; o < e->n_outputs; o++) {
-        fz_status_t s = fz_var_check(&e->outputs[o]);
-        if (s != FZ_OK) {
-            return s;
-        }
+    if (s != FZ_OK) {
+        return s;
     }
     for (uint16_t r = 0; r < e->n_rules; r++) {
         const uint8_t *ri = &e->rule_in[(size_t)r * e->n_inputs];
         const uint8_t *ro = &e->rule_out[(size_t)r * e->n_outputs];
-        for (uint8_t i = 0; i < e->n_inputs; i++) {
-            if (ri[i] != FZ_ANY && ri[i] >= e->inputs[i].n_terms) {
-                return FZ_ERR_RULE;
-            }
-        }
-        for (uint8_t o = 0; o < e->n_outputs; o++) {
-            if (ro[o] != FZ_NONE && ro[o] >= e->outputs[o].n_terms) {
-                return FZ_ERR_RULE;
-            }
+        if (!fz_terms_ok(ri, e->inputs, e->n_inputs) ||
+            !fz_terms_ok(ro, e->outputs, e->n_outputs)) {
+            return FZ_ERR_RULE;
         }
         if (e->rule_weight != NULL && e->rule_weight[r] < 0) {
             return FZ_ERR_WEIGHT;
