@@ -328,17 +328,18 @@ void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t v, fx_q
 /* Held at a standstill and not turning (nav_guard_out.c): the rule base
  * asked to go on (the guard's bound below 5 cm/s) with a turn below
  * NAV_OUT_STILL_DEG_S, NAV_HELD_STEPS steps in a row, with neither side beam
- * (within 80 degrees of abeam) reading within the body's swing: the robot
+ * (within about 10 degrees of abeam) reading within the body's swing: the robot
  * turns on the spot at NAV_OUT_TURN_DEG_S towards the side whose group
  * reads farther, chosen when the count completes, until the guard lets it
  * go on or the rules turn (cmd->guard NAV_GUARD_TURNING). Without it a
  * rule base with no turn for where it stands holds the robot there for
- * ever. Nothing with the guard off or without a body outline. reading and
- * present as nav_guard_read gives them; *w_deg (deg/s) is the rules' turn
- * before nav_guard_turn_seen. */
+ * ever. Nothing with the guard off or without a body outline. reading as
+ * nav_guard_read gives it; out[0..1] the rules' (v, w_deg) after
+ * nav_guard_forward, before nav_guard_turn_seen (one pointer, not two:
+ * text, docs/firmware.md). */
 #define NAV_OUT_STILL_DEG_S FX_Q16_INT(30)
 #define NAV_OUT_TURN_DEG_S FX_Q16_INT(30)
-void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *v, fx_q16_t *w_deg,
+void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *out,
                         nav_command_t *cmd);
 
 /* (v, w) -> wheel speeds under the speed and acceleration limits; writes

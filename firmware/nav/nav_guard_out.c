@@ -22,23 +22,28 @@
  * is a side beam; one unsigned compare tests -22 <= cos <= 22. */
 #define NAV_OUT_SIDE_COS_Q7 22
 
-void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *v, fx_q16_t *w_deg,
-                        nav_command_t *cmd)
+/* Whether a side beam reads within the swing: the neighbour beside the
+ * blind rear corner the turn would swing round. */
+static int nav_side_within(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q16_t swing)
 {
-    FW_REQUIRE(c != 0 && reading != 0 && v != 0 && w_deg != 0 && cmd != 0);
+    for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
+        if ((uint8_t)(g->beam[k].cos_q7 + NAV_OUT_SIDE_COS_Q7) <= 2 * NAV_OUT_SIDE_COS_Q7 &&
+            reading[k] < swing) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *out, nav_command_t *cmd)
+{
+    FW_REQUIRE(c != 0 && reading != 0 && out != 0 && cmd != 0);
     const nav_guard_def_t *g = &c->def.guard;
     nav_select_t *s = &c->sel;
     fx_q16_t swing = nav_guard_swing(g);
-    int still = cmd->guard == NAV_GUARD_LIMITED && cmd->v_limit < NAV_HELD_SPEED &&
-                fx_q16_abs(*w_deg) < NAV_OUT_STILL_DEG_S && swing != 0;
-    for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
-        /* a side beam that reads within the swing */
-        if ((uint8_t)(g->beam[k].cos_q7 + NAV_OUT_SIDE_COS_Q7) <= 2 * NAV_OUT_SIDE_COS_Q7 &&
-            reading[k] < swing) {
-            still = 0;
-        }
-    }
-    if (!still) {
+    if (cmd->guard != NAV_GUARD_LIMITED || cmd->v_limit >= NAV_HELD_SPEED ||
+        fx_q16_abs(out[1]) >= NAV_OUT_STILL_DEG_S || swing == 0 ||
+        nav_side_within(g, reading, swing)) {
         s->still_steps = 0;
         return;
     }
@@ -47,7 +52,7 @@ void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *v, fx_
         s->out_left = c->in[1u + c->def.left_group] >= c->in[1u + c->def.right_group];
         return;
     }
-    *v = 0;
-    *w_deg = s->out_left != 0u ? NAV_OUT_TURN_DEG_S : -NAV_OUT_TURN_DEG_S;
+    out[0] = 0;
+    out[1] = s->out_left != 0u ? NAV_OUT_TURN_DEG_S : -NAV_OUT_TURN_DEG_S;
     cmd->guard = NAV_GUARD_TURNING;
 }
