@@ -72,24 +72,14 @@ static uint8_t nav_turn_blocks(const nav_guard_def_t *g, fx_q16_t x, fx_q16_t y)
     return blocked;
 }
 
-/* The farthest the body reaches from the axle, with the margin. */
-static fx_q16_t nav_body_reach(const nav_guard_def_t *g)
+fx_q16_t nav_guard_swing(const nav_guard_def_t *g)
 {
-    fx_q16_t m = 0;
+    fx_q16_t m = 0; /* the farthest the body reaches from the axle */
     for (int k = 0; k < NAV_GUARD_SECTORS; k++) {
         m = fx_q16_max(m, nav_body_m(g, k));
     }
-    return fx_q16_add(m, NAV_GUARD_TURN_MARGIN_M);
-}
-
-fx_q16_t nav_guard_swing(const nav_guard_def_t *g)
-{
-    fx_q16_t reach = nav_body_reach(g);
-    if (reach == NAV_GUARD_TURN_MARGIN_M) {
-        return 0;
-    }
     /* beyond the rear's wider margin no reading blocks a turn */
-    return fx_q16_add(reach, NAV_GUARD_REAR_MARGIN_M - NAV_GUARD_TURN_MARGIN_M);
+    return m == 0 ? 0 : fx_q16_add(m, NAV_GUARD_REAR_MARGIN_M);
 }
 
 /* The forward speed below which a turn at w_deg sweeps the body round
@@ -116,8 +106,10 @@ void nav_guard_turn_seen(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q
 {
     cmd->turn_held = 0;
     fx_q16_t blocks_within = nav_guard_swing(g);
+    /* the body's reach with the turn's margin (exact: the swing is at most 2.65 m) */
+    fx_q16_t reach = blocks_within - (NAV_GUARD_REAR_MARGIN_M - NAV_GUARD_TURN_MARGIN_M);
     if (g->enabled == 0u || *w_deg == 0 || blocks_within == 0 ||
-        fx_q16_abs(v) >= nav_sweep_speed(*w_deg, nav_body_reach(g))) {
+        fx_q16_abs(v) >= nav_sweep_speed(*w_deg, reach)) {
         return;
     }
     uint8_t blocked = 0;
