@@ -71,9 +71,9 @@ void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *mo
      * be a contact (the bumpers' business): it was a spurious echo, or came
      * from a corner the body has turned past, and no beam can see past it
      * any more; kept, it would hold the robot for ever. */
+    fx_q16_t side = fx_q16_add(d->guard.half_width_m, NAV_MEM_KEEP_BESIDE_M);
     for (uint8_t i = m->n; i > 0u; i--) {
         fx_q16_t x = nav_mm_q16(m->x_mm[i - 1u]), y = nav_mm_q16(m->y_mm[i - 1u]);
-        fx_q16_t side = fx_q16_add(d->guard.half_width_m, NAV_MEM_KEEP_BESIDE_M);
         if (x < d->guard.front_m || y > side || y < -side) {
             nav_mem_drop(m, (uint8_t)(i - 1u));
         }
