@@ -66,18 +66,22 @@ static void nav_turn14(int32_t *c, int32_t *s, int32_t rc, int32_t rs)
     *s = ns;
 }
 
-void nav_guard_edges(const nav_guard_def_t *g, const nav_guard_beam_t *b, int32_t edge[4])
+void nav_guard_arc(const nav_guard_def_t *g, const nav_guard_beam_t *b, fx_q16_t r, fx_q16_t pt[6])
 {
-    int32_t rc = (int32_t)b->cos_q7 * 128, rs = (int32_t)b->sin_q7 * 128;
-    int32_t lc = rc, ls = rs;
-    for (int k = 0; k < 2; k++) { /* two steps of a quarter beam each way */
-        nav_turn14(&rc, &rs, g->cos_step_q14, -g->sin_step_q14);
-        nav_turn14(&lc, &ls, g->cos_step_q14, g->sin_step_q14);
+    /* the axis, then the right and left edges: two steps of a quarter
+     * beam each way from the axis */
+    int32_t dir[6];
+    dir[0] = dir[2] = dir[4] = (int32_t)b->cos_q7 * 128;
+    dir[1] = dir[3] = dir[5] = (int32_t)b->sin_q7 * 128;
+    for (int k = 0; k < 2; k++) {
+        nav_turn14(&dir[2], &dir[3], g->cos_step_q14, -g->sin_step_q14);
+        nav_turn14(&dir[4], &dir[5], g->cos_step_q14, g->sin_step_q14);
     }
-    edge[0] = rc;
-    edge[1] = rs;
-    edge[2] = lc;
-    edge[3] = ls;
+    fx_q16_t bx = nav_cm(b->x_cm), by = nav_cm(b->y_cm);
+    for (int p = 0; p < 6; p += 2) {
+        pt[p] = nav_along(bx, r, dir[p]);
+        pt[p + 1] = nav_along(by, r, dir[p + 1]);
+    }
 }
 
 fx_q16_t nav_along(fx_q16_t base, fx_q16_t r, int32_t dir)
@@ -94,17 +98,13 @@ fx_q16_t nav_along(fx_q16_t base, fx_q16_t r, int32_t dir)
 static int nav_guard_in_way(const nav_guard_def_t *g, const nav_guard_beam_t *b, fx_q16_t r,
                             fx_q16_t *px, fx_q16_t *py)
 {
-    int32_t ac = (int32_t)b->cos_q7 * 128, e[4];
-    nav_guard_edges(g, b, e);
-    int32_t rc = e[0], rs = e[1], lc = e[2], ls = e[3]; /* the right and left edges */
-    fx_q16_t bx = nav_cm(b->x_cm), by = nav_cm(b->y_cm);
-    fx_q16_t y_r = nav_along(by, r, rs), y_l = nav_along(by, r, ls);
-    fx_q16_t lo = fx_q16_min(y_r, y_l), hi = fx_q16_max(y_r, y_l);
+    fx_q16_t pt[6]; /* the axis's, the right and the left edge's points */
+    nav_guard_arc(g, b, r, pt);
+    fx_q16_t lo = fx_q16_min(pt[3], pt[5]), hi = fx_q16_max(pt[3], pt[5]);
     if (lo > g->half_width_m || hi < -g->half_width_m) {
         return 0;
     }
-    fx_q16_t x = fx_q16_min(nav_along(bx, r, rc), nav_along(bx, r, lc));
-    *px = fx_q16_min(x, nav_along(bx, r, ac));
+    *px = fx_q16_min(fx_q16_min(pt[2], pt[4]), pt[0]);
     *py = fx_q16_clamp(0, lo, hi);
     return 1;
 }

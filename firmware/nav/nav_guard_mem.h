@@ -18,9 +18,11 @@ static inline fx_q16_t nav_cm(int8_t cm)
  * others clamped up to 0) into reading[k]; bit k of the result is set when
  * the robot has beam k's sensor. */
 uint32_t nav_guard_read(const nav_guard_def_t *g, const nav_sensors_t *s, fx_q16_t *reading);
-/* Beam b's right and left edges (half the widest beam off its axis) as
- * cos, sin, cos, sin in Q1.14. */
-void nav_guard_edges(const nav_guard_def_t *g, const nav_guard_beam_t *b, int32_t edge[4]);
+/* The three points of beam b's arc at reading r that stand for it, as x, y
+ * pairs (m, Q15.16, robot frame) in pt[0..5]: its axis's, then its right
+ * and left edges' (half the widest beam off its axis). */
+void nav_guard_arc(const nav_guard_def_t *g, const nav_guard_beam_t *b, fx_q16_t r,
+                   fx_q16_t pt[6]);
 /* nav_guard_apply and nav_guard_turn on readings already taken by
  * nav_guard_read (nav_step reads the beams once for both). */
 void nav_guard_forward(nav_guard_mem_t *mem, const nav_def_t *d, const nav_drive_t *moved,

@@ -118,14 +118,10 @@ void nav_guard_turn_seen(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q
         if (reading[k] == NAV_NO_ECHO || reading[k] > blocks_within) {
             continue;
         }
-        int32_t dir[6]; /* the axis, then the right and left edges */
-        dir[0] = (int32_t)b->cos_q7 * 128;
-        dir[1] = (int32_t)b->sin_q7 * 128;
-        nav_guard_edges(g, b, &dir[2]);
-        fx_q16_t bx = nav_cm(b->x_cm), by = nav_cm(b->y_cm);
+        fx_q16_t pt[6];
+        nav_guard_arc(g, b, reading[k], pt);
         for (int p = 0; p < 6; p += 2) {
-            blocked |= nav_turn_blocks(g, nav_along(bx, reading[k], dir[p]),
-                                       nav_along(by, reading[k], dir[p + 1]));
+            blocked |= nav_turn_blocks(g, pt[p], pt[p + 1]);
         }
     }
     uint8_t want = *w_deg > 0 ? NAV_TURN_LEFT : NAV_TURN_RIGHT;
