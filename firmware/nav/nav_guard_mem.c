@@ -59,8 +59,9 @@ void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *mo
     }
     int32_t hc, hs;
     nav_small_rot((fx_q16_t)(dth / 2), &hc, &hs);
-    /* |hc|, |hs| <= 2^14 (nav_small_rot): the products fit 32 bits. */
-    int64_t c = (hc * hc - hs * hs) / 16384, s = (2 * hc * hs) / 16384;
+    /* |hc|, |hs| <= 2^14 (nav_small_rot): the products fit 32 bits, and c
+     * and s 16, so the loop's products are 64 x 32 bits (12 bytes). */
+    int32_t c = (hc * hc - hs * hs) / 16384, s = (2 * hc * hs) / 16384;
     int64_t tx = nav_q14(ds * hc), ty = nav_q14(ds * hs);
     for (uint8_t i = 0; i < m->n && i < NAV_GUARD_MEMORY; i++) {
         int64_t x = (int64_t)nav_mm_q16(m->x_mm[i]) - tx, y = (int64_t)nav_mm_q16(m->y_mm[i]) - ty;
