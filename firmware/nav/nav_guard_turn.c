@@ -57,8 +57,9 @@ static int nav_sector_reaches(const nav_guard_def_t *g, int k, fx_q16_t r)
 /* The turns a point (x, y) blocks, as NAV_TURN_* bits. */
 static uint8_t nav_turn_blocks(const nav_guard_def_t *g, fx_q16_t x, fx_q16_t y)
 {
-    fx_q16_t r = fx_q16_hypot(x, y);
-    int k = nav_sector(fx_atan2_deg(y, x));
+    fx_q16_t r, deg;
+    fx_polar(x, y, &r, &deg); /* one reduction for both */
+    int k = nav_sector(deg);
     uint8_t blocked = 0;
     if (nav_sector_reaches(g, k, r)) {
         return NAV_TURN_LEFT | NAV_TURN_RIGHT;
