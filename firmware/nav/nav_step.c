@@ -193,13 +193,20 @@ void nav_perceive(nav_ctrl_t *c, const nav_sensors_t *s, uint32_t dt_ms, fx_q16_
     }
 }
 
-/* Out of line: both stops share it. */
-__attribute__((noinline)) static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
+/* What every step reports of the goal and the selector. Out of line: a
+ * step and both stops share it. */
+__attribute__((noinline)) static void nav_report(const nav_ctrl_t *c, nav_command_t *cmd)
 {
     cmd->goal_dist = c->goal_dist;
     cmd->goal_bearing_deg = c->in[0];
     cmd->escaping = c->sel.escaping;
     cmd->searching = c->sel.tries;
+}
+
+/* Out of line: both stops share it. */
+__attribute__((noinline)) static void nav_halt(nav_ctrl_t *c, nav_command_t *cmd, nav_status_t why)
+{
+    nav_report(c, cmd);
     cmd->turn_held = 0;
     cmd->guard = NAV_GUARD_FREE;
     cmd->v_limit = NAV_NO_ECHO;
@@ -258,8 +265,6 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
     }
 
     nav_perceive(c, s, dt, c->in);
-    cmd->goal_dist = c->goal_dist;
-    cmd->goal_bearing_deg = c->in[0];
     if (c->goal_dist <= c->def.goal_tolerance_m) {
         nav_halt(c, cmd, NAV_AT_GOAL);
         return;
@@ -279,8 +284,7 @@ void nav_step(nav_ctrl_t *c, const nav_sensors_t *s, nav_command_t *cmd)
                     (cmd->guard == NAV_GUARD_LIMITED || cmd->guard == NAV_GUARD_TURNING) &&
                         cmd->v_limit < NAV_HELD_SPEED,
                     c->in[0]);
-    cmd->escaping = c->sel.escaping;
-    cmd->searching = c->sel.tries;
+    nav_report(c, cmd);
     nav_drive_update(&c->drive, &c->def, out[0], out[1], dt, cmd);
     cmd->base = b;
     cmd->status = NAV_RUNNING;
