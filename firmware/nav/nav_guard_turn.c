@@ -19,6 +19,7 @@
  * which lies in the blind quadrant behind the side (a Pioneer's sonars see
  * nothing beyond 102 degrees). Measured on validation, that was nearly
  * every contact left in swaps. */
+#include "../fw_assert.h"
 #include "nav_guard_mem.h"
 
 #define NAV_GUARD_TURN_MARGIN_M FX_Q16_RATIO(5, 100)
@@ -32,10 +33,13 @@ static fx_q16_t nav_body_m(const nav_guard_def_t *g, int k)
                       100);
 }
 
-/* The sector (0..7) of a direction in degrees (-180..180]. */
+/* The sector (0..7) of a direction in degrees (-180..180]. The sum is
+ * positive, so its division and remainder are the unsigned ones, which
+ * have no sign to fix up (10 bytes). */
 static int nav_sector(fx_q16_t deg)
 {
-    int32_t d = (deg + FX_Q16_RATIO(45, 2) + FX_Q16_INT(360)) / FX_Q16_INT(45);
+    FW_ASSERT(deg > -FX_Q16_INT(180) && deg <= FX_Q16_INT(180));
+    uint32_t d = (uint32_t)(deg + FX_Q16_RATIO(45, 2) + FX_Q16_INT(360)) / (uint32_t)FX_Q16_INT(45);
     return (int)(d % NAV_GUARD_SECTORS);
 }
 
