@@ -407,6 +407,64 @@ static void test_turn_on_the_spot(void **state)
     assert_int_equal(nc.turn_held, 2);
 }
 
+/* The speed below which a turn counts as on the spot, as nav_guard_turn.c
+ * had it before it was written in unsigned arithmetic (text,
+ * docs/firmware.md): fx_q16_mul of the turn in rad/s and the body's reach
+ * with the 0.05 m margin, halved. */
+static fx_q16_t sweep_speed_signed(fx_q16_t w_deg, fx_q16_t reach)
+{
+    fx_q16_t w_rad = (fx_q16_t)(((int64_t)fx_q16_abs(w_deg) * 1144) / 65536);
+    return fx_q16_mul(w_rad, reach) / 2;
+}
+
+/* The guard holds a turn exactly when |v| is below that speed: for every
+ * body reach a byte of centimetres gives (a round outline: the side sonar's
+ * origin, 0.16 m from the axle, is within it from 11 cm on, so both turns
+ * are blocked) and turns from edge values and a random sweep of int32,
+ * at |v| = the speed and one below, either sign. */
+static void test_turn_sweep_speed(void **state)
+{
+    (void)state;
+    nav_def_t d = guarded();
+    d.guard.beam[3] = (nav_guard_beam_t){3, 7, 14, 0, 127, 50};
+    d.guard.n_beams = 4;
+    nav_sensors_t s = nothing_seen();
+    s.n_sonar = 4;
+    s.sonar[3] = 0;
+    const fx_q16_t edges[] = {0, 1, -1, 57, -57, q16(30), q16(-30), q16(90), q16(-90),
+                              FX_Q16_MAX, FX_Q16_MIN, FX_Q16_MIN + 1};
+    uint32_t rng = 12345;
+    long held = 0;
+    for (int body = 11; body <= 255; body++) {
+        for (int k = 0; k < NAV_GUARD_SECTORS; k++) {
+            d.guard.body_cm[k] = (uint8_t)body;
+        }
+        fx_q16_t reach = (fx_q16_t)((body * 65536) / 100) + FX_Q16_RATIO(5, 100);
+        for (int n = 0; n < 400; n++) {
+            fx_q16_t w_deg = n < (int)(sizeof edges / sizeof edges[0]) ? edges[n] : 0;
+            if (n >= (int)(sizeof edges / sizeof edges[0])) {
+                rng = rng * 1664525u + 1013904223u;
+                /* a quarter of the turns within 256 deg/s, the rest anywhere */
+                w_deg = (n & 3) == 0 ? (fx_q16_t)rng : (fx_q16_t)((int32_t)rng >> 7);
+            }
+            fx_q16_t speed = sweep_speed_signed(w_deg, reach);
+            const fx_q16_t vs[] = {speed, speed - 1, -speed, 1 - speed, 0, FX_Q16_MIN};
+            for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++) {
+                fx_q16_t w = w_deg;
+                nav_command_t cmd;
+                nav_guard_turn(&d, &s, vs[i], &w, &cmd);
+                int want = w_deg != 0 && fx_q16_abs(vs[i]) < speed;
+                if ((cmd.turn_held != 0) != want || (w == 0) != (want || w_deg == 0)) {
+                    fail_msg("body %d cm, w %d, v %d: held %d, expected %d", body, (int)w_deg,
+                             (int)vs[i], cmd.turn_held, want);
+                }
+                held += want;
+            }
+        }
+    }
+    assert_true(held > 100000); /* the threshold was met both ways */
+}
+
 /* A robot that makes no progress says so: a wall-following bout that
  * times out (3 steps here) leaves cmd.searching at 1 until the robot gets
  * 0.25 m nearer the goal than it has been. The pose is pushed away from
@@ -588,7 +646,7 @@ int main(void)
         cmocka_unit_test(test_beside_is_not_ahead), cmocka_unit_test(test_backoff),
         cmocka_unit_test(test_off_or_blind),       cmocka_unit_test(test_in_nav_step),
         cmocka_unit_test(test_memory),             cmocka_unit_test(test_turn_on_the_spot),
-        cmocka_unit_test(test_stuck_says_so),
+        cmocka_unit_test(test_turn_sweep_speed),  cmocka_unit_test(test_stuck_says_so),
         cmocka_unit_test(test_held_escapes),
         cmocka_unit_test(test_free_towards),       cmocka_unit_test(test_leaves_where_free),
         cmocka_unit_test(test_init_refuses),       cmocka_unit_test(test_small_rot_exact),
