@@ -91,11 +91,17 @@ fx_q16_t nav_guard_swing(const nav_guard_def_t *g)
  * like a turn on the spot: the turning circle's radius v / w is within half
  * the body's reach (w in rad/s: deg/s times pi/180, 1144/65536). Wider
  * arcs are left alone: stopping their turn, measured on validation, drove
- * Pioneers on into posts and walls they were turning away from. */
+ * Pioneers on into posts and walls they were turning away from.
+ * fx_q16_mul(w_rad, reach) / 2 in unsigned arithmetic: both factors are
+ * positive, so its rounding and the halving are shifts with no sign to fix
+ * up, and w_rad < 2^26 with reach < 2^18 (2.6 m) never saturates (20
+ * bytes; tests/unit/test_nav_guard.c, test_turn_sweep_speed, checks the
+ * threshold against the signed form). */
 static fx_q16_t nav_sweep_speed(fx_q16_t w_deg, fx_q16_t reach)
 {
-    fx_q16_t w_rad = (fx_q16_t)(((int64_t)fx_q16_abs(w_deg) * 1144) / 65536);
-    return fx_q16_mul(w_rad, reach) / 2;
+    FW_ASSERT(reach > 0 && reach < (1 << 18));
+    uint32_t w_rad = (uint32_t)(((uint64_t)fx_q16_abs(w_deg) * 1144u) >> 16);
+    return (fx_q16_t)((((uint64_t)w_rad * (uint32_t)reach + 0x8000u) >> 16) / 2u);
 }
 
 void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t v, fx_q16_t *w_deg,
