@@ -126,7 +126,7 @@ void nav_guard_turn_seen(const nav_guard_def_t *g, const fx_q16_t *reading, fx_q
     uint8_t blocked = 0;
     for (uint8_t k = 0; k < g->n_beams && k < NAV_GUARD_MAX_BEAMS; k++) {
         const nav_guard_beam_t *b = &g->beam[k];
-        if (reading[k] == NAV_NO_ECHO || reading[k] > blocks_within) {
+        if (reading[k] > blocks_within) { /* NAV_NO_ECHO among them: FX_Q16_MAX */
             continue;
         }
         fx_q16_t pt[6];
