@@ -84,12 +84,13 @@ void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *mo
 /* Whether beam b, reading r, sees past the remembered point (x, y);
  * cos_half (Q1.14) is the cosine of half the beam. A remembered point is
  * within 2^21.1 of the axle (int16 millimetres), a beam's origin within
- * 2^16.4 (int8 centimetres), so |vx|, |vy| < 2^22 and with the Q0.7 cosine
- * and sine `along` is a 32-bit sum, as the 64-bit one it was. */
+ * 2^16.4 (int8 centimetres), so |vx|, |vy| < 2^22: the differences
+ * cannot saturate (plain ones, not fx_q16_sub: 16 bytes), and with the
+ * Q0.7 cosine and sine `along` is a 32-bit sum, as the 64-bit one it was. */
 static int nav_mem_seen_past(const nav_guard_beam_t *b, int32_t cos_half, fx_q16_t r, fx_q16_t x,
                              fx_q16_t y)
 {
-    fx_q16_t vx = fx_q16_sub(x, nav_cm(b->x_cm)), vy = fx_q16_sub(y, nav_cm(b->y_cm));
+    fx_q16_t vx = x - nav_cm(b->x_cm), vy = y - nav_cm(b->y_cm);
     FW_ASSERT(vx > -(1 << 22) && vx < (1 << 22) && vy > -(1 << 22) && vy < (1 << 22));
     int32_t along = (vx * b->cos_q7 + vy * b->sin_q7) / 128; /* Q15.16 */
     fx_q16_t dist = fx_q16_hypot(vx, vy);
