@@ -55,7 +55,8 @@ static int nav_rear_sector(int k)
 static int nav_sector_reaches(const nav_guard_def_t *g, int k, fx_q16_t r)
 {
     fx_q16_t margin = nav_rear_sector(k) ? NAV_GUARD_REAR_MARGIN_M : NAV_GUARD_TURN_MARGIN_M;
-    return nav_body_m(g, k) >= fx_q16_sub(r, margin);
+    FW_ASSERT(r >= 0); /* a length: the difference cannot overflow */
+    return nav_body_m(g, k) >= r - margin;
 }
 
 /* The turns a point (x, y) blocks, as NAV_TURN_* bits. */
