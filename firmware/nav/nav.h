@@ -334,12 +334,11 @@ void nav_guard_turn(const nav_def_t *d, const nav_sensors_t *s, fx_q16_t v, fx_q
  * go on or the rules turn (cmd->guard NAV_GUARD_TURNING). Without it a
  * rule base with no turn for where it stands holds the robot there for
  * ever. Nothing with the guard off or without a body outline. reading as
- * nav_guard_read gives it; out[0..1] the rules' (v, w_deg) after
- * nav_guard_forward, before nav_guard_turn_seen (one pointer, not two:
- * text, docs/firmware.md). */
+ * nav_guard_read gives it; *v and *w_deg (m/s, deg/s) the rules' after
+ * nav_guard_forward, before nav_guard_turn_seen. */
 #define NAV_OUT_STILL_DEG_S FX_Q16_INT(30)
 #define NAV_OUT_TURN_DEG_S FX_Q16_INT(30)
-void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *out,
+void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *v, fx_q16_t *w_deg,
                         nav_command_t *cmd);
 
 /* (v, w) -> wheel speeds under the speed and acceleration limits; writes

@@ -35,14 +35,15 @@ static int nav_side_within(const nav_guard_def_t *g, const fx_q16_t *reading, fx
     return 0;
 }
 
-void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *out, nav_command_t *cmd)
+void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *v, fx_q16_t *w_deg,
+                        nav_command_t *cmd)
 {
-    FW_REQUIRE(c != 0 && reading != 0 && out != 0 && cmd != 0);
+    FW_REQUIRE(c != 0 && reading != 0 && v != 0 && w_deg != 0 && cmd != 0);
     const nav_guard_def_t *g = &c->def.guard;
     nav_select_t *s = &c->sel;
     fx_q16_t swing = nav_guard_swing(g);
     if (cmd->guard != NAV_GUARD_LIMITED || cmd->v_limit >= NAV_HELD_SPEED ||
-        fx_q16_abs(out[1]) >= NAV_OUT_STILL_DEG_S || swing == 0 ||
+        fx_q16_abs(*w_deg) >= NAV_OUT_STILL_DEG_S || swing == 0 ||
         nav_side_within(g, reading, swing)) {
         s->still_steps = 0;
         return;
@@ -52,7 +53,7 @@ void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *out, n
         s->out_left = c->in[1u + c->def.left_group] >= c->in[1u + c->def.right_group];
         return;
     }
-    out[0] = 0;
-    out[1] = s->out_left != 0u ? NAV_OUT_TURN_DEG_S : -NAV_OUT_TURN_DEG_S;
+    *v = 0;
+    *w_deg = s->out_left != 0u ? NAV_OUT_TURN_DEG_S : -NAV_OUT_TURN_DEG_S;
     cmd->guard = NAV_GUARD_TURNING;
 }

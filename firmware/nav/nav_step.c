@@ -240,7 +240,7 @@ __attribute__((noinline)) static void nav_step_guard(nav_ctrl_t *c, const nav_se
     fx_q16_t reading[NAV_GUARD_MAX_BEAMS];
     uint32_t present = nav_guard_read(&c->def.guard, s, reading);
     nav_guard_forward(&c->guard_mem, &c->def, &c->drive, reading, present, dt, &out[0], cmd);
-    nav_guard_turn_out(c, reading, out, cmd);
+    nav_guard_turn_out(c, reading, &out[0], &out[1], cmd);
     nav_guard_turn_seen(&c->def.guard, reading, out[0], &out[1], cmd);
 }
 
