@@ -59,8 +59,9 @@ void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *mo
     }
     int32_t hc, hs;
     nav_small_rot((fx_q16_t)(dth / 2), &hc, &hs);
-    /* |hc|, |hs| <= 2^14 (nav_small_rot): the products fit 32 bits. */
-    int64_t c = (hc * hc - hs * hs) / 16384, s = (2 * hc * hs) / 16384;
+    /* |hc|, |hs| <= 2^14 (nav_small_rot): the products fit 32 bits, and c
+     * and s 16, so the loop's products are 64 x 32 bits (12 bytes). */
+    int32_t c = (hc * hc - hs * hs) / 16384, s = (2 * hc * hs) / 16384;
     int64_t tx = nav_q14(ds * hc), ty = nav_q14(ds * hs);
     for (uint8_t i = 0; i < m->n && i < NAV_GUARD_MEMORY; i++) {
         int64_t x = (int64_t)nav_mm_q16(m->x_mm[i]) - tx, y = (int64_t)nav_mm_q16(m->y_mm[i]) - ty;
@@ -71,9 +72,9 @@ void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *mo
      * be a contact (the bumpers' business): it was a spurious echo, or came
      * from a corner the body has turned past, and no beam can see past it
      * any more; kept, it would hold the robot for ever. */
+    fx_q16_t side = fx_q16_add(d->guard.half_width_m, NAV_MEM_KEEP_BESIDE_M);
     for (uint8_t i = m->n; i > 0u; i--) {
         fx_q16_t x = nav_mm_q16(m->x_mm[i - 1u]), y = nav_mm_q16(m->y_mm[i - 1u]);
-        fx_q16_t side = fx_q16_add(d->guard.half_width_m, NAV_MEM_KEEP_BESIDE_M);
         if (x < d->guard.front_m || y > side || y < -side) {
             nav_mem_drop(m, (uint8_t)(i - 1u));
         }
@@ -83,12 +84,13 @@ void nav_mem_carry(nav_guard_mem_t *m, const nav_def_t *d, const nav_drive_t *mo
 /* Whether beam b, reading r, sees past the remembered point (x, y);
  * cos_half (Q1.14) is the cosine of half the beam. A remembered point is
  * within 2^21.1 of the axle (int16 millimetres), a beam's origin within
- * 2^16.4 (int8 centimetres), so |vx|, |vy| < 2^22 and with the Q0.7 cosine
- * and sine `along` is a 32-bit sum, as the 64-bit one it was. */
+ * 2^16.4 (int8 centimetres), so |vx|, |vy| < 2^22: the differences
+ * cannot saturate (plain ones, not fx_q16_sub: 16 bytes), and with the
+ * Q0.7 cosine and sine `along` is a 32-bit sum, as the 64-bit one it was. */
 static int nav_mem_seen_past(const nav_guard_beam_t *b, int32_t cos_half, fx_q16_t r, fx_q16_t x,
                              fx_q16_t y)
 {
-    fx_q16_t vx = fx_q16_sub(x, nav_cm(b->x_cm)), vy = fx_q16_sub(y, nav_cm(b->y_cm));
+    fx_q16_t vx = x - nav_cm(b->x_cm), vy = y - nav_cm(b->y_cm);
     FW_ASSERT(vx > -(1 << 22) && vx < (1 << 22) && vy > -(1 << 22) && vy < (1 << 22));
     int32_t along = (vx * b->cos_q7 + vy * b->sin_q7) / 128; /* Q15.16 */
     fx_q16_t dist = fx_q16_hypot(vx, vy);
