@@ -13,8 +13,8 @@
  * turn back and forth, towards the side group that reads farther. It waits
  * while something is within the body's swing beside it: in a crowd the
  * neighbour beside is also beside the blind rear corner that the turn
- * swings round (measured on the suite's validation split, turning there
- * doubled the contacts of swaps; docs/guard.md). */
+ * swings round (on the suite's train worlds, turning there doubled the
+ * swaps' runs with a contact; docs/guard.md, "Turning out"). */
 #include "../fw_assert.h"
 #include "nav_guard_mem.h"
 
