@@ -49,8 +49,9 @@ void nav_guard_turn_out(nav_ctrl_t *c, const fx_q16_t *reading, fx_q16_t *v, fx_
         return;
     }
     if (s->still_steps < NAV_HELD_STEPS) {
-        s->still_steps++;
-        s->out_left = c->in[1u + c->def.left_group] >= c->in[1u + c->def.right_group];
+        if (++s->still_steps == NAV_HELD_STEPS) { /* the count completes: the side */
+            s->out_left = c->in[1u + c->def.left_group] >= c->in[1u + c->def.right_group];
+        }
         return;
     }
     *v = 0;

@@ -7,20 +7,13 @@
 #include "firmware/nav/nav.h"
 #include "firmware/nav/nav_guard_mem.h"
 #include "firmware/nav/nav_rules.h"
+#include "test_nav_util.h"
 
 /* Two sonars: 0 straight ahead at (0.17, 0), 1 at 50 degrees at (0.11, 0.12);
  * IR 0 straight ahead at (0.18, 0). */
 static nav_def_t guarded(void)
 {
-    nav_def_t d;
-    nav_default_def(&d);
-    d.base[NAV_BG] = &nav_default_BG;
-    d.base[NAV_BL] = &nav_default_BL;
-    d.base[NAV_BR] = &nav_default_BR;
-    d.groups.n_groups = 3;
-    d.groups.sonar_mask[0] = 0x2u;
-    d.groups.sonar_mask[1] = 0x1u;
-    d.groups.sonar_mask[2] = 0x4u;
+    nav_def_t d = default_rules_def(0x2u, 0x1u, 0x4u);
     d.accel_max = q16(0.5);
     nav_guard_def_t *g = &d.guard;
     g->n_beams = 3;

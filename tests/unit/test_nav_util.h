@@ -7,8 +7,9 @@
 #include "firmware/nav/nav.h"
 #include "firmware/nav/nav_rules.h"
 
-/* A Pioneer 2DX: sonars 0,1 left, 2..5 front, 6,7 right. */
-static inline nav_def_t pioneer_def(void)
+/* The defaults on the default rules, with the left, front and right
+ * groups' sonar masks. */
+static inline nav_def_t default_rules_def(uint32_t left, uint32_t front, uint32_t right)
 {
     nav_def_t d;
     nav_default_def(&d);
@@ -16,10 +17,16 @@ static inline nav_def_t pioneer_def(void)
     d.base[NAV_BL] = &nav_default_BL;
     d.base[NAV_BR] = &nav_default_BR;
     d.groups.n_groups = 3;
-    d.groups.sonar_mask[0] = 0x03u;
-    d.groups.sonar_mask[1] = 0x3Cu;
-    d.groups.sonar_mask[2] = 0xC0u;
+    d.groups.sonar_mask[0] = left;
+    d.groups.sonar_mask[1] = front;
+    d.groups.sonar_mask[2] = right;
     return d;
+}
+
+/* A Pioneer 2DX: sonars 0,1 left, 2..5 front, 6,7 right. */
+static inline nav_def_t pioneer_def(void)
+{
+    return default_rules_def(0x03u, 0x3Cu, 0xC0u);
 }
 
 /* Eight sonars that see nothing, at t_ms. */
